@@ -1,0 +1,51 @@
+#include "controller.hpp"
+
+#include <cmath>
+
+#include "barrier.hpp"
+
+namespace tubeswarm {
+
+namespace {
+constexpr double kScaleStep = 0.05;  // the reference's u4 scaling step
+constexpr int kScaleSteps = 20;      // c = 1, 0.95, ..., 0
+}  // namespace
+
+Vec2 saturate(const Vec2& u, double v_max) {
+  const double n = u.norm();
+  return n <= v_max ? u : Vec2(v_max * u / n);
+}
+
+Vec2 u_line(const ControllerParams& c, const CurveFrame& frame) { return c.k1 * frame.tangent; }
+
+Vec2 u_avoid_pair(const ControllerParams& c, const RobotParams& r, const Vec2& offset, double d) {
+  const Jet vm = avoidance_barrier(d, r.safety_radius, r.avoidance_radius, c.eps_m, c.eps_s);
+  return -c.k2 * vm.slope * offset / d;
+}
+
+Vec2 u_keep(const ControllerParams& c, const RobotParams& r, const Tube& tube, const CurveFrame& frame,
+            const Curvilinear& q) {
+  const bool upper = q.lambda >= 0.0;
+  const double d_t = upper ? tube.r_u(q.l).value - q.lambda : tube.r_d(q.l).value + q.lambda;
+  const Jet vt = keeping_barrier(d_t, r.safety_radius, r.avoidance_radius, c.eps_t, c.eps_s);
+  const Vec2 grad_dt = upper ? Vec2(-frame.normal) : Vec2(frame.normal);  // -sign(lambda) n_c
+  return -c.k3 * vt.slope * grad_dt;
+}
+
+double u_density_scale(U4Scaling scaling, double u123_norm, double u4_norm) {
+  if (u4_norm <= u123_norm) return 1.0;
+  if (scaling == U4Scaling::Exact) return u123_norm / u4_norm;
+  for (int k = 0; k <= kScaleSteps; ++k) {
+    const double scale = 1.0 - kScaleStep * k;
+    if (scale * u4_norm <= u123_norm) return scale;
+  }
+  return 0.0;
+}
+
+Vec2 u_density(const ControllerParams& c, double rho_hat, const Vec2& grad_rho_hat,
+               const Vec2& grad_rho_d, const Vec2& u123) {
+  const Vec2 u4 = -c.k4 * (grad_rho_hat - grad_rho_d) / rho_hat;
+  return u_density_scale(c.u4_scaling, u123.norm(), u4.norm()) * u4;
+}
+
+}  // namespace tubeswarm

@@ -1,0 +1,46 @@
+// The swarm's density: the Gaussian KDE rho_hat (model.md section 4) and the desired density rho_d over
+// the occupied region R_O (section 3), and the tracking error ||rho_hat - rho_d||_L2(R_O) (section 7).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tube.hpp"
+
+namespace tubeswarm {
+
+// R_O = union of C(l) for l in [l_b, l_f]; on a loop the shortest arc holding every robot (l_f may
+// exceed L then).
+struct OccupiedRegion {
+  double l_b = 0.0, l_f = 0.0;  // [m]
+  double A = 0.0;               // integral of 2 r_c^2 over [l_b, l_f] [m^3]
+  bool contains(const Tube& tube, double l) const;
+};
+
+struct DensitySample {
+  double rho = 0.0;            // [1/m^2]
+  Vec2 grad = Vec2::Zero();    // [1/m^3]
+};
+
+OccupiedRegion occupied_region(const Tube& tube, const std::vector<double>& l);
+
+// rho_hat(p) = 1/(2 pi N h^2) sum_j exp(-|p - p_j|^2 / (2 h^2)) over `robots`, and its gradient.
+DensitySample kernel_density(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots,
+                             const Vec2& p, double h);
+
+// rho_hat and grad rho_hat at each of the robots themselves (into rho and grad, indexed by robot), by
+// the same sum visiting each pair once: the kernel is symmetric, w_ij = w_ji.
+void kernel_density_at_robots(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots, double h,
+                              std::vector<double>& rho, Eigen::Matrix2Xd& grad);
+
+// rho_d(p) = r_c(l_p) / A inside R_O, 0 outside; grad rho_d = (r_c'(l_p) / A) grad l(p).
+DensitySample desired_density(const Tube& tube, const OccupiedRegion& region, const Curvilinear& q,
+                              const CurveFrame& frame);
+
+// sqrt(integral over R_O of (rho_hat - rho_d)^2 dA), by Gauss-Legendre quadrature in <l, lambda> with
+// dA = (1 - kappa lambda) dl dlambda.
+double density_l2_error(const Tube& tube, const OccupiedRegion& region, const Eigen::Matrix2Xd& pos,
+                        const std::vector<int>& robots, double h);
+
+}  // namespace tubeswarm

@@ -1,0 +1,30 @@
+// The metrics of model.md section 7, one row per output step.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace tubeswarm {
+
+struct MetricsRow {
+  double t = 0.0;                   // [s]
+  int in_tube = 0;
+  int exited = 0;
+  double amd = 0.0;                 // [m] mean over robots in the tube of the nearest-neighbour distance
+  double min_robot_distance = 0.0;  // [m] smallest centre-to-centre distance at t
+  double min_wall_distance = 0.0;   // [m] smallest Euclidean centre-to-wall distance at t
+  double density_l2_error = 0.0;    // ||rho_hat - rho_d||_L2(R_O)
+  long contacts_robot_robot = 0;    // contacts begun up to t
+  long contacts_robot_wall = 0;
+};
+
+// The header of metrics.csv, in column order.
+extern const char* const kMetricsColumns;
+
+// metrics.csv as text: the header, then one line per row; undefined values (no pair of robots) as nan.
+std::string metrics_csv(const std::vector<MetricsRow>& rows);
+
+// Mean AMD over rows with t >= from (NaN when there are none).
+double amd_mean(const std::vector<MetricsRow>& rows, double from);
+
+}  // namespace tubeswarm

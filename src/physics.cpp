@@ -1,0 +1,84 @@
+#include "physics.hpp"
+
+namespace tubeswarm {
+
+namespace {
+
+// Continuous collision (Box2D's time of impact) is needed only when a disc could cross a thin wall in
+// one step; below this fraction of r_s per step it cannot, and TOI would be a third of the step's cost.
+constexpr double kTunnelingFraction = 0.25;
+
+b2Vec2 to_b2(const Vec2& v) { return b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())); }
+
+// A chain along `points`; Box2D collides only on the right of the direction of travel.
+void add_chain(b2Body* ground, std::vector<Vec2> points, bool reverse, bool loop) {
+  if (reverse) std::reverse(points.begin(), points.end());
+  std::vector<b2Vec2> v;
+  v.reserve(points.size());
+  for (const Vec2& p : points) v.push_back(to_b2(p));
+  b2ChainShape chain;
+  const int n = static_cast<int>(v.size());
+  if (loop) {
+    chain.CreateLoop(v.data(), n);
+  } else {
+    // Ghost vertices continue the end segments straight.
+    const b2Vec2 prev = v[0] + (v[0] - v[1]), next = v[n - 1] + (v[n - 1] - v[n - 2]);
+    chain.CreateChain(v.data(), n, prev, next);
+  }
+  b2FixtureDef fixture;
+  fixture.shape = &chain;
+  // No skin: Box2D's default b2_polygonRadius (0.01 m) would report contacts before discs touch. Set on
+  // the fixture's own copy, since b2ChainShape::Clone resets the radius.
+  ground->CreateFixture(&fixture)->GetShape()->m_radius = 0.0f;
+}
+
+}  // namespace
+
+PhysicsWorld::PhysicsWorld(const Scene& scene) : world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
+  world_->SetAllowSleeping(false);
+  world_->SetContinuousPhysics(scene.controller.v_max * scene.simulation.dt >
+                               kTunnelingFraction * scene.robots.safety_radius);
+  world_->SetContactListener(&recorder_);
+
+  b2BodyDef ground_def;
+  ground_def.userData.pointer = kWallTag;
+  b2Body* ground = world_->CreateBody(&ground_def);
+  // The interior lies at -n_c from p_u (right of increasing l) and at +n_c from p_d (left of it).
+  add_chain(ground, scene.walls.upper(), false, scene.walls.closed());
+  add_chain(ground, scene.walls.lower(), true, scene.walls.closed());
+
+  b2CircleShape disc;
+  disc.m_radius = static_cast<float>(scene.robots.safety_radius);
+  b2FixtureDef fixture;
+  fixture.shape = &disc;
+  fixture.density = 1.0f;
+  fixture.friction = 0.0f;
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.fixedRotation = true;
+    def.position = to_b2(scene.initial_positions[i]);
+    def.userData.pointer = static_cast<uintptr_t>(i) + 1;
+    b2Body* body = world_->CreateBody(&def);
+    body->CreateFixture(&fixture);
+    bodies_.push_back(body);
+  }
+}
+
+void PhysicsWorld::set_velocity(int robot, const Vec2& v) { bodies_[robot]->SetLinearVelocity(to_b2(v)); }
+
+void PhysicsWorld::step(double dt, int velocity_iterations, int position_iterations) {
+  world_->Step(static_cast<float>(dt), velocity_iterations, position_iterations);
+}
+
+Vec2 PhysicsWorld::position(int robot) const {
+  const b2Vec2 p = bodies_[robot]->GetPosition();
+  return {p.x, p.y};
+}
+
+void PhysicsWorld::remove(int robot) {
+  world_->DestroyBody(bodies_[robot]);
+  bodies_[robot] = nullptr;
+}
+
+}  // namespace tubeswarm

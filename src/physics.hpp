@@ -1,0 +1,35 @@
+// The Box2D world: each robot a dynamic disc of radius r_s whose velocity the controller sets every step,
+// the walls p_u and p_d as one-sided chain shapes facing the tube's interior.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <box2d/box2d.h>
+
+#include "contacts.hpp"
+#include "scene.hpp"
+
+namespace tubeswarm {
+
+class PhysicsWorld {
+ public:
+  explicit PhysicsWorld(const Scene& scene);
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  void set_velocity(int robot, const Vec2& v);
+  void step(double dt, int velocity_iterations, int position_iterations);
+  Vec2 position(int robot) const;
+  // The robot leaves the world (Assumption 4).
+  void remove(int robot);
+  // Contacts begun since the last call.
+  std::vector<ContactEvent> take_contacts(double time) { return recorder_.take(time); }
+
+ private:
+  std::unique_ptr<b2World> world_;
+  std::vector<b2Body*> bodies_;  // nullptr once a robot has left
+  ContactRecorder recorder_;
+};
+
+}  // namespace tubeswarm

@@ -1,0 +1,74 @@
+// The immutable, validated description of one experiment: tube, robots, controller, simulation, output.
+// Only the scene loader fills it; every stage of a step reads it as const (style.md 1, 5, 6).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tube.hpp"
+#include "walls.hpp"
+
+namespace tubeswarm {
+
+enum class ControllerType {
+  FlowAdaptive,  // v_i = sat(u123 + u4, v_max), the paper's controller
+  Baseline,      // w_i = sat(u123, v_max), the paper's comparison
+};
+
+// How u4 is scaled down to meet the theorem's condition (1), |u4| <= |u123|.
+enum class U4Scaling {
+  Exact,  // c = min(1, |u123| / |u4|)
+  Steps,  // the reference's scan c = 1, 0.95, ..., 0, first c with |c u4| <= |u123|
+};
+
+struct RobotParams {
+  double safety_radius = 0.5;     // r_s [m], also the Box2D disc radius
+  double avoidance_radius = 0.7;  // r_a [m], > r_s
+};
+
+struct ControllerParams {
+  ControllerType type = ControllerType::FlowAdaptive;
+  double k1 = 2.0;       // line approaching speed [m/s]
+  double k2 = 1.0;       // robot avoidance gain
+  double k3 = 1.0;       // tube keeping gain
+  double k4 = 4.0;       // alpha, distribution regulation gain [m^2/s]
+  double h = 2.0;        // KDE bandwidth [m]
+  double eps_m = 1e-6;   // robot avoidance barrier offset
+  double eps_s = 1e-6;   // saturation arc radius
+  double eps_t = 1e-6;   // tube keeping barrier offset
+  double v_max = 3.0;    // speed limit [m/s]
+  U4Scaling u4_scaling = U4Scaling::Exact;
+};
+
+struct SimulationParams {
+  double dt = 0.01;             // step [s]
+  double duration = 30.0;       // [s]
+  std::uint64_t seed = 1;       // random placement and anything else random
+  int velocity_iterations = 8;  // Box2D solver iterations
+  int position_iterations = 3;
+};
+
+struct OutputParams {
+  int every = 10;                 // a metrics row every this many steps
+  double amd_window_start = 5.0;  // [s] amd_mean averages AMD over rows with t >= this
+};
+
+struct Scene {
+  std::string name;    // defaults to the file's stem
+  std::string source;  // the file it was loaded from
+  Tube tube;
+  Walls walls;  // p_u and p_d sampled: Box2D chains and wall distances
+  RobotParams robots;
+  std::vector<Vec2> initial_positions;  // [m] robot centres at t = 0
+  ControllerParams controller;
+  SimulationParams simulation;
+  OutputParams output;
+
+  int robot_count() const { return static_cast<int>(initial_positions.size()); }
+  long total_steps() const;
+};
+
+const char* to_string(ControllerType type);
+
+}  // namespace tubeswarm

@@ -1,0 +1,576 @@
+#include "scene_loader.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "expression.hpp"
+#include "swarm.hpp"
+#include "yaml_reader.hpp"
+
+namespace tubeswarm {
+
+namespace {
+
+constexpr double kJoinTolerance = 1e-6;        // [m] gap allowed where two pieces meet
+constexpr double kJoinAngleTolerance = 1e-4;   // [rad] tangent jump allowed where two pieces meet
+constexpr double kExpressionStep = 0.01;       // [m] sampling step of width expressions
+constexpr long kMaxExpressionSamples = 1'000'000;
+constexpr long kDefaultParametricSegments = 256;
+constexpr double kDerivativeStep = 1e-6;       // central differences, relative to the parameter range
+constexpr double kBytesPerRobot = 1024.0;      // rough memory per robot, for refusing huge swarms
+constexpr long kMaxSteps = 1'000'000'000;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+std::string fmt(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
+double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
+double radians(double deg) { return deg * std::numbers::pi / 180.0; }
+
+// Where the curve built so far ends: the next piece starts here unless it says otherwise.
+struct CurveEnd {
+  bool defined = false;
+  Vec2 point = Vec2::Zero();
+  Vec2 tangent = Vec2(1.0, 0.0);
+};
+
+class SceneReader {
+ public:
+  explicit SceneReader(YamlSource& source) : source_(source) {}
+  Scene read(const YAML::Node& root);
+
+ private:
+  void read_controller(YamlMap& m, Scene& s);
+  void read_simulation(YamlMap& m, Scene& s);
+  void read_output(YamlMap& m, Scene& s);
+  void read_robot_params(YamlMap& robots, Scene& s);
+  Tube read_tube(const YamlValue& v, const RobotParams& robots);
+  Curve read_curve(const YamlValue& v, bool closed);
+  std::vector<CurvePiece> read_piece(const YamlValue& v, CurveEnd& end);
+  std::vector<CurvePiece> read_line(YamlMap& m, CurveEnd& end);
+  std::vector<CurvePiece> read_arc(YamlMap& m, CurveEnd& end);
+  std::vector<CurvePiece> read_polyline(YamlMap& m, CurveEnd& end);
+  std::vector<CurvePiece> read_spline(YamlMap& m, CurveEnd& end);
+  std::vector<CurvePiece> read_parametric(YamlMap& m);
+  Vec2 start_point(YamlMap& m, const CurveEnd& end, const std::string& piece);
+  WidthProfile read_width(const YamlValue& v, const Curve& curve);
+  double read_position(const YamlValue& v, const Curve& curve);
+  Vec2 read_point(const YamlValue& v, const Curve& curve);
+  void read_placement(const YamlValue& v, Scene& s);
+  void check_initial_swarm(const Scene& s) const;
+
+  YamlSource& source_;
+  std::vector<YamlValue> robot_origin_;  // the placement entry each robot came from
+};
+
+Scene SceneReader::read(const YAML::Node& root) {
+  const YamlValue top(root, "", &source_, YAML::Mark());
+  if (!root.IsDefined() || root.IsNull())
+    top.fail("the scene is empty: expected a mapping with the fields tube and robots");
+  YamlMap m(top);
+  Scene s;
+  s.source = source_.file;
+  s.name = std::filesystem::path(source_.file).stem().string();
+  if (auto v = m.get("name")) s.name = v->text();
+  if (auto v = m.get("description")) v->text();
+  if (auto v = m.get("controller")) {
+    YamlMap c(*v);
+    read_controller(c, s);
+  }
+  if (auto v = m.get("simulation")) {
+    YamlMap c(*v);
+    read_simulation(c, s);
+  }
+  if (auto v = m.get("output")) {
+    YamlMap c(*v);
+    read_output(c, s);
+  }
+  const YamlValue tube_v = m.require("tube", "the virtual tube: its curve and widths");
+  const YamlValue robots_v = m.require("robots", "the swarm: radii and placement");
+  YamlMap robots(robots_v);
+  read_robot_params(robots, s);
+  m.finish();
+  s.tube = read_tube(tube_v, s.robots);
+  s.walls = Walls(s.tube);
+  read_placement(robots.require("placement", "a list of grid, positions or random blocks"), s);
+  robots.finish();
+  check_initial_swarm(s);
+  return s;
+}
+
+void SceneReader::read_controller(YamlMap& m, Scene& s) {
+  ControllerParams& c = s.controller;
+  if (auto v = m.get("type"))
+    c.type = v->choice({"flow_adaptive", "baseline"}) == "baseline" ? ControllerType::Baseline
+                                                                    : ControllerType::FlowAdaptive;
+  c.k1 = m.positive("k1", c.k1);
+  c.k2 = m.positive("k2", c.k2);
+  c.k3 = m.positive("k3", c.k3);
+  if (auto v = m.get("k4")) c.k4 = v->at_least(0.0);
+  c.h = m.positive("h", c.h);
+  for (auto [key, field] : {std::pair{"eps_m", &c.eps_m}, {"eps_s", &c.eps_s}, {"eps_t", &c.eps_t}}) {
+    if (auto v = m.get(key)) {
+      *field = v->positive();
+      if (*field >= 0.5) v->fail("expected a small positive number (below 0.5), got " + v->shown());
+    }
+  }
+  c.v_max = m.positive("v_max", c.v_max);
+  if (auto v = m.get("u4_scaling"))
+    c.u4_scaling = v->choice({"exact", "steps"}) == "steps" ? U4Scaling::Steps : U4Scaling::Exact;
+  m.finish();
+}
+
+void SceneReader::read_simulation(YamlMap& m, Scene& s) {
+  SimulationParams& p = s.simulation;
+  p.dt = m.positive("dt", p.dt);
+  p.duration = m.positive("duration", p.duration);
+  if (auto v = m.get("seed")) p.seed = static_cast<std::uint64_t>(v->integer(0, 1L << 53));
+  if (auto v = m.get("velocity_iterations")) p.velocity_iterations = static_cast<int>(v->integer(1, 1000));
+  if (auto v = m.get("position_iterations")) p.position_iterations = static_cast<int>(v->integer(1, 1000));
+  if (p.duration / p.dt > static_cast<double>(kMaxSteps))
+    m.value().fail("duration / dt = " + fmt(p.duration / p.dt) + " steps, more than " +
+                   std::to_string(kMaxSteps));
+  m.finish();
+}
+
+void SceneReader::read_output(YamlMap& m, Scene& s) {
+  if (auto v = m.get("every")) s.output.every = static_cast<int>(v->integer(1, 1'000'000'000));
+  if (auto v = m.get("amd_window_start")) s.output.amd_window_start = v->at_least(0.0);
+  m.finish();
+}
+
+void SceneReader::read_robot_params(YamlMap& m, Scene& s) {
+  s.robots.safety_radius = m.positive("safety_radius", s.robots.safety_radius);
+  const auto ra = m.get("avoidance_radius");
+  if (ra) s.robots.avoidance_radius = ra->positive();
+  if (s.robots.avoidance_radius <= s.robots.safety_radius) {
+    const YamlValue& at = ra ? *ra : m.value();
+    at.fail("avoidance_radius r_a = " + fmt(s.robots.avoidance_radius) +
+            " m must be larger than safety_radius r_s = " + fmt(s.robots.safety_radius) + " m");
+  }
+}
+
+Tube SceneReader::read_tube(const YamlValue& v, const RobotParams& robots) {
+  YamlMap m(v);
+  const bool closed = m.get("closed") ? m.get("closed")->boolean() : false;
+  const Curve curve = read_curve(m.require("curve", "a list of pieces: line, arc, polyline, spline, parametric"), closed);
+  WidthProfile upper, lower;
+  const auto radius = m.get("radius");
+  if (radius && (m.has("upper") || m.has("lower")))
+    m.value().fail("give either radius (symmetric) or upper and lower, not both");
+  if (radius) {
+    upper = lower = read_width(*radius, curve);
+  } else {
+    upper = read_width(m.require("upper", "the upper width r_u(l), or give radius"), curve);
+    lower = read_width(m.require("lower", "the lower width r_d(l), or give radius"), curve);
+  }
+  m.finish();
+  Tube tube(curve, upper, lower);
+  if (closed) {
+    const double gap = std::max(std::abs(tube.r_u(0.0).value - tube.r_u(tube.length() - 1e-12).value),
+                                std::abs(tube.r_d(0.0).value - tube.r_d(tube.length() - 1e-12).value));
+    if (gap > kJoinTolerance)
+      v.fail("on a closed tube the widths must meet again at l = L: they differ by " + fmt(gap) + " m");
+  }
+  for (double l : tube.samples(kExpressionStep)) {
+    const double rc = tube.r_c(l).value;
+    if (rc <= robots.safety_radius)
+      v.fail("the tube is too narrow for the robots at l = " + fmt(l) + " m " + fmt(tube.frame(l).point) +
+             ": its cross-section radius r_c = " + fmt(rc) + " m is not larger than r_s = " +
+             fmt(robots.safety_radius) + " m");
+  }
+  if (const auto why = tube.regularity_violation()) v.fail(*why);
+  return tube;
+}
+
+Curve SceneReader::read_curve(const YamlValue& v, bool closed) {
+  std::vector<CurvePiece> pieces;
+  CurveEnd end;
+  Vec2 first_point = Vec2::Zero(), first_tangent = Vec2::Zero();
+  for (const YamlValue& item : v.items(1)) {
+    std::vector<CurvePiece> more = read_piece(item, end);
+    const CurveFrame start = more.front().frame(0.0);
+    if (!pieces.empty()) {
+      const double gap = (start.point - end.point).norm();
+      if (gap > kJoinTolerance)
+        item.fail("starts at " + fmt(start.point) + " but the previous piece ends at " + fmt(end.point) +
+                  ": the pieces of the curve must join");
+      const double turn = std::abs(std::atan2(cross(end.tangent, start.tangent), end.tangent.dot(start.tangent)));
+      if (turn > kJoinAngleTolerance)
+        item.fail("the tangent turns by " + fmt(degrees(turn)) +
+                  " degrees where this piece joins the previous one: the generating curve must be C^1 "
+                  "(match the end slopes, or round the corner with an arc)");
+    } else {
+      first_point = start.point;
+      first_tangent = start.tangent;
+    }
+    for (CurvePiece& p : more) {
+      if (p.length() <= kJoinTolerance) item.fail("has zero length");
+      pieces.push_back(std::move(p));
+    }
+    const CurveFrame last = pieces.back().frame(pieces.back().length());
+    end = {true, last.point, last.tangent};
+  }
+  if (closed) {
+    const double gap = (end.point - first_point).norm();
+    const double turn = std::abs(std::atan2(cross(end.tangent, first_tangent), end.tangent.dot(first_tangent)));
+    if (gap > kJoinTolerance)
+      v.fail("the tube is closed but its curve ends at " + fmt(end.point) + ", not at its start " + fmt(first_point));
+    if (turn > kJoinAngleTolerance)
+      v.fail("the tube is closed but its curve's tangent turns by " + fmt(degrees(turn)) +
+             " degrees where its end meets its start: a loop must close C^1");
+  }
+  return Curve(std::move(pieces), closed);
+}
+
+std::vector<CurvePiece> SceneReader::read_piece(const YamlValue& v, CurveEnd& end) {
+  YamlMap outer(v);
+  const std::string kind = outer.one_of({"line", "arc", "polyline", "spline", "parametric"}, "curve piece");
+  YamlMap m(*outer.get(kind));
+  outer.finish();
+  std::vector<CurvePiece> pieces;
+  if (kind == "line") pieces = read_line(m, end);
+  else if (kind == "arc") pieces = read_arc(m, end);
+  else if (kind == "polyline") pieces = read_polyline(m, end);
+  else if (kind == "spline") pieces = read_spline(m, end);
+  else pieces = read_parametric(m);
+  m.finish();
+  return pieces;
+}
+
+Vec2 SceneReader::start_point(YamlMap& m, const CurveEnd& end, const std::string& piece) {
+  if (auto from = m.get("from")) return from->vec2();
+  if (!end.defined) m.value().fail("the first piece of the curve needs 'from': the " + piece + "'s start point [x, y]");
+  return end.point;
+}
+
+std::vector<CurvePiece> SceneReader::read_line(YamlMap& m, CurveEnd& end) {
+  const Vec2 from = start_point(m, end, "line");
+  if (m.has("to") && m.has("length")) m.value().fail("give either 'to' or 'length', not both");
+  if (auto to = m.get("to")) {
+    const Vec2 p = to->vec2();
+    if ((p - from).norm() <= kJoinTolerance) to->fail("the line ends where it starts, " + fmt(from) + ": zero length");
+    return {CurvePiece::line(from, p)};
+  }
+  const YamlValue length = m.require("length", "'to' [x, y] or 'length' in metres");
+  Vec2 t = end.tangent;
+  if (auto h = m.get("heading")) t = Vec2(std::cos(radians(h->number())), std::sin(radians(h->number())));
+  else if (!end.defined) m.value().fail("a first line given by 'length' needs 'heading' (degrees from +x)");
+  return {CurvePiece::line(from, from + length.positive() * t)};
+}
+
+std::vector<CurvePiece> SceneReader::read_arc(YamlMap& m, CurveEnd& end) {
+  const Vec2 from = start_point(m, end, "arc");
+  Vec2 t = end.tangent;
+  if (auto h = m.get("heading")) t = Vec2(std::cos(radians(h->number())), std::sin(radians(h->number())));
+  else if (!end.defined) m.value().fail("a first arc needs 'heading': its start direction in degrees from +x");
+  const double radius = m.require("radius", "the arc's radius in metres").positive();
+  const YamlValue angle_v = m.require("angle", "the turn in degrees, positive to the left (counter-clockwise)");
+  const double angle = angle_v.number();
+  if (angle == 0.0 || std::abs(angle) > 360.0) angle_v.fail("expected a turn in degrees, non-zero and at most 360 in size, got " + angle_v.shown());
+  const Vec2 n = rotate_ccw(t);
+  const Vec2 center = angle > 0.0 ? Vec2(from + radius * n) : Vec2(from - radius * n);
+  const Vec2 radial = (from - center) / radius;
+  return {CurvePiece::arc(center, radius, std::atan2(radial.y(), radial.x()), radians(angle))};
+}
+
+std::vector<CurvePiece> SceneReader::read_polyline(YamlMap& m, CurveEnd& end) {
+  const YamlValue points_v = m.require("points", "a list of at least two points [x, y]");
+  std::vector<Vec2> p;
+  for (const YamlValue& item : points_v.items(2)) p.push_back(item.vec2());
+  (void)end;
+  const double r = m.get("corner_radius") ? m.get("corner_radius")->at_least(0.0) : 0.0;
+  for (size_t k = 0; k + 1 < p.size(); ++k)
+    if ((p[k + 1] - p[k]).norm() <= kJoinTolerance)
+      points_v.items()[k + 1].fail("repeats the previous point " + fmt(p[k]) + ": degenerate polyline");
+  // Round each corner with an arc of radius r tangent to both segments.
+  std::vector<CurvePiece> out;
+  Vec2 cursor = p[0];
+  std::vector<double> cut(p.size(), 0.0);  // length taken off each side of corner k
+  for (size_t k = 1; k + 1 < p.size(); ++k) {
+    const Vec2 a = (p[k] - p[k - 1]).normalized(), b = (p[k + 1] - p[k]).normalized();
+    const double turn = std::atan2(cross(a, b), a.dot(b));
+    if (std::abs(turn) <= kJoinAngleTolerance) continue;
+    if (r == 0.0)
+      points_v.items()[k].fail("the polyline turns by " + fmt(degrees(turn)) +
+                               " degrees here: give corner_radius so the curve is C^1");
+    cut[k] = r * std::tan(std::abs(turn) / 2.0);
+  }
+  for (size_t k = 0; k + 1 < p.size(); ++k)
+    if (cut[k] + cut[k + 1] > (p[k + 1] - p[k]).norm() + kJoinTolerance)
+      points_v.items()[k + 1].fail("corner_radius " + fmt(r) + " m is too large for the segment from " +
+                                   fmt(p[k]) + " to " + fmt(p[k + 1]));
+  for (size_t k = 1; k < p.size(); ++k) {
+    const Vec2 a = (p[k] - p[k - 1]).normalized();
+    const Vec2 before = p[k] - cut[k] * a;
+    if ((before - cursor).norm() > kJoinTolerance) out.push_back(CurvePiece::line(cursor, before));
+    cursor = before;
+    if (cut[k] == 0.0) continue;
+    const Vec2 b = (p[k + 1] - p[k]).normalized();
+    const double turn = std::atan2(cross(a, b), a.dot(b));
+    const Vec2 n = rotate_ccw(a);
+    const Vec2 center = turn > 0.0 ? Vec2(before + r * n) : Vec2(before - r * n);
+    const Vec2 radial = (before - center) / r;
+    out.push_back(CurvePiece::arc(center, r, std::atan2(radial.y(), radial.x()), turn));
+    cursor = p[k] + cut[k] * b;
+  }
+  return out;
+}
+
+std::vector<CurvePiece> SceneReader::read_spline(YamlMap& m, CurveEnd&) {
+  const YamlValue points_v = m.require("points", "a list of at least two points [x, y]");
+  std::vector<Vec2> p;
+  const std::vector<YamlValue> items = points_v.items(2);
+  for (const YamlValue& item : items) p.push_back(item.vec2());
+  const std::string form = m.get("form") ? m.get("form")->choice({"y_of_x", "parametric"}) : "y_of_x";
+  if (form == "y_of_x") {
+    for (size_t k = 1; k < p.size(); ++k)
+      if (!(p[k].x() > p[k - 1].x()))
+        items[k].fail("x must increase from point to point in a spline y(x) (x = " + fmt(p[k].x()) +
+                      " after " + fmt(p[k - 1].x()) + "); use form: parametric for other curves");
+    std::optional<double> s0, s1;
+    if (auto slopes = m.get("slopes")) {
+      const std::vector<YamlValue> s = slopes->items(2);
+      if (s.size() != 2) slopes->fail("expected [start, end] slopes dy/dx");
+      s0 = s[0].number();
+      s1 = s[1].number();
+    }
+    return spline_y_of_x(p, s0, s1);
+  }
+  for (size_t k = 1; k < p.size(); ++k)
+    if ((p[k] - p[k - 1]).norm() <= kJoinTolerance)
+      items[k].fail("repeats the previous point " + fmt(p[k - 1]) + ": degenerate spline knots");
+  std::optional<Vec2> t0, t1;
+  if (auto tangents = m.get("tangents")) {
+    const std::vector<YamlValue> t = tangents->items(2);
+    if (t.size() != 2) tangents->fail("expected [start, end] directions, each [x, y]");
+    for (int k = 0; k < 2; ++k) {
+      const Vec2 d = t[k].vec2();
+      if (d.norm() == 0.0) t[k].fail("a direction cannot be [0, 0]");
+      (k == 0 ? t0 : t1) = d.normalized();
+    }
+  }
+  return spline_parametric(p, t0, t1);
+}
+
+std::vector<CurvePiece> SceneReader::read_parametric(YamlMap& m) {
+  const YamlValue xv = m.require("x", "an expression in s, such as \"10 * cos(s)\"");
+  const YamlValue yv = m.require("y", "an expression in s, such as \"10 * sin(s)\"");
+  const YamlValue range = m.require("s", "the parameter range [s0, s1]");
+  const std::vector<YamlValue> sr = range.items(2);
+  if (sr.size() != 2) range.fail("expected [s0, s1]");
+  const double s0 = sr[0].number(), s1 = sr[1].number();
+  if (!(s1 > s0)) range.fail("expected s1 > s0, got [" + fmt(s0) + ", " + fmt(s1) + "]");
+  const long segments = m.get("segments") ? m.get("segments")->integer(1, 100000) : kDefaultParametricSegments;
+  auto compile = [](const YamlValue& v) {
+    try {
+      return Expression(v.text(), "s", {{"pi", std::numbers::pi}});
+    } catch (const ExpressionError& e) {
+      v.fail(std::string("bad expression: ") + e.what(), e.position + (v.node().Tag() == "!" ? 1 : 0));
+    }
+  };
+  const Expression fx = compile(xv), fy = compile(yv);
+  auto at = [&](double s) {
+    const Vec2 p(fx(s), fy(s));
+    if (!p.allFinite()) m.value().fail("the curve is not finite at s = " + fmt(s) + ": " + fmt(p));
+    return p;
+  };
+  const double ds = (s1 - s0) / static_cast<double>(segments);
+  const double h = kDerivativeStep * (s1 - s0);
+  std::vector<CurvePiece> out;
+  Vec2 p0 = at(s0), m0 = (at(s0 + h) - at(s0 - h)) / (2.0 * h);
+  for (long k = 1; k <= segments; ++k) {
+    const double s = s0 + ds * static_cast<double>(k);
+    const Vec2 p1 = at(s), m1 = (at(s + h) - at(s - h)) / (2.0 * h);
+    if (m1.norm() == 0.0 || m0.norm() == 0.0)
+      m.value().fail("the curve stops (zero speed) near s = " + fmt(s) + ": it must be regular");
+    out.push_back(CurvePiece::hermite(p0, ds * m0, p1, ds * m1));
+    p0 = p1;
+    m0 = m1;
+  }
+  return out;
+}
+
+double SceneReader::read_position(const YamlValue& v, const Curve& curve) {
+  if (v.is_scalar()) {
+    const double l = v.number();
+    if (l < 0.0 || l > curve.length() + kJoinTolerance)
+      v.fail("the position l = " + fmt(l) + " m is not on the tube, whose length is " + fmt(curve.length()) + " m");
+    return l;
+  }
+  YamlMap m(v);
+  const std::string axis = m.one_of({"x", "y"}, "position");
+  const YamlValue target = *m.get(axis);
+  m.finish();
+  const double value = target.number();
+  const auto l = curve.first_crossing(axis == "x" ? 0 : 1, value);
+  if (!l) target.fail("the curve never reaches " + axis + " = " + fmt(value));
+  return *l;
+}
+
+Vec2 SceneReader::read_point(const YamlValue& v, const Curve& curve) {
+  if (v.is_sequence()) return v.vec2();
+  YamlMap m(v);
+  const double l = read_position(m.require("on_curve", "a position on the curve: l in metres or {x: ...}"), curve);
+  const Vec2 offset = m.get("offset") ? m.get("offset")->vec2() : Vec2::Zero();
+  m.finish();
+  return curve.point(l) + offset;
+}
+
+WidthProfile SceneReader::read_width(const YamlValue& v, const Curve& curve) {
+  if (v.is_scalar()) return WidthProfile::constant(v.positive());
+  YamlMap m(v);
+  const std::string kind = m.one_of({"piecewise", "table", "expression"}, "width form");
+  const YamlValue body = *m.get(kind);
+  m.finish();
+  if (kind == "expression") {
+    Expression r = [&] {
+      try {
+        return Expression(body.text(), "l", {{"L", curve.length()}, {"pi", std::numbers::pi}});
+      } catch (const ExpressionError& e) {
+        body.fail(std::string("bad expression: ") + e.what(), e.position + (body.node().Tag() == "!" ? 1 : 0));
+      }
+    }();
+    const long n = std::clamp(static_cast<long>(std::ceil(curve.length() / kExpressionStep)), 16L, kMaxExpressionSamples);
+    const double step = curve.length() / static_cast<double>(n), h = kDerivativeStep * curve.length();
+    std::vector<double> values(n + 1), slopes(n + 1);
+    for (long k = 0; k <= n; ++k) {
+      const double l = step * static_cast<double>(k);
+      values[k] = r(l);
+      slopes[k] = (r(l + h) - r(l - h)) / (2.0 * h);
+      if (!std::isfinite(values[k]) || !std::isfinite(slopes[k]))
+        body.fail("the width is not finite at l = " + fmt(l) + " m");
+      if (values[k] <= 0.0) body.fail("the width must be positive, but is " + fmt(values[k]) + " m at l = " + fmt(l) + " m");
+    }
+    return WidthProfile::sampled(0.0, step, std::move(values), std::move(slopes));
+  }
+  std::vector<double> at, r;
+  for (const YamlValue& item : body.items(2)) {
+    YamlMap knot(item);
+    const YamlValue pos = knot.require("at", "a position: l in metres, or {x: ...}");
+    const double l = read_position(pos, curve);
+    const YamlValue rv = knot.require("r", "the width in metres at this position");
+    const double value = rv.number();
+    if (!(value > 0.0)) rv.fail("a width must be positive, got " + rv.shown());
+    knot.finish();
+    if (!at.empty() && !(l > at.back()))
+      pos.fail("positions must increase along the tube: l = " + fmt(l) + " m after l = " + fmt(at.back()) + " m");
+    at.push_back(l);
+    r.push_back(value);
+  }
+  return kind == "piecewise" ? WidthProfile::piecewise(at, r) : WidthProfile::table(at, r);
+}
+
+void SceneReader::read_placement(const YamlValue& v, Scene& s) {
+  for (const YamlValue& item : v.items(1)) {
+    YamlMap outer(item);
+    const std::string kind = outer.one_of({"grid", "positions", "random"}, "placement");
+    const YamlValue body = *outer.get(kind);
+    outer.finish();
+    std::vector<Vec2> placed;
+    if (kind == "positions") {
+      for (const YamlValue& p : body.items(1)) {
+        placed.push_back(read_point(p, s.tube.curve()));
+        robot_origin_.push_back(p);
+      }
+    } else if (kind == "grid") {
+      YamlMap m(body);
+      GridBlock g;
+      g.origin = read_point(m.require("origin", "the first robot's centre [x, y]"), s.tube.curve());
+      g.rows = m.require("rows", "robots along y").integer(1, kMaxRobots);
+      g.columns = m.require("columns", "robots along x").integer(1, kMaxRobots);
+      const YamlValue sp = m.require("spacing", "[dx, dy] in metres, or one number for both");
+      g.spacing = sp.is_scalar() ? Vec2(sp.positive(), sp.positive()) : sp.vec2();
+      if (!(g.spacing.x() > 0.0 && g.spacing.y() > 0.0)) sp.fail("spacings must be positive");
+      m.finish();
+      const double total = static_cast<double>(g.rows) * static_cast<double>(g.columns) + s.robot_count();
+      if (total > kMaxRobots)
+        body.fail("asks for " + fmt(total) + " robots, more than the " + std::to_string(kMaxRobots) +
+                  " a scene may have (they would need about " + fmt(total * kBytesPerRobot / 1e9) + " GB)");
+      placed = grid_positions(g);
+      robot_origin_.insert(robot_origin_.end(), placed.size(), body);
+    } else {
+      YamlMap m(body);
+      RandomBlock r;
+      const YamlValue count = m.require("count", "how many robots");
+      r.count = count.integer(1, std::numeric_limits<long>::max());
+      if (static_cast<double>(r.count) + s.robot_count() > kMaxRobots)
+        count.fail("asks for " + fmt(static_cast<double>(r.count)) + " robots, more than the " +
+                   std::to_string(kMaxRobots) + " a scene may have (they would need about " +
+                   fmt(static_cast<double>(r.count) * kBytesPerRobot / 1e9) + " GB)");
+      r.l_from = m.get("from") ? read_position(*m.get("from"), s.tube.curve()) : 0.0;
+      r.l_to = m.get("to") ? read_position(*m.get("to"), s.tube.curve()) : s.tube.length();
+      if (!(r.l_to > r.l_from)) body.fail("expected from < to along the tube");
+      r.seed = m.get("seed") ? static_cast<std::uint64_t>(m.get("seed")->integer(0, 1L << 53)) : s.simulation.seed;
+      m.finish();
+      placed = random_positions(s.tube, s.walls, r, s.robots.safety_radius, s.initial_positions);
+      if (static_cast<long>(placed.size()) < r.count)
+        body.fail("could place only " + std::to_string(placed.size()) + " of " + std::to_string(r.count) +
+                  " non-overlapping robots between l = " + fmt(r.l_from) + " and " + fmt(r.l_to) + " m");
+      robot_origin_.insert(robot_origin_.end(), placed.size(), body);
+    }
+    s.initial_positions.insert(s.initial_positions.end(), placed.begin(), placed.end());
+  }
+}
+
+void SceneReader::check_initial_swarm(const Scene& s) const {
+  // Assumption 3: every safety disc inside the tube, and no two of them meeting.
+  const double rs = s.robots.safety_radius;
+  for (int i = 0; i < s.robot_count(); ++i) {
+    const Vec2 p = s.initial_positions[i];
+    const Curvilinear q = s.tube.project(p);
+    const std::string who = "robot " + std::to_string(i) + " at " + fmt(p);
+    if (!s.tube.contains(q) || (!s.tube.closed() && q.l >= s.tube.length()))
+      robot_origin_[i].fail(who + " is outside the tube (Assumption 3)");
+    const double d = s.walls.distance(p);
+    if (d <= rs)
+      robot_origin_[i].fail(who + " is " + fmt(d) + " m from the wall: its safety disc of radius r_s = " +
+                            fmt(rs) + " m must be inside the tube (Assumption 3)");
+  }
+  if (const auto pair = first_overlap(s.initial_positions, 2.0 * rs)) {
+    const auto [i, j] = *pair;
+    const Vec2 a = s.initial_positions[i], b = s.initial_positions[j];
+    robot_origin_[j].fail("robots " + std::to_string(i) + " at " + fmt(a) + " and " + std::to_string(j) + " at " +
+                          fmt(b) + " overlap: their centres are " + fmt((a - b).norm()) +
+                          " m apart, less than 2 r_s = " + fmt(2.0 * rs) + " m (Assumption 3)");
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path, "", std::string("cannot read the scene file: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    throw SceneError(file + ":1:1", "", "not a text file (a NUL byte at offset " + std::to_string(nul) +
+                                            "): expected a YAML scene");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw SceneError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1),
+                     "", "YAML syntax error: " + e.msg);
+  }
+  YamlSource source{file, {}};
+  if (!overrides.empty() && (!root.IsDefined() || root.IsNull())) root = YAML::Node(YAML::NodeType::Map);
+  for (const std::string& o : overrides) apply_override(root, o, source);
+  return SceneReader(source).read(root);
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_scene_text(read_file(path), path, overrides);
+}
+
+}  // namespace tubeswarm

@@ -1,0 +1,30 @@
+// One step of the simulation as named stages in the paper's order (style.md 2), and the run loop.
+#pragma once
+
+#include <functional>
+
+#include "scene.hpp"
+#include "state.hpp"
+
+namespace tubeswarm {
+
+// The state at t = 0: Box2D world built, robots projected, the first metrics row recorded.
+State initial_state(const Scene& scene);
+
+// The stages, each reading the scene and advancing the state.
+void project_robots(const Scene& scene, State& state);    // <l_i, lambda_i> of every robot in the tube
+void estimate_density(const Scene& scene, State& state);  // R_O, rho_hat, grad rho_hat, grad rho_d
+void compute_control(const Scene& scene, State& state);   // u1..u4 and v_i (or w_i), from a frozen snapshot
+void apply_control(const Scene& scene, State& state);     // velocities onto the Box2D bodies
+void step_physics(const Scene& scene, State& state);      // Box2D integrates and resolves contacts
+void remove_exits(const Scene& scene, State& state);      // robots with l >= L leave (Assumption 4)
+void record_contacts(const Scene& scene, State& state);   // contacts Box2D saw begin
+void record_metrics(const Scene& scene, State& state);    // running minima; a row on output steps
+
+// Advances the state by one step of scene.simulation.dt.
+void step(const Scene& scene, State& state);
+
+// Steps until the duration is reached or keep_going returns false; true when the duration was reached.
+bool run(const Scene& scene, State& state, const std::function<bool(const State&)>& keep_going = {});
+
+}  // namespace tubeswarm

@@ -1,0 +1,58 @@
+// The mutable state of one run, advanced by the stages of step() (style.md 1, 4): per-robot fields as
+// contiguous arrays, the Box2D world, contact events and the metrics rows written so far.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "contacts.hpp"
+#include "density.hpp"
+#include "metrics.hpp"
+#include "neighbors.hpp"
+#include "physics.hpp"
+
+namespace tubeswarm {
+
+struct State {
+  long step = 0;      // steps taken
+  double time = 0.0;  // [s] simulated time of `pos`
+
+  // Per robot, N columns or entries; entries of robots that left keep their last values.
+  Eigen::Matrix2Xd pos;               // [m] 2 x N, disc centres as Box2D integrated them
+  Eigen::Matrix2Xd vel;               // [m/s] 2 x N, last commanded velocity (v_i or w_i)
+  std::vector<Curvilinear> coord;     // <l, lambda> of pos
+  std::vector<CurveFrame> frame;      // the curve's frame at coord[i].l
+  long projected_step = -1;           // the step whose positions coord and frame describe
+  std::vector<double> exit_time;      // [s] when l reached L; NaN while in the tube
+  std::vector<int> active;            // robots in the tube, increasing index
+
+  // Density snapshot of this step (columns of active robots are valid).
+  OccupiedRegion occupied;
+  std::vector<double> rho_hat;        // [1/m^2]
+  Eigen::Matrix2Xd grad_rho_hat;      // [1/m^3] 2 x N
+  Eigen::Matrix2Xd grad_rho_d;        // [1/m^3] 2 x N
+  Eigen::Matrix2Xd u123;              // [m/s] 2 x N, safe navigation term
+  Eigen::Matrix2Xd u4;                // [m/s] 2 x N, scaled distribution regulation term
+  NeighborGrid grid;                  // over `pos` of the active robots
+
+  // Safety, counted independently by Box2D.
+  std::vector<ContactEvent> contact_events;  // the first kMaxContactEvents begun
+  long contacts_robot_robot = 0;
+  long contacts_robot_wall = 0;
+
+  // Running minima over every step and every robot in the tube.
+  double min_robot_distance = std::numeric_limits<double>::infinity();  // [m] centre to centre
+  double min_wall_distance = std::numeric_limits<double>::infinity();   // [m] centre to wall curves
+
+  std::vector<MetricsRow> rows;  // one per output step
+  std::unique_ptr<PhysicsWorld> physics;
+
+  int exited() const { return static_cast<int>(exit_time.size() - active.size()); }
+};
+
+inline constexpr size_t kMaxContactEvents = 10000;
+
+}  // namespace tubeswarm

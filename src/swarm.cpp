@@ -1,0 +1,91 @@
+#include "swarm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <unordered_map>
+
+namespace tubeswarm {
+
+namespace {
+
+constexpr long kAttemptsPerRobot = 2000;     // random placement gives up after count * this
+constexpr double kPlacementMargin = 1e-3;    // [m] extra clearance from walls and neighbours
+
+// Buckets of centres by cell of side `cell`, for overlap queries.
+class CellIndex {
+ public:
+  explicit CellIndex(double cell) : cell_(cell) {}
+  void add(const Vec2& p, int id) { cells_[key(cell(p.x()), cell(p.y()))].push_back({p, id}); }
+  // First id within min_distance of p, if any.
+  std::optional<int> near(const Vec2& p, double min_distance) const {
+    const long cx = cell(p.x()), cy = cell(p.y());
+    std::optional<int> found;
+    for (long y = cy - 1; y <= cy + 1; ++y)
+      for (long x = cx - 1; x <= cx + 1; ++x) {
+        const auto it = cells_.find(key(x, y));
+        if (it == cells_.end()) continue;
+        for (const auto& [q, id] : it->second)
+          if ((q - p).norm() < min_distance && (!found || id < *found)) found = id;
+      }
+    return found;
+  }
+
+ private:
+  long cell(double v) const { return static_cast<long>(std::floor(v / cell_)); }
+  static long long key(long x, long y) { return (static_cast<long long>(x) << 32) ^ (y & 0xffffffffLL); }
+  double cell_;
+  std::unordered_map<long long, std::vector<std::pair<Vec2, int>>> cells_;
+};
+
+// A double in [0, 1) from 53 random bits: the same on every platform for the same seed.
+double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+std::vector<Vec2> grid_positions(const GridBlock& block) {
+  std::vector<Vec2> out;
+  out.reserve(static_cast<size_t>(block.rows * block.columns));
+  for (long c = 0; c < block.columns; ++c)
+    for (long k = 0; k < block.rows; ++k)
+      out.push_back(block.origin + Vec2(block.spacing.x() * c, block.spacing.y() * k));
+  return out;
+}
+
+std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const RandomBlock& block,
+                                   double safety_radius, const std::vector<Vec2>& existing) {
+  const double min_distance = 2.0 * safety_radius + kPlacementMargin;
+  CellIndex index(min_distance);
+  for (size_t k = 0; k < existing.size(); ++k) index.add(existing[k], static_cast<int>(k));
+  std::mt19937_64 rng(block.seed);
+  std::vector<Vec2> out;
+  const long attempts = block.count * kAttemptsPerRobot;
+  for (long a = 0; a < attempts && static_cast<long>(out.size()) < block.count; ++a) {
+    const double l = block.l_from + (block.l_to - block.l_from) * uniform(rng);
+    const double ru = tube.r_u(l).value, rd = tube.r_d(l).value;
+    const double lambda = -rd + (ru + rd) * uniform(rng);
+    const double accept = uniform(rng);
+    const CurveFrame f = tube.frame(l);
+    // Rejection by the area element (1 - kappa lambda) makes the density uniform in area.
+    const double bound = 1.0 + std::abs(f.curvature) * std::max(ru, rd);
+    if (accept * bound > 1.0 - f.curvature * lambda) continue;
+    const Vec2 p = f.point + lambda * f.normal;
+    if (walls.distance(p) <= safety_radius + kPlacementMargin) continue;
+    if (index.near(p, min_distance)) continue;
+    index.add(p, static_cast<int>(existing.size() + out.size()));
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::optional<std::pair<int, int>> first_overlap(const std::vector<Vec2>& centres, double min_distance) {
+  CellIndex index(min_distance);
+  std::optional<std::pair<int, int>> first;
+  for (size_t j = 0; j < centres.size(); ++j) {
+    if (const auto i = index.near(centres[j], min_distance)) return std::make_pair(*i, static_cast<int>(j));
+    index.add(centres[j], static_cast<int>(j));
+  }
+  return first;
+}
+
+}  // namespace tubeswarm

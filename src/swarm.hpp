@@ -1,0 +1,36 @@
+// Initial placement of the swarm: grid blocks, explicit positions, or random non-overlapping placement
+// in a stretch of the tube; and the checks of Assumption 3 (discs disjoint and inside the tube).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "walls.hpp"
+
+namespace tubeswarm {
+
+struct GridBlock {
+  Vec2 origin = Vec2::Zero();    // [m] centre of the robot in column 0, row 0
+  long rows = 1, columns = 1;    // rows stack along y, columns along x
+  Vec2 spacing = Vec2(1.0, 1.0); // [m] between columns (x) and rows (y)
+};
+
+struct RandomBlock {
+  long count = 0;
+  double l_from = 0.0, l_to = 0.0;  // [m] stretch of the tube to fill
+  std::uint64_t seed = 1;
+};
+
+std::vector<Vec2> grid_positions(const GridBlock& block);
+
+// Uniform in area over the stretch, each disc inside the tube and apart from `existing` and each other.
+// Returns fewer than `count` positions when it cannot fit them in a bounded number of attempts.
+std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const RandomBlock& block,
+                                   double safety_radius, const std::vector<Vec2>& existing);
+
+// The first pair (i < j) of centres closer than min_distance.
+std::optional<std::pair<int, int>> first_overlap(const std::vector<Vec2>& centres, double min_distance);
+
+}  // namespace tubeswarm

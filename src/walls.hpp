@@ -1,0 +1,55 @@
+// The non-terminal boundary dT' of the tube, the wall curves p_u and p_d, sampled as polylines: the
+// vertices of Box2D's chain shapes and the geometry of Euclidean wall distances.
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "tube.hpp"
+
+namespace tubeswarm {
+
+class Walls {
+ public:
+  Walls() = default;
+  explicit Walls(const Tube& tube);
+
+  const std::vector<Vec2>& upper() const { return upper_; }  // p_u, increasing l
+  const std::vector<Vec2>& lower() const { return lower_; }  // p_d, increasing l
+  bool closed() const { return closed_; }
+
+  // Euclidean distance from p to the nearest point of either wall curve [m], or `limit` if that is
+  // nearer (the search stops there).
+  double distance(const Vec2& p, double limit = INFINITY) const;
+  // The l of two non-adjacent pieces of the tube's boundary that cross, if any.
+  std::optional<std::pair<double, double>> first_self_intersection() const;
+
+ private:
+  struct Segment {
+    Vec2 a, b;
+    double l;    // [m] cross-section the segment starts at
+    int loop;    // which closed boundary loop it belongs to
+    int index;   // position along that loop
+    bool wall;   // part of p_u or p_d (not a terminal cross-section C(0) or C(L))
+  };
+  void add_loop(const std::vector<Vec2>& points, const std::vector<double>& l, int loop,
+                std::vector<char> wall);
+  void build_grid();
+  bool adjacent(const Segment& s, const Segment& t) const;
+  std::pair<int, int> cell_of(const Vec2& p) const;
+
+  std::vector<Vec2> upper_, lower_;
+  bool closed_ = false;
+  std::vector<Segment> segments_;
+  std::vector<int> loop_size_;
+  // Uniform grid over the segments' bounding box, compressed rows: cell c holds
+  // cell_items_[cell_start_[c] .. cell_start_[c + 1]).
+  Vec2 origin_ = Vec2::Zero();
+  double cell_ = 1.0;  // [m]
+  int nx_ = 1, ny_ = 1;
+  std::vector<int> cell_start_, cell_items_;
+};
+
+}  // namespace tubeswarm

@@ -1,0 +1,95 @@
+#include "width.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tubeswarm {
+
+WidthProfile WidthProfile::constant(double r) {
+  WidthProfile w;
+  w.kind_ = Kind::Constant;
+  w.r_ = {r};
+  return w;
+}
+
+WidthProfile WidthProfile::piecewise(std::vector<double> at, std::vector<double> r) {
+  WidthProfile w;
+  w.kind_ = Kind::Piecewise;
+  w.at_ = std::move(at);
+  w.r_ = std::move(r);
+  return w;
+}
+
+WidthProfile WidthProfile::table(std::vector<double> at, std::vector<double> r) {
+  WidthProfile w;
+  w.kind_ = Kind::Hermite;
+  const size_t n = at.size();
+  std::vector<double> h(n - 1), delta(n - 1);
+  for (size_t k = 0; k + 1 < n; ++k) {
+    h[k] = at[k + 1] - at[k];
+    delta[k] = (r[k + 1] - r[k]) / h[k];
+  }
+  std::vector<double> d(n, n == 2 ? delta[0] : 0.0);
+  if (n > 2) {
+    for (size_t k = 1; k + 1 < n; ++k) {
+      if (delta[k - 1] * delta[k] > 0.0) {
+        const double w1 = 2.0 * h[k] + h[k - 1], w2 = h[k] + 2.0 * h[k - 1];
+        d[k] = (w1 + w2) / (w1 / delta[k - 1] + w2 / delta[k]);
+      }
+    }
+    // Shape-preserving three-point ends.
+    auto end_slope = [](double h0, double h1, double d0, double d1) {
+      double s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+      if (s * d0 <= 0.0) return 0.0;
+      if (d0 * d1 < 0.0 && std::abs(s) > std::abs(3.0 * d0)) return 3.0 * d0;
+      return s;
+    };
+    d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
+    d[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+  }
+  w.at_ = std::move(at);
+  w.r_ = std::move(r);
+  w.slope_ = std::move(d);
+  return w;
+}
+
+WidthProfile WidthProfile::sampled(double l0, double step, std::vector<double> r,
+                                   std::vector<double> dr) {
+  WidthProfile w;
+  w.kind_ = Kind::Hermite;
+  w.uniform_ = true;
+  w.at_.resize(r.size());
+  for (size_t k = 0; k < r.size(); ++k) w.at_[k] = l0 + step * static_cast<double>(k);
+  w.r_ = std::move(r);
+  w.slope_ = std::move(dr);
+  return w;
+}
+
+Jet WidthProfile::at(double l) const {
+  if (kind_ == Kind::Constant) return {r_[0], 0.0};
+  if (l <= at_.front()) return {r_.front(), 0.0};
+  if (l >= at_.back()) return {r_.back(), 0.0};
+  size_t k;
+  if (uniform_) {
+    const double step = at_[1] - at_[0];
+    k = std::min(static_cast<size_t>((l - at_[0]) / step), at_.size() - 2);
+  } else {
+    k = static_cast<size_t>(std::upper_bound(at_.begin(), at_.end(), l) - at_.begin()) - 1;
+  }
+  const double l0 = at_[k], l1 = at_[k + 1], r0 = r_[k], r1 = r_[k + 1];
+  if (kind_ == Kind::Piecewise) {
+    // r = r1 + (r0 - r1) sigma(l; l0, l1): the paper's smooth transition between two widths.
+    const Jet s = cubic_step(l, l0, l1);
+    return {r1 + (r0 - r1) * s.value, (r0 - r1) * s.slope};
+  }
+  const double h = l1 - l0, u = (l - l0) / h;
+  const double m0 = slope_[k] * h, m1 = slope_[k + 1] * h;
+  const double u2 = u * u, u3 = u2 * u;
+  const double value = (2 * u3 - 3 * u2 + 1) * r0 + (u3 - 2 * u2 + u) * m0 +
+                       (-2 * u3 + 3 * u2) * r1 + (u3 - u2) * m1;
+  const double slope = ((6 * u2 - 6 * u) * r0 + (3 * u2 - 4 * u + 1) * m0 +
+                        (-6 * u2 + 6 * u) * r1 + (3 * u2 - 2 * u) * m1) / h;
+  return {value, slope};
+}
+
+}  // namespace tubeswarm

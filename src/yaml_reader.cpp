@@ -1,0 +1,290 @@
+#include "yaml_reader.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace tubeswarm {
+
+namespace {
+
+std::string field_path_of(const std::string& dotted) {
+  // "robots.placement.0.grid" -> "robots.placement[0].grid"
+  std::string out;
+  std::stringstream in(dotted);
+  std::string part;
+  while (std::getline(in, part, '.')) {
+    const bool index = !part.empty() && std::all_of(part.begin(), part.end(), ::isdigit);
+    if (index) out += "[" + part + "]";
+    else out += (out.empty() ? "" : ".") + part;
+  }
+  return out;
+}
+
+bool within(const std::string& path, const std::string& prefix) {
+  return path == prefix ||
+         (path.size() > prefix.size() && path.compare(0, prefix.size(), prefix) == 0 &&
+          (path[prefix.size()] == '.' || path[prefix.size()] == '['));
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+}  // namespace
+
+YamlValue::YamlValue(YAML::Node node, std::string path, const YamlSource* source, YAML::Mark mark)
+    : node_(std::move(node)), path_(std::move(path)), source_(source), mark_(mark) {
+  if (node_.IsDefined() && node_.Mark().line >= 0) mark_ = node_.Mark();
+}
+
+std::string YamlValue::location(int column_offset) const {
+  for (const auto& [prefix, text] : source_->overrides)
+    if (within(path_, prefix)) return "command line (--set " + text + ")";
+  return source_->file + ":" + std::to_string(mark_.line + 1) + ":" +
+         std::to_string(mark_.column + 1 + column_offset);
+}
+
+void YamlValue::fail(const std::string& message, int column_offset) const {
+  throw SceneError(location(column_offset), path_, message);
+}
+
+std::string YamlValue::shown() const {
+  if (node_.IsScalar()) return quoted(node_.Scalar());
+  if (node_.IsMap()) return "a mapping";
+  if (node_.IsSequence()) return "a list";
+  return "nothing";
+}
+
+double YamlValue::number() const {
+  if (!node_.IsScalar() || node_.Tag() == "!")
+    fail("expected a number, got " + (node_.Tag() == "!" ? "the quoted string " : std::string()) + shown());
+  std::string s = node_.Scalar();
+  if (!s.empty() && s[0] == '+') s.erase(0, 1);
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  const std::string lower = [&] {
+    std::string t = s;
+    std::transform(t.begin(), t.end(), t.begin(), ::tolower);
+    return t;
+  }();
+  if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
+    fail("expected a finite number, got " + shown());
+  if (ec != std::errc() || end != s.data() + s.size() || s.empty())
+    fail("expected a number, got " + shown());
+  if (!std::isfinite(v)) fail("expected a finite number, got " + shown());
+  return v;
+}
+
+double YamlValue::positive() const {
+  const double v = number();
+  if (!(v > 0.0)) fail("expected a positive number, got " + shown());
+  return v;
+}
+
+double YamlValue::at_least(double lo) const {
+  const double v = number();
+  if (v < lo) {
+    std::ostringstream s;
+    s << "expected a number >= " << lo << ", got " << shown();
+    fail(s.str());
+  }
+  return v;
+}
+
+long YamlValue::integer(long lo, long hi) const {
+  const double v = number();
+  if (v != std::floor(v)) fail("expected a whole number, got " + shown());
+  if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    fail("expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + shown());
+  return static_cast<long>(v);
+}
+
+bool YamlValue::boolean() const {
+  if (node_.IsScalar()) {
+    const std::string& s = node_.Scalar();
+    if (s == "true" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "no" || s == "off") return false;
+  }
+  fail("expected true or false, got " + shown());
+}
+
+std::string YamlValue::text() const {
+  if (!node_.IsScalar()) fail("expected a string, got " + shown());
+  return node_.Scalar();
+}
+
+std::string YamlValue::choice(const std::vector<std::string>& allowed) const {
+  const std::string s = text();
+  if (std::find(allowed.begin(), allowed.end(), s) != allowed.end()) return s;
+  std::string list;
+  for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  std::string hint;
+  if (auto near = did_you_mean(s, allowed)) hint = " (did you mean " + quoted(*near) + "?)";
+  fail("expected one of " + list + ", got " + shown() + hint);
+}
+
+Vec2 YamlValue::vec2() const {
+  if (!node_.IsSequence() || node_.size() != 2) fail("expected a point [x, y], got " + shown());
+  const std::vector<YamlValue> xy = items();
+  return {xy[0].number(), xy[1].number()};
+}
+
+std::vector<YamlValue> YamlValue::items(size_t min_count) const {
+  if (!node_.IsSequence()) fail("expected a list, got " + shown());
+  if (node_.size() < min_count)
+    fail("expected a list of at least " + std::to_string(min_count) + " entries, got " +
+         std::to_string(node_.size()));
+  std::vector<YamlValue> out;
+  for (size_t k = 0; k < node_.size(); ++k) out.push_back(child(node_[k], "[" + std::to_string(k) + "]"));
+  return out;
+}
+
+YamlValue YamlValue::child(const YAML::Node& node, const std::string& path_suffix) const {
+  std::string p = path_;
+  if (!path_suffix.empty() && path_suffix[0] != '[' && !p.empty()) p += ".";
+  return YamlValue(node, p + path_suffix, source_, mark_);
+}
+
+YamlMap::YamlMap(const YamlValue& value) : value_(value) {
+  if (!value.is_map()) value.fail("expected a mapping of fields, got " + value.shown());
+  for (auto it = value.node().begin(); it != value.node().end(); ++it) {
+    const YAML::Node key = it->first;  // a copy: the iterator yields temporaries
+    if (!key.IsScalar()) value_.child(key, "").fail("expected a field name, got " + value_.child(key, "").shown());
+    const std::string name = key.Scalar();
+    for (const auto& [seen, node] : keys_)
+      if (seen == name)
+        value_.child(key, name).fail("duplicate field " + quoted(name) + " (first given on line " +
+                                     std::to_string(node.Mark().line + 1) + ")");
+    keys_.emplace_back(name, key);
+  }
+}
+
+bool YamlMap::has(const std::string& key) const {
+  queried_.insert(key);
+  return std::any_of(keys_.begin(), keys_.end(), [&](const auto& k) { return k.first == key; });
+}
+
+std::optional<YamlValue> YamlMap::get(const std::string& key) {
+  if (!has(key)) return std::nullopt;
+  used_.insert(key);
+  return value_.child(value_.node()[key], key);
+}
+
+YamlValue YamlMap::require(const std::string& key, const std::string& expected) {
+  if (auto v = get(key)) return *v;
+  value_.fail("missing field " + quoted(key) + " (" + expected + ")");
+}
+
+double YamlMap::number(const std::string& key, double fallback) {
+  const auto v = get(key);
+  return v ? v->number() : fallback;
+}
+
+double YamlMap::positive(const std::string& key, double fallback) {
+  const auto v = get(key);
+  return v ? v->positive() : fallback;
+}
+
+std::string YamlMap::one_of(const std::vector<std::string>& keys, const std::string& what) {
+  std::vector<std::string> present;
+  for (const std::string& k : keys)
+    if (has(k)) present.push_back(k);
+  std::string list;
+  for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+  if (present.size() != 1) {
+    if (present.empty() && keys_.size() == 1) {
+      std::string hint;
+      if (auto near = did_you_mean(keys_[0].first, keys)) hint = " (did you mean " + quoted(*near) + "?)";
+      value_.fail("unknown " + what + " " + quoted(keys_[0].first) + hint + "; expected one of " + list);
+    }
+    value_.fail("expected exactly one " + what + " (one of " + list + ")");
+  }
+  return present[0];
+}
+
+void YamlMap::finish() const {
+  const std::vector<std::string> known(queried_.begin(), queried_.end());
+  for (const auto& [key, node] : keys_) {
+    if (used_.count(key)) continue;
+    std::string hint;
+    if (auto near = did_you_mean(key, known)) hint = " (did you mean " + quoted(*near) + "?)";
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    value_.child(node, key).fail("unknown field " + quoted(key) + hint + "; the fields here are " + list);
+  }
+}
+
+std::optional<std::string> did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  size_t best_d = std::max<size_t>(2, word.size() / 3) + 1;
+  for (const std::string& c : candidates) {
+    std::vector<size_t> row(c.size() + 1);
+    for (size_t j = 0; j <= c.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= word.size(); ++i) {
+      size_t diag = row[0];
+      row[0] = i;
+      for (size_t j = 1; j <= c.size(); ++j) {
+        const size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == c[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    if (row[c.size()] < best_d) {
+      best_d = row[c.size()];
+      best = c;
+    }
+  }
+  return best;
+}
+
+void apply_override(YAML::Node root, const std::string& assignment, YamlSource& source) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError("command line (--set " + assignment + ")", "",
+                     "expected --set path.to.field=value, such as --set controller.k1=2");
+  const std::string dotted = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  std::vector<std::string> parts;
+  std::stringstream in(dotted);
+  for (std::string part; std::getline(in, part, '.');) parts.push_back(part);
+  const std::string where = "command line (--set " + assignment + ")";
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw SceneError(where, field_path_of(dotted), "the value is not valid YAML: " + e.msg);
+  }
+  YAML::Node node;
+  node.reset(root);
+  for (size_t k = 0; k < parts.size(); ++k) {
+    const std::string& part = parts[k];
+    if (part.empty()) throw SceneError(where, field_path_of(dotted), "empty field name in the path");
+    const bool last = k + 1 == parts.size();
+    YAML::Node next;
+    if (node.IsSequence()) {
+      if (!std::all_of(part.begin(), part.end(), ::isdigit))
+        throw SceneError(where, field_path_of(dotted), quoted(part) + " indexes a list: expected a number");
+      const size_t index = std::stoul(part);
+      if (index >= node.size())
+        throw SceneError(where, field_path_of(dotted),
+                         "index " + part + " is past the end of a list of " + std::to_string(node.size()));
+      if (last) {
+        node[index] = value;
+        break;
+      }
+      next.reset(node[index]);
+    } else {
+      if (node.IsScalar())
+        throw SceneError(where, field_path_of(dotted), quoted(part) + " is inside a value that is not a mapping");
+      if (last) {
+        node[part] = value;
+        break;
+      }
+      if (!node[part].IsDefined() || node[part].IsNull()) node[part] = YAML::Node(YAML::NodeType::Map);
+      next.reset(node[part]);
+    }
+    node.reset(next);
+  }
+  source.overrides.emplace_back(field_path_of(dotted), assignment);
+}
+
+}  // namespace tubeswarm

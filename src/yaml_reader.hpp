@@ -1,0 +1,87 @@
+// Reading YAML values with their positions, so that every error names file:line:col, the field and what
+// was expected. The scene loader is the only user; nothing else in tubeswarm knows YAML (style.md 5).
+#pragma once
+
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "geometry.hpp"
+#include "scene_error.hpp"
+
+namespace tubeswarm {
+
+// Where values come from: the file, and the --set overrides that replaced parts of it.
+struct YamlSource {
+  std::string file;
+  std::vector<std::pair<std::string, std::string>> overrides;  // field path, the --set text
+};
+
+class YamlValue {
+ public:
+  YamlValue(YAML::Node node, std::string path, const YamlSource* source, YAML::Mark mark);
+
+  const YAML::Node& node() const { return node_; }
+  const std::string& path() const { return path_; }
+  // "file:line:col" (1-based), or "command line (--set ...)" for an overridden value.
+  std::string location(int column_offset = 0) const;
+  [[noreturn]] void fail(const std::string& message, int column_offset = 0) const;
+
+  bool is_map() const { return node_.IsMap(); }
+  bool is_sequence() const { return node_.IsSequence(); }
+  bool is_scalar() const { return node_.IsScalar(); }
+  // The raw text of a scalar, for messages.
+  std::string shown() const;
+
+  double number() const;                      // any finite number
+  double positive() const;                    // > 0
+  double at_least(double lo) const;           // >= lo
+  long integer(long lo, long hi) const;       // whole number in [lo, hi]
+  bool boolean() const;
+  std::string text() const;                   // a string scalar
+  std::string choice(const std::vector<std::string>& allowed) const;
+  Vec2 vec2() const;                          // [x, y]
+  std::vector<YamlValue> items(size_t min_count = 0) const;  // a sequence
+
+  YamlValue child(const YAML::Node& node, const std::string& path_suffix) const;
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  const YamlSource* source_;
+  YAML::Mark mark_;
+};
+
+// A mapping whose keys are taken one by one; finish() rejects the rest as unknown (with did-you-mean).
+class YamlMap {
+ public:
+  explicit YamlMap(const YamlValue& value);
+
+  const YamlValue& value() const { return value_; }
+  bool has(const std::string& key) const;
+  std::optional<YamlValue> get(const std::string& key);
+  YamlValue require(const std::string& key, const std::string& expected);
+  double number(const std::string& key, double fallback);
+  double positive(const std::string& key, double fallback);
+  // Exactly one of the keys must be present; returns it (used for tagged pieces).
+  std::string one_of(const std::vector<std::string>& keys, const std::string& what);
+  void finish() const;
+
+ private:
+  YamlValue value_;
+  std::vector<std::pair<std::string, YAML::Node>> keys_;  // as written, with their key nodes
+  std::set<std::string> used_;                            // keys read
+  mutable std::set<std::string> queried_;                 // keys asked for: the known fields
+};
+
+// Replaces the field at `path` (dot-separated, list indices as numbers) with the YAML `value`.
+void apply_override(YAML::Node root, const std::string& assignment, YamlSource& source);
+
+// The closest of the candidates to `word`, if it is close enough to be a likely typo.
+std::optional<std::string> did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace tubeswarm
