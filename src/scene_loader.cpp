@@ -33,6 +33,12 @@ std::string fmt(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + "
 double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
 double radians(double deg) { return deg * std::numbers::pi / 180.0; }
 
+// Column offset of an expression error inside its YAML scalar (past an opening quote, at most its end).
+int expression_column(const YamlValue& v, const ExpressionError& e) {
+  const int length = static_cast<int>(v.node().Scalar().size());
+  return std::clamp(e.position, 0, length) + (v.node().Tag() == "!" ? 1 : 0);
+}
+
 // Where the curve built so far ends: the next piece starts here unless it says otherwise.
 struct CurveEnd {
   bool defined = false;
@@ -372,7 +378,7 @@ std::vector<CurvePiece> SceneReader::read_parametric(YamlMap& m) {
     try {
       return Expression(v.text(), "s", {{"pi", std::numbers::pi}});
     } catch (const ExpressionError& e) {
-      v.fail(std::string("bad expression: ") + e.what(), e.position + (v.node().Tag() == "!" ? 1 : 0));
+      v.fail(std::string("bad expression: ") + e.what(), expression_column(v, e));
     }
   };
   const Expression fx = compile(xv), fy = compile(yv);
@@ -434,7 +440,7 @@ WidthProfile SceneReader::read_width(const YamlValue& v, const Curve& curve) {
       try {
         return Expression(body.text(), "l", {{"L", curve.length()}, {"pi", std::numbers::pi}});
       } catch (const ExpressionError& e) {
-        body.fail(std::string("bad expression: ") + e.what(), e.position + (body.node().Tag() == "!" ? 1 : 0));
+        body.fail(std::string("bad expression: ") + e.what(), expression_column(body, e));
       }
     }();
     const long n = std::clamp(static_cast<long>(std::ceil(curve.length() / kExpressionStep)), 16L, kMaxExpressionSamples);

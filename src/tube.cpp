@@ -85,8 +85,8 @@ std::optional<TubeLocation> Tube::newton(const Vec2& p, double l) const {
     const double jacobian = 1.0 - f.curvature * lambda;
     if (jacobian < kMinJacobian) return std::nullopt;
     const double step = std::clamp(d.dot(f.tangent) / jacobian, -kMaxNewtonStep, kMaxNewtonStep);
-    // Converged: l is within the tolerance of the root, and its frame is already at hand.
-    if (std::abs(step) < kProjectionTolerance) return TubeLocation{{l, lambda}, f};
+    // Converged: take the last tiny step; the frame at hand is within kProjectionTolerance of it.
+    if (std::abs(step) < kProjectionTolerance) return TubeLocation{{curve_.wrap(l + step), lambda}, f};
     l += step;
   }
   return std::nullopt;

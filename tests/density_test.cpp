@@ -1,0 +1,158 @@
+#include "density.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace tubeswarm {
+namespace {
+
+Eigen::Matrix2Xd some_robots() {
+  Eigen::Matrix2Xd pos(2, 6);
+  pos << 1.0, 2.5, 3.1, 4.0, 6.2, 7.7,  //
+      0.3, -1.1, 0.9, 0.0, 1.4, -0.6;
+  return pos;
+}
+
+TEST(KernelDensity, EqualsTheGaussianSumWrittenOut) {
+  const Eigen::Matrix2Xd pos = some_robots();
+  const std::vector<int> robots{0, 1, 2, 3, 4, 5};
+  const double h = 2.0;
+  const Vec2 p(3.3, 0.2);
+  double rho = 0.0;
+  Vec2 grad = Vec2::Zero();
+  for (int j = 0; j < 6; ++j) {
+    const double dx = p.x() - pos(0, j), dy = p.y() - pos(1, j);
+    const double k = std::exp(-(dx * dx + dy * dy) / (2 * h * h)) / (2 * M_PI * 6 * h * h);
+    rho += k;
+    grad += k * Vec2(-dx / (h * h), -dy / (h * h));
+  }
+  const DensitySample s = kernel_density(pos, robots, p, h);
+  EXPECT_NEAR(s.rho, rho, 1e-15);
+  EXPECT_NEAR((s.grad - grad).norm(), 0.0, 1e-15);
+}
+
+TEST(KernelDensity, GradientMatchesFiniteDifferences) {
+  const Eigen::Matrix2Xd pos = some_robots();
+  const std::vector<int> robots{0, 1, 2, 3, 4, 5};
+  const double e = 1e-6;
+  for (const Vec2& p : {Vec2(0.0, 0.0), Vec2(3.3, 0.2), Vec2(7.0, -2.0)}) {
+    const Vec2 g = kernel_density(pos, robots, p, 1.5).grad;
+    const double dx = (kernel_density(pos, robots, p + Vec2(e, 0), 1.5).rho - kernel_density(pos, robots, p - Vec2(e, 0), 1.5).rho) / (2 * e);
+    const double dy = (kernel_density(pos, robots, p + Vec2(0, e), 1.5).rho - kernel_density(pos, robots, p - Vec2(0, e), 1.5).rho) / (2 * e);
+    EXPECT_NEAR(g.x(), dx, 1e-9);
+    EXPECT_NEAR(g.y(), dy, 1e-9);
+  }
+}
+
+TEST(KernelDensity, AtTheRobotsEqualsThePointwiseSumOverTheRobotsInTheTube) {
+  const Eigen::Matrix2Xd pos = some_robots();
+  const std::vector<int> in_tube{0, 2, 3, 5};  // robots 1 and 4 have left
+  std::vector<double> rho(6, -1.0);
+  Eigen::Matrix2Xd grad = Eigen::Matrix2Xd::Zero(2, 6);
+  kernel_density_at_robots(pos, in_tube, 2.0, rho, grad);
+  for (int i : in_tube) {
+    const DensitySample s = kernel_density(pos, in_tube, pos.col(i), 2.0);
+    EXPECT_NEAR(rho[i], s.rho, 1e-15);
+    EXPECT_NEAR((grad.col(i) - s.grad).norm(), 0.0, 1e-15);
+  }
+  EXPECT_EQ(rho[1], -1.0);  // untouched
+}
+
+// A left bend whose width narrows: curvature and r_c' both matter.
+Tube narrowing_bend(double upper_scale = 1.0) {
+  return Tube(Curve({CurvePiece::arc({0, 0}, 12.0, -M_PI / 2, M_PI / 2)}, false),
+              WidthProfile::piecewise({2.0, 16.0}, {3.0 * upper_scale, 1.2 * upper_scale}),
+              WidthProfile::piecewise({2.0, 16.0}, {3.0, 1.2}));
+}
+
+// The model's normaliser A = integral of 2 r_c^2 dl takes the area of C(l) per dl as 2 r_c (the paper's
+// Definition of area). The true area element integrates (1 - kappa lambda) over the cross-section, which
+// gives 2 r_c exactly when r_u = r_d or kappa = 0: then rho_d integrates to 1 over R_O.
+TEST(DesiredDensity, IntegratesToOneOverTheOccupiedRegionOfASymmetricBend) {
+  const Tube t = narrowing_bend();
+  const OccupiedRegion r = occupied_region(t, {3.0, 7.5, 14.0});
+  EXPECT_DOUBLE_EQ(r.l_b, 3.0);
+  EXPECT_DOUBLE_EQ(r.l_f, 14.0);
+  // Midpoint rule in <l, lambda> with the area element (1 - kappa lambda).
+  const int n = 2000, m = 200;
+  double total = 0.0;
+  for (int a = 0; a < n; ++a) {
+    const double l = r.l_b + (r.l_f - r.l_b) * (a + 0.5) / n;
+    const CurveFrame f = t.frame(l);
+    const double ru = t.r_u(l).value, rd = t.r_d(l).value;
+    for (int b = 0; b < m; ++b) {
+      const double lambda = -rd + (ru + rd) * (b + 0.5) / m;
+      const double dA = (r.l_f - r.l_b) / n * (ru + rd) / m * (1.0 - f.curvature * lambda);
+      total += desired_density(t, r, {l, lambda}, f).rho * dA;
+    }
+  }
+  EXPECT_NEAR(total, 1.0, 1e-6);
+  EXPECT_EQ(desired_density(t, r, {2.0, 0.0}, t.frame(2.0)).rho, 0.0);  // outside R_O
+}
+
+TEST(DesiredDensity, OfAnAsymmetricBendMissesOneByTheCurvatureTermOfTheAreaElement) {
+  const Tube t = narrowing_bend(1.2);
+  const OccupiedRegion r = occupied_region(t, {3.0, 14.0});
+  // Exact integral: rho_d = r_c / A is constant across C(l), and C(l) has area
+  // (r_u + r_d) - kappa (r_u^2 - r_d^2) / 2 per dl.
+  double total = 0.0;
+  const int n = 20000;
+  for (int a = 0; a < n; ++a) {
+    const double l = r.l_b + (r.l_f - r.l_b) * (a + 0.5) / n;
+    const double ru = t.r_u(l).value, rd = t.r_d(l).value, kappa = t.frame(l).curvature;
+    total += desired_density(t, r, {l, 0.0}, t.frame(l)).rho * ((ru + rd) - kappa * (ru * ru - rd * rd) / 2) *
+             (r.l_f - r.l_b) / n;
+  }
+  EXPECT_LT(total, 1.0 - 1e-3);  // the upper (inner) side is wider: less area than 2 r_c dl
+  EXPECT_GT(total, 0.95);
+}
+
+TEST(DesiredDensity, GradientMatchesFiniteDifferences) {
+  const Tube t = narrowing_bend();
+  const OccupiedRegion r = occupied_region(t, {3.0, 14.0});
+  const double e = 1e-6;
+  for (const Vec2& p : {Vec2(5.0, -10.0), Vec2(8.0, -8.5), Vec2(9.5, -6.0)}) {
+    auto rho = [&](const Vec2& x) {
+      const Curvilinear q = t.project(x);
+      return desired_density(t, r, q, t.frame(q.l)).rho;
+    };
+    const Curvilinear q = t.project(p);
+    ASSERT_TRUE(r.contains(t, q.l));
+    const Vec2 g = desired_density(t, r, q, t.frame(q.l)).grad;
+    EXPECT_NEAR(g.x(), (rho(p + Vec2(e, 0)) - rho(p - Vec2(e, 0))) / (2 * e), 1e-8);
+    EXPECT_NEAR(g.y(), (rho(p + Vec2(0, e)) - rho(p - Vec2(0, e))) / (2 * e), 1e-8);
+  }
+}
+
+TEST(OccupiedRegion, OnALoopIsTheShortestArcHoldingEveryRobot) {
+  const Tube loop(Curve({CurvePiece::arc({0, 0}, 10.0, 0.0, 2.0 * M_PI)}, true), WidthProfile::constant(2.0),
+                  WidthProfile::constant(2.0));
+  const double L = loop.length();
+  const OccupiedRegion r = occupied_region(loop, {1.0, 2.0, L - 1.0});
+  EXPECT_NEAR(r.l_b, L - 1.0, 1e-12);
+  EXPECT_NEAR(r.l_f, L + 2.0, 1e-12);
+  EXPECT_NEAR(r.A, 8.0 * 3.0, 1e-9);
+  EXPECT_TRUE(r.contains(loop, 0.5));
+  EXPECT_FALSE(r.contains(loop, 10.0));
+}
+
+TEST(DensityError, MatchesAFineRiemannSum) {
+  const Tube t(Curve({CurvePiece::line({0, 0}, {20, 0})}, false), WidthProfile::constant(3.0),
+               WidthProfile::constant(3.0));
+  const Eigen::Matrix2Xd pos = some_robots();
+  const std::vector<int> robots{0, 1, 2, 3, 4, 5};
+  const OccupiedRegion r = occupied_region(t, {1.0, 2.5, 3.1, 4.0, 6.2, 7.7});
+  double sum = 0.0;
+  const int n = 700, m = 600;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < m; ++b) {
+      const double x = r.l_b + (r.l_f - r.l_b) * (a + 0.5) / n, y = -3.0 + 6.0 * (b + 0.5) / m;
+      const double e = kernel_density(pos, robots, Vec2(x, y), 2.0).rho - 3.0 / r.A;
+      sum += e * e * (r.l_f - r.l_b) / n * 6.0 / m;
+    }
+  EXPECT_NEAR(density_l2_error(t, r, pos, robots, 2.0), std::sqrt(sum), 1e-5 * std::sqrt(sum));
+}
+
+}  // namespace
+}  // namespace tubeswarm

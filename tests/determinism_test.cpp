@@ -1,0 +1,72 @@
+// The same scene and seed give the same output, bit for bit (style.md 15).
+#include <cstring>
+#include <filesystem>
+#include <regex>
+
+#include <gtest/gtest.h>
+
+#include "simulation.hpp"
+#include "test_support.hpp"
+
+namespace tubeswarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+// FNV-1a over the bits of every robot's position, velocity and coordinates, and the step counters.
+std::uint64_t state_hash(const State& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&](const void* data, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ULL;
+  };
+  mix(s.pos.data(), sizeof(double) * s.pos.size());
+  mix(s.vel.data(), sizeof(double) * s.vel.size());
+  for (const Curvilinear& q : s.coord) mix(&q, sizeof q);
+  mix(s.active.data(), sizeof(int) * s.active.size());
+  mix(&s.step, sizeof s.step);
+  mix(&s.contacts_robot_robot, sizeof s.contacts_robot_robot);
+  return h;
+}
+
+TEST(Determinism, TheFullStateAfterManyStepsHashesTheSameTwice) {
+  const Scene scene = load_scene(test::source_path("scenes/paper_narrow.yaml"), {"simulation.duration=8"});
+  State a = initial_state(scene), b = initial_state(scene);
+  run(scene, a);
+  run(scene, b);
+  EXPECT_EQ(a.step, 800);
+  EXPECT_EQ(state_hash(a), state_hash(b));
+}
+
+TEST(Determinism, RandomScenesWithTheSameSeedRunIdentically) {
+  const std::string yaml = test::straight_tube_yaml(40, 3, "    - random: {count: 40, from: 1, to: 15}\n",
+                                                    "simulation: {seed: 9, duration: 3}\n");
+  const Scene s1 = test::scene_from(yaml), s2 = test::scene_from(yaml);
+  State a = initial_state(s1), b = initial_state(s2);
+  run(s1, a);
+  run(s2, b);
+  EXPECT_EQ(state_hash(a), state_hash(b));
+}
+
+std::string without_wall_seconds(const std::string& json) {
+  return std::regex_replace(json, std::regex("\"wall_seconds\": [^,\\n]*"), "\"wall_seconds\": X");
+}
+
+TEST(Determinism, TwoRunsWriteByteIdenticalOutputsApartFromWallSeconds) {
+  const fs::path dir = test::temp_dir("determinism");
+  for (const char* run : {"a", "b"}) {
+    const test::CommandResult r = test::run_tubeswarm("run " + test::source_path("scenes/paper_narrow.yaml") +
+                                                      " -q --out " + (dir / run).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  const std::string ma = test::read_file(dir / "a" / "metrics.csv"), mb = test::read_file(dir / "b" / "metrics.csv");
+  EXPECT_FALSE(ma.empty());
+  EXPECT_EQ(ma, mb);
+  const std::string sa = test::read_file(dir / "a" / "summary.json"), sb = test::read_file(dir / "b" / "summary.json");
+  EXPECT_NE(sa.find("\"wall_seconds\""), std::string::npos);
+  EXPECT_EQ(without_wall_seconds(sa), without_wall_seconds(sb));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tubeswarm

@@ -1,0 +1,53 @@
+#include "output.hpp"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "simulation.hpp"
+#include "test_support.hpp"
+
+namespace tubeswarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Output, AtomicWriteReplacesTheFileAndLeavesNoTemporary) {
+  const fs::path dir = test::temp_dir("atomic");
+  write_atomically((dir / "a.txt").string(), "first");
+  write_atomically((dir / "a.txt").string(), "second");
+  EXPECT_EQ(test::read_file(dir / "a.txt"), "second");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+  EXPECT_THROW(write_atomically((dir / "missing" / "a.txt").string(), "x"), std::runtime_error);
+  fs::remove_all(dir);
+}
+
+TEST(Output, SummaryHasEveryDocumentedField) {
+  const Scene s = test::scene_from(test::straight_tube_yaml(6, 2, "    - positions: [[4.5, 0], [2, 0]]\n",
+                                                            "simulation: {duration: 3}\n"));
+  State st = initial_state(s);
+  run(s, st);
+  const auto j = nlohmann::json::parse(summary_json(s, st, 0.25, true));
+  for (const char* key : {"scene", "controller", "duration", "steps", "robots", "exited", "exit_times",
+                          "min_robot_distance", "min_wall_distance", "contacts", "amd_mean",
+                          "density_l2_error_final", "wall_seconds", "completed"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["robots"], 2);
+  EXPECT_EQ(j["exited"], 2);  // both reach l = 6 within 3 s at k1 = 2 m/s
+  ASSERT_EQ(j["exit_times"].size(), 2u);
+  EXPECT_LT(j["exit_times"][0].get<double>(), j["exit_times"][1].get<double>());
+  EXPECT_EQ(j["contacts"]["robot_robot"], 0);
+  EXPECT_EQ(j["completed"], true);
+}
+
+TEST(Output, PrepareOutputDirRefusesAFile) {
+  const fs::path dir = test::temp_dir("prepare");
+  test::write_file(dir / "f", "x");
+  EXPECT_THROW(prepare_output_dir((dir / "f").string()), std::runtime_error);
+  EXPECT_NO_THROW(prepare_output_dir((dir / "new" / "deeper").string()));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tubeswarm

@@ -1,0 +1,113 @@
+#include "scene_loader.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace tubeswarm {
+namespace {
+
+using test::scene_from;
+
+TEST(SceneLoader, ThePaperScenarioLoadsAsModelMdSectionSixDescribesIt) {
+  const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"));
+  EXPECT_EQ(s.robot_count(), 25);
+  EXPECT_EQ(s.controller.k4, 4.0);
+  EXPECT_EQ(s.controller.h, 2.0);
+  EXPECT_EQ(s.simulation.dt, 0.01);
+  EXPECT_EQ(s.total_steps(), 3000);
+  const auto narrow = s.tube.narrow_sections(0.5);
+  ASSERT_EQ(narrow.size(), 2u);
+  EXPECT_NEAR(s.tube.frame(narrow[0].at).point.x(), 20.0, 0.01);
+  EXPECT_NEAR(s.tube.frame(narrow[1].at).point.x(), 60.0, 0.01);
+  EXPECT_NEAR(narrow[0].min_radius, 0.8, 1e-5);  // sampled every 0.01 m
+  // The block: x = 2 + 1.55 c, y = gamma_y(2) - 2.025 + 1.35 k.
+  const double gy = s.tube.curve().point(*s.tube.curve().first_crossing(0, 2.0)).y();
+  EXPECT_NEAR(s.initial_positions[0].x(), 2.0, 1e-12);
+  EXPECT_NEAR(s.initial_positions[0].y(), gy - 2.025, 1e-9);
+  EXPECT_NEAR(s.initial_positions[24].x(), 2.0 + 4 * 1.55, 1e-12);
+  EXPECT_NEAR(s.initial_positions[24].y(), gy - 2.025 + 4 * 1.35, 1e-9);
+}
+
+TEST(SceneLoader, SetOverridesAnyFieldWithAYamlValue) {
+  const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"),
+                             {"controller.k4=2.5", "controller.type=baseline", "robots.placement.0.grid.rows=3"});
+  EXPECT_EQ(s.controller.k4, 2.5);
+  EXPECT_EQ(s.controller.type, ControllerType::Baseline);
+  EXPECT_EQ(s.robot_count(), 15);
+}
+
+TEST(SceneLoader, EveryPieceKindJoinsIntoOneC1Curve) {
+  const Scene s = scene_from(R"(
+tube:
+  curve:
+    - line: {from: [0, 0], to: [10, 0]}
+    - arc: {radius: 8, angle: 90}
+    - polyline: {points: [[18, 8], [18, 20], [30, 20]], corner_radius: 4}
+    - spline: {form: parametric, points: [[30, 20], [36, 22], [42, 20]], tangents: [[1, 0], [1, -0.5]]}
+    - parametric: {x: "42 + 2*s", y: "20 - s", s: [0, 5]}
+  radius: 1.5
+robots:
+  placement:
+    - positions: [[2, 0]]
+)");
+  const Tube& t = s.tube;
+  EXPECT_NEAR(t.frame(10.0 + 8.0 * M_PI / 2).point.x(), 18.0, 1e-9);  // end of the arc
+  EXPECT_NEAR(t.frame(10.0 + 8.0 * M_PI / 2).point.y(), 8.0, 1e-9);
+  const Vec2 end = t.frame(t.length()).point;
+  EXPECT_NEAR(end.x(), 52.0, 1e-6);
+  EXPECT_NEAR(end.y(), 15.0, 1e-6);
+}
+
+TEST(SceneLoader, WidthsAsTableAndExpressionAndSeparateSides) {
+  const Scene s = scene_from(R"yaml(
+tube:
+  curve:
+    - line: {from: [0, 0], to: [20, 0]}
+  upper: {table: [{at: 0, r: 2}, {at: {x: 10}, r: 3}, {at: 20, r: 2}]}
+  lower: {expression: "1.5 + 0.5 * sin(pi * l / L)"}
+robots:
+  placement:
+    - positions: [[2, 0]]
+)yaml");
+  EXPECT_NEAR(s.tube.r_u(10.0).value, 3.0, 1e-12);
+  EXPECT_NEAR(s.tube.r_d(10.0).value, 2.0, 1e-9);
+  EXPECT_NEAR(s.tube.r_d(5.0).slope, 0.5 * M_PI / 20 * std::cos(M_PI / 4), 1e-6);
+}
+
+TEST(SceneLoader, RandomPlacementIsInsideApartAndReproducible) {
+  const std::string yaml = test::straight_tube_yaml(30, 3, "    - random: {count: 60, from: 1, to: 20}\n",
+                                                    "simulation: {seed: 42}\n");
+  const Scene a = scene_from(yaml), b = scene_from(yaml);
+  ASSERT_EQ(a.robot_count(), 60);
+  EXPECT_EQ(a.initial_positions, b.initial_positions);
+  for (const Vec2& p : a.initial_positions) {
+    EXPECT_GT(a.walls.distance(p), 0.5);
+    EXPECT_GE(p.x(), 1.0);
+    EXPECT_LE(p.x(), 20.0);
+  }
+  const Scene c = load_scene_text(yaml, "inline.yaml", {"simulation.seed=43"});
+  EXPECT_NE(a.initial_positions, c.initial_positions);
+}
+
+TEST(SceneLoader, AClosedLoopWrapsAndHasNoExit) {
+  const Scene s = scene_from(R"(
+tube:
+  closed: true
+  curve:
+    - arc: {from: [0, -1.2], heading: 0, radius: 1.2, angle: 360}
+  radius: 0.25
+robots:
+  safety_radius: 0.075
+  avoidance_radius: 0.12
+  placement:
+    - positions: [[0, -1.2], [1.2, 0]]
+)");
+  EXPECT_TRUE(s.tube.closed());
+  EXPECT_NEAR(s.tube.length(), 2.4 * M_PI, 1e-9);
+}
+
+}  // namespace
+}  // namespace tubeswarm

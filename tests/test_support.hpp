@@ -1,0 +1,73 @@
+// Shared helpers of the tests: scenes written inline, the command line run as a user would, temp files.
+#pragma once
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+
+#include "scene_loader.hpp"
+
+namespace tubeswarm::test {
+
+// A straight open tube along +x from (0, 0), `length` long, symmetric half-width `radius`, with the robots
+// given as a YAML placement list.
+inline std::string straight_tube_yaml(double length, double radius, const std::string& placement,
+                                      const std::string& extra = "") {
+  std::ostringstream s;
+  s << "tube:\n  curve:\n    - line: {from: [0, 0], to: [" << length << ", 0]}\n  radius: " << radius << "\n"
+    << "robots:\n  placement:\n" << placement << extra;
+  return s.str();
+}
+
+inline Scene scene_from(const std::string& yaml) { return load_scene_text(yaml, "inline.yaml"); }
+
+// A fresh, empty folder under the system's temp folder.
+inline std::filesystem::path temp_dir(const std::string& tag) {
+  std::random_device rd;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tubeswarm_" + tag + "_" + std::to_string(rd()) + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::string write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path.string();
+}
+
+inline std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CommandResult {
+  int status = -1;     // exit status, or -1 if it did not exit normally
+  std::string output;  // stdout and stderr together
+};
+
+// Runs the tubeswarm executable with `args` (already shell-quoted).
+inline CommandResult run_tubeswarm(const std::string& args) {
+  const std::string cmd = std::string(TUBESWARM_EXE) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  CommandResult r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+inline std::string source_path(const std::string& relative) {
+  return std::string(TUBESWARM_SOURCE_DIR) + "/" + relative;
+}
+
+}  // namespace tubeswarm::test
