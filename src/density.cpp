@@ -54,11 +54,18 @@ OccupiedRegion occupied_region(const Tube& tube, const std::vector<double>& l) {
 
 namespace {
 
+// Kernels of robots farther than this many bandwidths are left out of the L2 error's quadrature: each
+// weighs at most exp(-kErrorCutoff^2 / 2) = 1.5e-8 of a kernel's peak.
+constexpr double kErrorCutoff = 6.0;
+
 // rho_hat(p) alone, without the gradient: the inner loop of the L2 error.
 double kernel_density_value(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots, const Vec2& p, double h) {
-  const double inv_2h2 = 1.0 / (2.0 * h * h);
+  const double inv_2h2 = 1.0 / (2.0 * h * h), cutoff2 = kErrorCutoff * kErrorCutoff * h * h;
   double sum = 0.0;
-  for (int j : robots) sum += std::exp(-(p - pos.col(j)).squaredNorm() * inv_2h2);
+  for (int j : robots) {
+    const double d2 = (p - pos.col(j)).squaredNorm();
+    if (d2 < cutoff2) sum += std::exp(-d2 * inv_2h2);
+  }
   return sum / (2.0 * std::numbers::pi * static_cast<double>(robots.size()) * h * h);
 }
 

@@ -6,6 +6,7 @@ namespace tubeswarm {
 
 namespace {
 constexpr double kCellsPerRobot = 4.0;  // sparse swarms get larger cells, bounding the grid's memory
+constexpr size_t kBruteForceRobots = 64;  // up to this many, a scan of all robots beats the ring search
 }
 
 int NeighborGrid::cell_x(double x) const {
@@ -48,8 +49,14 @@ void NeighborGrid::build(const Eigen::Matrix2Xd& pos, const std::vector<int>& ro
 }
 
 double NeighborGrid::nearest_distance(int i) const {
-  // Ring search: robots outside ring r are at least r cells away.
   const Vec2 p = pos_->col(i);
+  if (items_.size() <= kBruteForceRobots) {
+    double best = INFINITY;
+    for (int j : items_)
+      if (j != i) best = std::min(best, (pos_->col(j) - p).norm());
+    return best;
+  }
+  // Ring search: robots outside ring r are at least r cells away.
   const int cx = cell_x(p.x()), cy = cell_y(p.y());
   double best = INFINITY;
   for (int r = 0; r <= std::max(nx_, ny_); ++r) {

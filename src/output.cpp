@@ -65,6 +65,7 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["exit_times"] = exits;
   j["min_robot_distance"] = finite_or_null(state.min_robot_distance);
   j["min_wall_distance"] = finite_or_null(state.min_wall_distance);
+  j["min_section_wall_distance"] = finite_or_null(state.min_section_wall_distance);
   nlohmann::ordered_json contacts;
   contacts["robot_robot"] = state.contacts_robot_robot;
   contacts["robot_wall"] = state.contacts_robot_wall;

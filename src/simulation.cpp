@@ -127,13 +127,14 @@ void record_contacts(const Scene&, State& state) {
 void record_metrics(const Scene& scene, State& state) {
   // Nearest neighbours and wall distances every step, so the minima miss no step.
   state.grid.build(state.pos, state.active, scene.robots.safety_radius + scene.robots.avoidance_radius);
-  // The distance to the wall along the cross-section bounds the Euclidean one from above.
-  double nearest_sum = 0.0, nearest_min = INFINITY, wall_min = INFINITY;
+  // d_t, the distance to the wall along the cross-section, bounds the Euclidean one from above.
+  double nearest_sum = 0.0, nearest_min = INFINITY, section_min = INFINITY;
   for (int i : state.active) {
     const Curvilinear& q = state.coord[i];
-    wall_min = std::min(wall_min, q.lambda >= 0.0 ? scene.tube.r_u(q.l).value - q.lambda
-                                                  : scene.tube.r_d(q.l).value + q.lambda);
+    section_min = std::min(section_min, q.lambda >= 0.0 ? scene.tube.r_u(q.l).value - q.lambda
+                                                        : scene.tube.r_d(q.l).value + q.lambda);
   }
+  double wall_min = section_min;
   for (int i : state.active) {
     const double d = state.grid.nearest_distance(i);
     nearest_sum += d;
@@ -142,6 +143,7 @@ void record_metrics(const Scene& scene, State& state) {
   }
   state.min_robot_distance = std::min(state.min_robot_distance, nearest_min);
   state.min_wall_distance = std::min(state.min_wall_distance, wall_min);
+  state.min_section_wall_distance = std::min(state.min_section_wall_distance, section_min);
   if (!output_step(scene, state)) return;
 
   MetricsRow row;

@@ -46,6 +46,7 @@ struct State {
   // Running minima over every step and every robot in the tube.
   double min_robot_distance = std::numeric_limits<double>::infinity();  // [m] centre to centre
   double min_wall_distance = std::numeric_limits<double>::infinity();   // [m] centre to wall curves
+  double min_section_wall_distance = std::numeric_limits<double>::infinity();  // [m] d_t, along C(l)
 
   std::vector<MetricsRow> rows;  // one per output step
   std::unique_ptr<PhysicsWorld> physics;

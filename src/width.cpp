@@ -15,6 +15,13 @@ WidthProfile WidthProfile::constant(double r) {
 WidthProfile WidthProfile::piecewise(std::vector<double> at, std::vector<double> r) {
   WidthProfile w;
   w.kind_ = Kind::Piecewise;
+  // r = r1 + (r0 - r1) sigma(l; l0, l1) in each cell, the paper's smooth transition between two widths,
+  // expanded once into the monomial coefficients of the cubic step (model.md section 5).
+  for (size_t k = 0; k + 1 < at.size(); ++k) {
+    const double d1 = at[k], d2 = at[k + 1], q = (d1 - d2) * (d1 - d2) * (d1 - d2), jump = r[k] - r[k + 1];
+    w.step_.push_back({jump * -2.0 / q, jump * 3.0 * (d1 + d2) / q, jump * -6.0 * d1 * d2 / q,
+                       r[k + 1] + jump * d2 * d2 * (3.0 * d1 - d2) / q});
+  }
   w.at_ = std::move(at);
   w.r_ = std::move(r);
   return w;
@@ -76,12 +83,11 @@ Jet WidthProfile::at(double l) const {
   } else {
     k = static_cast<size_t>(std::upper_bound(at_.begin(), at_.end(), l) - at_.begin()) - 1;
   }
-  const double l0 = at_[k], l1 = at_[k + 1], r0 = r_[k], r1 = r_[k + 1];
   if (kind_ == Kind::Piecewise) {
-    // r = r1 + (r0 - r1) sigma(l; l0, l1): the paper's smooth transition between two widths.
-    const Jet s = cubic_step(l, l0, l1);
-    return {r1 + (r0 - r1) * s.value, (r0 - r1) * s.slope};
+    const auto& [a, b, c, d] = step_[k];
+    return {((a * l + b) * l + c) * l + d, (3.0 * a * l + 2.0 * b) * l + c};
   }
+  const double l0 = at_[k], l1 = at_[k + 1], r0 = r_[k], r1 = r_[k + 1];
   const double h = l1 - l0, u = (l - l0) / h;
   const double m0 = slope_[k] * h, m1 = slope_[k + 1] * h;
   const double u2 = u * u, u3 = u2 * u;

@@ -1,6 +1,7 @@
 // A width profile r(l) of the tube (r_u or r_d), C^1 in l (model.md section 1).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "barrier.hpp"
@@ -28,6 +29,7 @@ class WidthProfile {
   std::vector<double> at_;     // [m] knot positions, increasing
   std::vector<double> r_;      // [m] knot values
   std::vector<double> slope_;  // Hermite: dr/dl at the knots
+  std::vector<std::array<double, 4>> step_;  // Piecewise: r in cell k as a cubic a l^3 + b l^2 + c l + d
   bool uniform_ = false;       // Hermite knots equally spaced (direct cell lookup)
 };
 
