@@ -17,10 +17,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
 
 # The simulation: everything but the command line.
 add_library(tubeswarm_core
   src/barrier.cpp
+  src/bench.cpp
   src/contacts.cpp
   src/controller.cpp
   src/curve.cpp
@@ -40,7 +42,7 @@ add_library(tubeswarm_core
 )
 target_include_directories(tubeswarm_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tubeswarm_core
-  PUBLIC Eigen3::Eigen box2d::box2d
+  PUBLIC Eigen3::Eigen box2d::box2d OpenMP::OpenMP_CXX
   PRIVATE yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)
 target_compile_options(tubeswarm_core PRIVATE -Wall -Wextra -Wpedantic)
 

@@ -39,6 +39,7 @@ controller:
   eps_t: 1e-6
   v_max: 3               # [m/s]
   u4_scaling: exact      # or steps, the reference's 5 % scan
+  kde_cutoff: exact      # the KDE sums over all robots, as the paper does
 
 simulation:
   dt: 0.01               # [s]

@@ -26,9 +26,4 @@ void ContactRecorder::BeginContact(b2Contact* contact) {
   pending_.push_back(e);
 }
 
-std::vector<ContactEvent> ContactRecorder::take(double time) {
-  for (ContactEvent& e : pending_) e.time = time;
-  return std::exchange(pending_, {});
-}
-
 }  // namespace tubeswarm

@@ -26,8 +26,9 @@ constexpr uintptr_t kWallTag = 0;
 class ContactRecorder : public b2ContactListener {
  public:
   void BeginContact(b2Contact* contact) override;
-  // Events begun since the last call, stamped with `time`.
-  std::vector<ContactEvent> take(double time);
+  // Events begun since the last clear(); their time is the caller's to stamp.
+  const std::vector<ContactEvent>& pending() const { return pending_; }
+  void clear() { pending_.clear(); }
 
  private:
   std::vector<ContactEvent> pending_;

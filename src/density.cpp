@@ -1,5 +1,7 @@
 #include "density.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -26,7 +28,7 @@ bool OccupiedRegion::contains(const Tube& tube, double l) const {
   return offset <= l_f - l_b;
 }
 
-OccupiedRegion occupied_region(const Tube& tube, const std::vector<double>& l) {
+OccupiedRegion occupied_region(const Tube& tube, std::vector<double>& l) {
   OccupiedRegion r;
   if (l.empty()) return r;
   if (!tube.closed()) {
@@ -35,7 +37,7 @@ OccupiedRegion occupied_region(const Tube& tube, const std::vector<double>& l) {
     r.l_f = *hi;
   } else {
     // The occupied arc is the loop minus its largest empty gap.
-    std::vector<double> s(l);
+    std::vector<double>& s = l;
     for (double& v : s) v = tube.curve().wrap(v);
     std::sort(s.begin(), s.end());
     double gap = s.front() + tube.length() - s.back();
@@ -54,19 +56,12 @@ OccupiedRegion occupied_region(const Tube& tube, const std::vector<double>& l) {
 
 namespace {
 
-// Kernels of robots farther than this many bandwidths are left out of the L2 error's quadrature: each
-// weighs at most exp(-kErrorCutoff^2 / 2) = 1.5e-8 of a kernel's peak.
-constexpr double kErrorCutoff = 6.0;
-
 // rho_hat(p) alone, without the gradient: the inner loop of the L2 error.
-double kernel_density_value(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots, const Vec2& p, double h) {
-  const double inv_2h2 = 1.0 / (2.0 * h * h), cutoff2 = kErrorCutoff * kErrorCutoff * h * h;
+double kernel_density_value(size_t n, const Vec2& p, double h, const NeighborGrid& grid) {
+  const double inv_2h2 = 1.0 / (2.0 * h * h);
   double sum = 0.0;
-  for (int j : robots) {
-    const double d2 = (p - pos.col(j)).squaredNorm();
-    if (d2 < cutoff2) sum += std::exp(-d2 * inv_2h2);
-  }
-  return sum / (2.0 * std::numbers::pi * static_cast<double>(robots.size()) * h * h);
+  grid.for_each_near_squared(p, kErrorCutoff * h, -1, [&](int, double d2) { sum += std::exp(-d2 * inv_2h2); });
+  return sum / (2.0 * std::numbers::pi * static_cast<double>(n) * h * h);
 }
 
 }  // namespace
@@ -91,25 +86,51 @@ DensitySample kernel_density(const Eigen::Matrix2Xd& pos, const std::vector<int>
 }
 
 void kernel_density_at_robots(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots, double h,
-                              std::vector<double>& rho, Eigen::Matrix2Xd& grad) {
+                              const KernelNeighbours& neighbours, int threads, std::vector<double>& rho,
+                              Eigen::Matrix2Xd& grad) {
   const double inv_2h2 = 1.0 / (2.0 * h * h);
-  for (int i : robots) {
-    rho[i] = 1.0;  // the robot's own kernel, exp(0)
-    grad.col(i).setZero();
-  }
-  for (size_t a = 0; a < robots.size(); ++a) {
-    const int i = robots[a];
-    for (size_t b = a + 1; b < robots.size(); ++b) {
-      const int j = robots[b];
-      const Vec2 d = pos.col(i) - pos.col(j);
-      const double w = std::exp(-d.squaredNorm() * inv_2h2);
-      rho[i] += w;
-      rho[j] += w;
-      grad.col(i) -= w * d;
-      grad.col(j) += w * d;
-    }
-  }
   const double norm = 1.0 / (2.0 * std::numbers::pi * static_cast<double>(robots.size()) * h * h);
+  // Every robot's sum starts with its own kernel, exp(0) = 1, then adds the others in a fixed order.
+  if (!neighbours.grid && (threads <= 1 || robots.size() < kParallelThreshold)) {
+    // Exact, on one thread: each pair once, as w_ij = w_ji. Robot j receives its terms in index order,
+    // the same floating-point sums as the per-robot loop below, so both give the same bits.
+    for (int i : robots) {
+      rho[i] = 1.0;
+      grad.col(i).setZero();
+    }
+    for (size_t a = 0; a < robots.size(); ++a) {
+      const int i = robots[a];
+      for (size_t b = a + 1; b < robots.size(); ++b) {
+        const int j = robots[b];
+        const Vec2 d = pos.col(i) - pos.col(j);
+        const double w = std::exp(-d.squaredNorm() * inv_2h2);
+        rho[i] += w;
+        rho[j] += w;
+        grad.col(i) -= w * d;
+        grad.col(j) += w * d;
+      }
+    }
+  } else {
+    parallel_for(threads, robots.size(), [&](size_t k) {
+      const int i = robots[k];
+      const Vec2 p = pos.col(i);
+      double sum = 1.0;
+      Vec2 g = Vec2::Zero();
+      auto add = [&](int j, double d2) {
+        const double w = std::exp(-d2 * inv_2h2);
+        sum += w;
+        g -= w * (p - pos.col(j));
+      };
+      if (neighbours.grid) {
+        neighbours.grid->for_each_near_squared(p, neighbours.radius, i, add);
+      } else {
+        for (int j : robots)
+          if (j != i) add(j, (p - pos.col(j)).squaredNorm());
+      }
+      rho[i] = sum;
+      grad.col(i) = g;
+    });
+  }
   for (int i : robots) {
     rho[i] *= norm;
     grad.col(i) *= norm / (h * h);
@@ -126,35 +147,41 @@ DensitySample desired_density(const Tube& tube, const OccupiedRegion& region, co
   return out;
 }
 
-double density_l2_error(const Tube& tube, const OccupiedRegion& region, const Eigen::Matrix2Xd& pos,
-                        const std::vector<int>& robots, double h) {
+double density_l2_error(const Tube& tube, const OccupiedRegion& region, const Eigen::Matrix2Xd&,
+                        const std::vector<int>& robots, double h, const NeighborGrid& grid, int threads,
+                        std::vector<double>& scratch) {
   const double span = region.l_f - region.l_b;
   if (robots.empty() || region.A < kMinNormaliser) return 0.0;
   const double cell = h * kBandwidthsPerCell;
   const int nl = std::max(1, static_cast<int>(std::ceil(span / cell)));
   const double dl = span / nl;
-  double sum = 0.0;
-  for (int a = 0; a < nl; ++a) {
-    for (int ga = 0; ga < kGaussPoints; ++ga) {
-      const double l = region.l_b + dl * (a + 0.5 + 0.5 * kGaussNodes[ga]);
-      const double wl = 0.5 * dl * kGaussWeights[ga];
-      const CurveFrame f = tube.frame(l);
-      const double ru = tube.r_u(l).value, rd = tube.r_d(l).value;
-      const double rho_d = tube.r_c(l).value / region.A;
-      const int nm = std::max(1, static_cast<int>(std::ceil((ru + rd) / cell)));
-      const double dm = (ru + rd) / nm;
-      for (int b = 0; b < nm; ++b) {
-        for (int gb = 0; gb < kGaussPoints; ++gb) {
-          const double lambda = -rd + dm * (b + 0.5 + 0.5 * kGaussNodes[gb]);
-          const double w = wl * 0.5 * dm * kGaussWeights[gb] * (1.0 - f.curvature * lambda);
-          const Vec2 p = f.point + lambda * f.normal;
-          const double e = kernel_density_value(pos, robots, p, h) - rho_d;
-          sum += w * e * e;
-        }
+  // One partial sum per l-node, reduced in order afterwards: the same result on any number of threads.
+  const size_t nodes = static_cast<size_t>(nl) * kGaussPoints;
+  if (nodes > scratch.capacity()) scratch.reserve(std::max(nodes, 2 * scratch.capacity()));
+  scratch.assign(nodes, 0.0);
+  parallel_for(threads, scratch.size(), [&](size_t node) {
+    const int a = static_cast<int>(node) / kGaussPoints, ga = static_cast<int>(node) % kGaussPoints;
+    const double l = region.l_b + dl * (a + 0.5 + 0.5 * kGaussNodes[ga]);
+    const double wl = 0.5 * dl * kGaussWeights[ga];
+    const CurveFrame f = tube.frame(l);
+    const double ru = tube.r_u(l).value, rd = tube.r_d(l).value;
+    const double rho_d = tube.r_c(l).value / region.A;
+    const int nm = std::max(1, static_cast<int>(std::ceil((ru + rd) / cell)));
+    const double dm = (ru + rd) / nm;
+    double sum = 0.0;
+    for (int b = 0; b < nm; ++b) {
+      for (int gb = 0; gb < kGaussPoints; ++gb) {
+        const double lambda = -rd + dm * (b + 0.5 + 0.5 * kGaussNodes[gb]);
+        const double w = wl * 0.5 * dm * kGaussWeights[gb] * (1.0 - f.curvature * lambda);
+        const double e = kernel_density_value(robots.size(), f.point + lambda * f.normal, h, grid) - rho_d;
+        sum += w * e * e;
       }
     }
-  }
-  return std::sqrt(sum);
+    scratch[node] = sum;
+  });
+  double total = 0.0;
+  for (double v : scratch) total += v;
+  return std::sqrt(total);
 }
 
 }  // namespace tubeswarm

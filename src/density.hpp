@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "neighbors.hpp"
 #include "tube.hpp"
 
 namespace tubeswarm {
@@ -23,24 +24,40 @@ struct DensitySample {
   Vec2 grad = Vec2::Zero();    // [1/m^3]
 };
 
-OccupiedRegion occupied_region(const Tube& tube, const std::vector<double>& l);
+// From the robots' l (sorted in place on a loop).
+OccupiedRegion occupied_region(const Tube& tube, std::vector<double>& l);
+inline OccupiedRegion occupied_region(const Tube& tube, std::vector<double>&& l) { return occupied_region(tube, l); }
 
 // rho_hat(p) = 1/(2 pi N h^2) sum_j exp(-|p - p_j|^2 / (2 h^2)) over `robots`, and its gradient.
 DensitySample kernel_density(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots,
                              const Vec2& p, double h);
 
-// rho_hat and grad rho_hat at each of the robots themselves (into rho and grad, indexed by robot), by
-// the same sum visiting each pair once: the kernel is symmetric, w_ij = w_ji.
+// Which kernels a sum takes: every robot's (grid == nullptr), or those of robots within `radius`, found
+// through a grid over the same robots. The normalisation N is always the number of robots.
+struct KernelNeighbours {
+  const NeighborGrid* grid = nullptr;
+  double radius = 0.0;  // [m]
+};
+
+// rho_hat and grad rho_hat at each of the robots themselves, into rho[i] and grad.col(i), on `threads`
+// threads. Each robot's sum runs in a fixed order, so the result does not depend on the thread count.
 void kernel_density_at_robots(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots, double h,
-                              std::vector<double>& rho, Eigen::Matrix2Xd& grad);
+                              const KernelNeighbours& neighbours, int threads, std::vector<double>& rho,
+                              Eigen::Matrix2Xd& grad);
 
 // rho_d(p) = r_c(l_p) / A inside R_O, 0 outside; grad rho_d = (r_c'(l_p) / A) grad l(p).
 DensitySample desired_density(const Tube& tube, const OccupiedRegion& region, const Curvilinear& q,
                               const CurveFrame& frame);
 
+// Kernels farther than this many bandwidths are left out of the L2 error: together they weigh at most
+// exp(-kErrorCutoff^2 / 2) = 1.5e-8 of the kernel mass.
+inline constexpr double kErrorCutoff = 6.0;
+
 // sqrt(integral over R_O of (rho_hat - rho_d)^2 dA), by Gauss-Legendre quadrature in <l, lambda> with
-// dA = (1 - kappa lambda) dl dlambda.
+// dA = (1 - kappa lambda) dl dlambda. `grid` indexes the robots (cells of at least kErrorCutoff h / 2);
+// `scratch` holds the quadrature's partial sums.
 double density_l2_error(const Tube& tube, const OccupiedRegion& region, const Eigen::Matrix2Xd& pos,
-                        const std::vector<int>& robots, double h);
+                        const std::vector<int>& robots, double h, const NeighborGrid& grid, int threads,
+                        std::vector<double>& scratch);
 
 }  // namespace tubeswarm

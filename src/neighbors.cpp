@@ -5,6 +5,15 @@
 namespace tubeswarm {
 
 namespace {
+
+// v.assign(n, value), but growing the capacity by doubling: a grid that grows a little every step as the
+// swarm spreads then stops allocating after a few steps.
+template <class T>
+void assign_growing(std::vector<T>& v, size_t n, const T& value) {
+  if (n > v.capacity()) v.reserve(std::max(n, 2 * v.capacity()));
+  v.assign(n, value);
+}
+
 constexpr double kCellsPerRobot = 4.0;  // sparse swarms get larger cells, bounding the grid's memory
 constexpr size_t kBruteForceRobots = 64;  // up to this many, a scan of all robots beats the ring search
 }
@@ -21,7 +30,7 @@ void NeighborGrid::build(const Eigen::Matrix2Xd& pos, const std::vector<int>& ro
   items_.clear();
   if (robots.empty()) {
     nx_ = ny_ = 1;
-    cell_start_.assign(2, 0);
+    assign_growing(cell_start_, 2, 0);
     return;
   }
   Vec2 lo = pos.col(robots[0]), hi = lo;
@@ -35,17 +44,18 @@ void NeighborGrid::build(const Eigen::Matrix2Xd& pos, const std::vector<int>& ro
   origin_ = lo;
   nx_ = static_cast<int>(size.x() / cell_) + 1;
   ny_ = static_cast<int>(size.y() / cell_) + 1;
-  cell_start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
-  std::vector<int> cell_of(robots.size());
+  assign_growing(cell_start_, static_cast<size_t>(nx_) * ny_ + 1, 0);
+  cell_of_.resize(robots.size());
   for (size_t k = 0; k < robots.size(); ++k) {
     const Vec2 p = pos.col(robots[k]);
-    cell_of[k] = cell_y(p.y()) * nx_ + cell_x(p.x());
-    ++cell_start_[cell_of[k] + 1];
+    cell_of_[k] = cell_y(p.y()) * nx_ + cell_x(p.x());
+    ++cell_start_[cell_of_[k] + 1];
   }
   for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   items_.resize(robots.size());
-  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (size_t k = 0; k < robots.size(); ++k) items_[fill[cell_of[k]]++] = robots[k];
+  if (fill_.capacity() < cell_start_.size()) fill_.reserve(cell_start_.capacity());
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (size_t k = 0; k < robots.size(); ++k) items_[fill_[cell_of_[k]]++] = robots[k];
 }
 
 double NeighborGrid::nearest_distance(int i) const {

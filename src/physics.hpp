@@ -23,8 +23,9 @@ class PhysicsWorld {
   Vec2 position(int robot) const;
   // The robot leaves the world (Assumption 4).
   void remove(int robot);
-  // Contacts begun since the last call.
-  std::vector<ContactEvent> take_contacts(double time) { return recorder_.take(time); }
+  // Contacts begun since the last clear_contacts().
+  const std::vector<ContactEvent>& contacts() const { return recorder_.pending(); }
+  void clear_contacts() { recorder_.clear(); }
 
  private:
   std::unique_ptr<b2World> world_;

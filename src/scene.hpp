@@ -39,6 +39,10 @@ struct ControllerParams {
   double eps_t = 1e-6;   // tube keeping barrier offset
   double v_max = 3.0;    // speed limit [m/s]
   U4Scaling u4_scaling = U4Scaling::Exact;
+  // rho_hat sums the kernels of robots within kde_cutoff bandwidths (0: all robots, the exact sum). What is
+  // left out is at most exp(-kde_cutoff^2 / 2) of the kernel mass: 1.3e-14 at the default, below the
+  // rounding of the sums, so runs match the exact sum's (docs/performance.md).
+  double kde_cutoff = 8.0;
 };
 
 struct SimulationParams {
@@ -47,6 +51,7 @@ struct SimulationParams {
   std::uint64_t seed = 1;       // random placement and anything else random
   int velocity_iterations = 8;  // Box2D solver iterations
   int position_iterations = 3;
+  int threads = 0;              // for the per-robot stages; 0: every core. Results do not depend on it.
 };
 
 struct OutputParams {

@@ -105,6 +105,14 @@ Scene SceneReader::read(const YAML::Node& root) {
   s.tube = read_tube(tube_v, s.robots);
   s.walls = Walls(s.tube);
   read_placement(robots.require("placement", "a list of grid, positions or random blocks"), s);
+  if (auto limit = robots.get("limit")) {
+    const long n = limit->integer(1, kMaxRobots);
+    if (n > s.robot_count())
+      limit->fail("the placement has only " + std::to_string(s.robot_count()) + " robots, fewer than the limit " +
+                  std::to_string(n));
+    s.initial_positions.resize(static_cast<size_t>(n));
+    robot_origin_.erase(robot_origin_.begin() + n, robot_origin_.end());
+  }
   robots.finish();
   check_initial_swarm(s);
   return s;
@@ -127,6 +135,12 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
     }
   }
   c.v_max = m.positive("v_max", c.v_max);
+  if (auto v = m.get("kde_cutoff")) {
+    if (v->is_scalar() && v->node().Scalar() == "exact") c.kde_cutoff = 0.0;
+    else if ((c.kde_cutoff = v->at_least(0.0)) > 0.0 && c.kde_cutoff < 2.0)
+      v->fail("expected exact, or a cutoff of at least 2 bandwidths (what is left out then weighs at most "
+              "exp(-c^2/2) of the kernel mass), got " + v->shown());
+  }
   if (auto v = m.get("u4_scaling"))
     c.u4_scaling = v->choice({"exact", "steps"}) == "steps" ? U4Scaling::Steps : U4Scaling::Exact;
   m.finish();
@@ -139,6 +153,7 @@ void SceneReader::read_simulation(YamlMap& m, Scene& s) {
   if (auto v = m.get("seed")) p.seed = static_cast<std::uint64_t>(v->integer(0, 1L << 53));
   if (auto v = m.get("velocity_iterations")) p.velocity_iterations = static_cast<int>(v->integer(1, 1000));
   if (auto v = m.get("position_iterations")) p.position_iterations = static_cast<int>(v->integer(1, 1000));
+  if (auto v = m.get("threads")) p.threads = static_cast<int>(v->integer(0, 256));
   if (p.duration / p.dt > static_cast<double>(kMaxSteps))
     m.value().fail("duration / dt = " + fmt(p.duration / p.dt) + " steps, more than " +
                    std::to_string(kMaxSteps));
@@ -528,9 +543,11 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
 void SceneReader::check_initial_swarm(const Scene& s) const {
   // Assumption 3: every safety disc inside the tube, and no two of them meeting.
   const double rs = s.robots.safety_radius;
+  double guess = 0.0;  // each robot's l warm-starts the next one's: placement goes block by block
   for (int i = 0; i < s.robot_count(); ++i) {
     const Vec2 p = s.initial_positions[i];
-    const Curvilinear q = s.tube.project(p);
+    const Curvilinear q = i == 0 ? s.tube.project(p) : s.tube.project(p, guess);
+    guess = q.l;
     const std::string who = "robot " + std::to_string(i) + " at " + fmt(p);
     if (!s.tube.contains(q) || (!s.tube.closed() && q.l >= s.tube.length()))
       robot_origin_[i].fail(who + " is outside the tube (Assumption 3)");

@@ -1,9 +1,12 @@
 #include "simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "controller.hpp"
+#include "parallel.hpp"
 
 namespace tubeswarm {
 
@@ -13,11 +16,32 @@ bool output_step(const Scene& scene, const State& state) {
   return state.step % scene.output.every == 0 || state.step == scene.total_steps();
 }
 
+int resolve_threads(int requested) {
+  if (requested > 0) return requested;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+// Adds the wall time of one stage to its counter.
+template <class Stage>
+void timed(double& seconds, Stage&& stage) {
+  const auto start = std::chrono::steady_clock::now();
+  stage();
+  seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// d_t: distance to the wall on the robot's side, along its cross-section.
+double section_distance(const Tube& tube, const Curvilinear& q) {
+  return q.lambda >= 0.0 ? tube.r_u(q.l).value - q.lambda : tube.r_d(q.l).value + q.lambda;
+}
+
+void robots_l(const State& state, std::vector<double>& l) {
+  l.clear();
+  for (int i : state.active) l.push_back(state.coord[i].l);
+}
+
 }  // namespace
 
-long Scene::total_steps() const {
-  return std::lround(simulation.duration / simulation.dt);
-}
+long Scene::total_steps() const { return std::lround(simulation.duration / simulation.dt); }
 
 const char* to_string(ControllerType type) {
   return type == ControllerType::FlowAdaptive ? "flow_adaptive" : "baseline";
@@ -26,6 +50,7 @@ const char* to_string(ControllerType type) {
 State initial_state(const Scene& scene) {
   State s;
   const int n = scene.robot_count();
+  s.threads = resolve_threads(scene.simulation.threads);
   s.pos.resize(2, n);
   for (int i = 0; i < n; ++i) s.pos.col(i) = scene.initial_positions[i];
   s.vel.setZero(2, n);
@@ -38,11 +63,18 @@ State initial_state(const Scene& scene) {
   s.coord.resize(n);
   s.frame.resize(n);
   s.active.resize(n);
+  s.scratch_l.reserve(n);
+  s.scratch_nearest.assign(n, 0.0);
+  s.scratch_wall.assign(n, 0.0);
+  s.rows.reserve(static_cast<size_t>(scene.total_steps() / scene.output.every + 2));
+  // Robots are placed in blocks, so each is usually near the one before: its l is the warm start.
+  double guess = 0.0;
   for (int i = 0; i < n; ++i) {
     s.active[i] = i;
-    const TubeLocation loc = scene.tube.locate(s.pos.col(i));
+    const TubeLocation loc = i == 0 ? scene.tube.locate(s.pos.col(i)) : scene.tube.locate(s.pos.col(i), guess);
     s.coord[i] = loc.q;
     s.frame[i] = loc.frame;
+    guess = loc.q.l;
   }
   s.projected_step = 0;
   s.physics = std::make_unique<PhysicsWorld>(scene);
@@ -53,22 +85,31 @@ State initial_state(const Scene& scene) {
 void project_robots(const Scene& scene, State& state) {
   if (state.projected_step == state.step) return;  // already done for these positions by remove_exits
   state.projected_step = state.step;
-  for (int i : state.active) {
+  parallel_for(state.threads, state.active.size(), [&](size_t k) {
+    const int i = state.active[k];
     const TubeLocation loc = scene.tube.locate(state.pos.col(i), state.coord[i].l);
     state.coord[i] = loc.q;
     state.frame[i] = loc.frame;
-  }
+  });
 }
 
 void estimate_density(const Scene& scene, State& state) {
-  std::vector<double> l;
-  l.reserve(state.active.size());
-  for (int i : state.active) l.push_back(state.coord[i].l);
-  state.occupied = occupied_region(scene.tube, l);
-  kernel_density_at_robots(state.pos, state.active, scene.controller.h, state.rho_hat, state.grad_rho_hat);
-  for (int i : state.active) {
-    state.grad_rho_d.col(i) = desired_density(scene.tube, state.occupied, state.coord[i], state.frame[i]).grad;
+  robots_l(state, state.scratch_l);
+  state.occupied = occupied_region(scene.tube, state.scratch_l);
+  const ControllerParams& c = scene.controller;
+  if (c.type == ControllerType::Baseline) return;  // w_i has no u4: nothing reads the density
+  KernelNeighbours neighbours;
+  if (c.kde_cutoff > 0.0) {
+    neighbours.radius = c.kde_cutoff * c.h;
+    state.density_grid.build(state.pos, state.active, 0.5 * neighbours.radius);
+    neighbours.grid = &state.density_grid;
   }
+  kernel_density_at_robots(state.pos, state.active, c.h, neighbours, state.threads, state.rho_hat,
+                           state.grad_rho_hat);
+  parallel_for(state.threads, state.active.size(), [&](size_t k) {
+    const int i = state.active[k];
+    state.grad_rho_d.col(i) = desired_density(scene.tube, state.occupied, state.coord[i], state.frame[i]).grad;
+  });
 }
 
 void compute_control(const Scene& scene, State& state) {
@@ -76,7 +117,8 @@ void compute_control(const Scene& scene, State& state) {
   const RobotParams& r = scene.robots;
   const double reach = r.safety_radius + r.avoidance_radius;  // neighbour set N_m,i
   state.grid.build(state.pos, state.active, reach);
-  for (int i : state.active) {
+  parallel_for(state.threads, state.active.size(), [&](size_t k) {
+    const int i = state.active[k];
     const CurveFrame& frame = state.frame[i];
     Vec2 u_avoid = Vec2::Zero();
     state.grid.for_each_within(i, reach, [&](int j, double d) {
@@ -91,7 +133,7 @@ void compute_control(const Scene& scene, State& state) {
     } else {
       state.vel.col(i) = saturate(u123, c.v_max);  // w_i, the baseline
     }
-  }
+  });
 }
 
 void apply_control(const Scene&, State& state) {
@@ -118,59 +160,67 @@ void remove_exits(const Scene& scene, State& state) {
 }
 
 void record_contacts(const Scene&, State& state) {
-  for (const ContactEvent& e : state.physics->take_contacts(state.time)) {
+  for (ContactEvent e : state.physics->contacts()) {
+    e.time = state.time;
     (e.kind == ContactKind::RobotRobot ? state.contacts_robot_robot : state.contacts_robot_wall)++;
     if (state.contact_events.size() < kMaxContactEvents) state.contact_events.push_back(e);
   }
+  state.physics->clear_contacts();
 }
 
 void record_metrics(const Scene& scene, State& state) {
-  // Nearest neighbours and wall distances every step, so the minima miss no step.
+  // Nearest neighbours and wall distances every step, so the minima miss no step. d_t bounds the
+  // Euclidean wall distance from above, so the smallest d_t caps every robot's wall search.
   state.grid.build(state.pos, state.active, scene.robots.safety_radius + scene.robots.avoidance_radius);
-  // d_t, the distance to the wall along the cross-section, bounds the Euclidean one from above.
-  double nearest_sum = 0.0, nearest_min = INFINITY, section_min = INFINITY;
-  for (int i : state.active) {
-    const Curvilinear& q = state.coord[i];
-    section_min = std::min(section_min, q.lambda >= 0.0 ? scene.tube.r_u(q.l).value - q.lambda
-                                                        : scene.tube.r_d(q.l).value + q.lambda);
-  }
-  double wall_min = section_min;
-  for (int i : state.active) {
-    const double d = state.grid.nearest_distance(i);
-    nearest_sum += d;
-    nearest_min = std::min(nearest_min, d);
-    wall_min = scene.walls.distance(state.pos.col(i), wall_min);
+  double section_min = INFINITY;
+  for (int i : state.active) section_min = std::min(section_min, section_distance(scene.tube, state.coord[i]));
+  parallel_for(state.threads, state.active.size(), [&](size_t k) {
+    const int i = state.active[k];
+    state.scratch_nearest[i] = state.grid.nearest_distance(i);
+    state.scratch_wall[i] = scene.walls.distance(state.pos.col(i), section_min);
+  });
+  double nearest_sum = 0.0, nearest_min = INFINITY, wall_min = section_min;
+  for (int i : state.active) {  // reductions in index order: the same on any number of threads
+    nearest_sum += state.scratch_nearest[i];
+    nearest_min = std::min(nearest_min, state.scratch_nearest[i]);
+    wall_min = std::min(wall_min, state.scratch_wall[i]);
   }
   state.min_robot_distance = std::min(state.min_robot_distance, nearest_min);
   state.min_wall_distance = std::min(state.min_wall_distance, wall_min);
   state.min_section_wall_distance = std::min(state.min_section_wall_distance, section_min);
   if (!output_step(scene, state)) return;
 
+  const size_t n = state.active.size();
   MetricsRow row;
   row.t = state.time;
-  row.in_tube = static_cast<int>(state.active.size());
+  row.in_tube = static_cast<int>(n);
   row.exited = state.exited();
-  row.amd = state.active.size() > 1 ? nearest_sum / static_cast<double>(state.active.size()) : NAN;
-  row.min_robot_distance = state.active.size() > 1 ? nearest_min : NAN;
-  row.min_wall_distance = state.active.empty() ? NAN : wall_min;
-  std::vector<double> l;
-  for (int i : state.active) l.push_back(state.coord[i].l);
-  row.density_l2_error = density_l2_error(scene.tube, occupied_region(scene.tube, l), state.pos,
-                                          state.active, scene.controller.h);
+  row.amd = n > 1 ? nearest_sum / static_cast<double>(n) : NAN;
+  row.min_robot_distance = n > 1 ? nearest_min : NAN;
+  row.min_wall_distance = n > 0 ? wall_min : NAN;
+  robots_l(state, state.scratch_l);
+  const OccupiedRegion region = occupied_region(scene.tube, state.scratch_l);
+  const double h = scene.controller.h;
+  state.density_grid.build(state.pos, state.active, 0.5 * kErrorCutoff * h);
+  row.density_l2_error = density_l2_error(scene.tube, region, state.pos, state.active, h, state.density_grid,
+                                          state.threads, state.scratch_error);
   row.contacts_robot_robot = state.contacts_robot_robot;
   row.contacts_robot_wall = state.contacts_robot_wall;
   state.rows.push_back(row);
 }
 
 void step(const Scene& scene, State& state) {
-  project_robots(scene, state);
-  estimate_density(scene, state);
-  compute_control(scene, state);
-  apply_control(scene, state);
-  step_physics(scene, state);
-  remove_exits(scene, state);
-  record_contacts(scene, state);
-  record_metrics(scene, state);
+  State::StageSeconds& t = state.stage_seconds;
+  timed(t.projection, [&] { project_robots(scene, state); });
+  timed(t.density, [&] { estimate_density(scene, state); });
+  timed(t.control, [&] {
+    compute_control(scene, state);
+    apply_control(scene, state);
+  });
+  timed(t.physics, [&] { step_physics(scene, state); });
+  timed(t.projection, [&] { remove_exits(scene, state); });
+  timed(t.contacts, [&] { record_contacts(scene, state); });
+  timed(t.metrics, [&] { record_metrics(scene, state); });
 }
 
 bool run(const Scene& scene, State& state, const std::function<bool(const State&)>& keep_going) {

@@ -36,7 +36,8 @@ struct State {
   Eigen::Matrix2Xd grad_rho_d;        // [1/m^3] 2 x N
   Eigen::Matrix2Xd u123;              // [m/s] 2 x N, safe navigation term
   Eigen::Matrix2Xd u4;                // [m/s] 2 x N, scaled distribution regulation term
-  NeighborGrid grid;                  // over `pos` of the active robots
+  NeighborGrid grid;                  // over `pos` of the active robots, cells of r_s + r_a
+  NeighborGrid density_grid;          // the same robots, cells of half the KDE's cutoff radius
 
   // Safety, counted independently by Box2D.
   std::vector<ContactEvent> contact_events;  // the first kMaxContactEvents begun
@@ -50,6 +51,18 @@ struct State {
 
   std::vector<MetricsRow> rows;  // one per output step
   std::unique_ptr<PhysicsWorld> physics;
+  int threads = 1;               // resolved from scene.simulation.threads
+
+  // Wall time spent in each stage so far [s] (tubeswarm bench reports it).
+  struct StageSeconds {
+    double projection = 0.0, density = 0.0, control = 0.0, physics = 0.0, contacts = 0.0, metrics = 0.0;
+  } stage_seconds;
+
+  // Scratch, kept between steps so that the hot path does not allocate.
+  std::vector<double> scratch_l;        // l of the robots in the tube
+  std::vector<double> scratch_error;    // the L2 error's partial sums
+  std::vector<double> scratch_nearest;  // [m] per robot, distance to the nearest other robot
+  std::vector<double> scratch_wall;     // [m] per robot, Euclidean distance to the walls
 
   int exited() const { return static_cast<int>(exit_time.size() - active.size()); }
 };

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(TUBESWARM_TESTS
+  allocation_test
   barrier_test
   cli_test
   controller_test
@@ -12,6 +13,7 @@ set(TUBESWARM_TESTS
   neighbors_test
   output_test
   physics_test
+  scale_test
   scenario_test
   scene_loader_test
   swarm_test

@@ -50,7 +50,7 @@ TEST(KernelDensity, AtTheRobotsEqualsThePointwiseSumOverTheRobotsInTheTube) {
   const std::vector<int> in_tube{0, 2, 3, 5};  // robots 1 and 4 have left
   std::vector<double> rho(6, -1.0);
   Eigen::Matrix2Xd grad = Eigen::Matrix2Xd::Zero(2, 6);
-  kernel_density_at_robots(pos, in_tube, 2.0, rho, grad);
+  kernel_density_at_robots(pos, in_tube, 2.0, KernelNeighbours{}, 1, rho, grad);
   for (int i : in_tube) {
     const DensitySample s = kernel_density(pos, in_tube, pos.col(i), 2.0);
     EXPECT_NEAR(rho[i], s.rho, 1e-15);
@@ -60,6 +60,50 @@ TEST(KernelDensity, AtTheRobotsEqualsThePointwiseSumOverTheRobotsInTheTube) {
 }
 
 // A left bend whose width narrows: curvature and r_c' both matter.
+Eigen::Matrix2Xd many_robots(int n) {
+  Eigen::Matrix2Xd pos(2, n);
+  for (int i = 0; i < n; ++i) pos.col(i) = Vec2(0.37 * i + std::sin(1.7 * i), 4.0 * std::cos(0.9 * i));
+  return pos;
+}
+
+TEST(KernelDensity, ThePairwiseAndThePerRobotSumsGiveTheSameBits) {
+  const int n = 2100;  // above the parallel threshold
+  const Eigen::Matrix2Xd pos = many_robots(n);
+  std::vector<int> robots;
+  for (int i = 0; i < n; ++i) robots.push_back(i);
+  std::vector<double> rho1(n), rho2(n);
+  Eigen::Matrix2Xd g1(2, n), g2(2, n);
+  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 1, rho1, g1);  // pairwise
+  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 2, rho2, g2);  // per robot, 2 threads
+  EXPECT_EQ(rho1, rho2);
+  EXPECT_TRUE((g1.array() == g2.array()).all());
+}
+
+// What a cutoff of c bandwidths leaves out of rho_hat is at most exp(-c^2 / 2) of the kernel mass of the
+// robots it leaves out, each of which weighs at most 1 / (2 pi N h^2) exp(-c^2 / 2).
+TEST(KernelDensity, CutoffStaysWithinItsTruncationBound) {
+  const int n = 700;
+  const Eigen::Matrix2Xd pos = many_robots(n);
+  std::vector<int> robots;
+  for (int i = 0; i < n; ++i) robots.push_back(i);
+  std::vector<double> exact(n), cut(n);
+  Eigen::Matrix2Xd ge(2, n), gc(2, n);
+  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 1, exact, ge);
+  for (double c : {3.0, 4.0, 5.0}) {
+    NeighborGrid grid;
+    grid.build(pos, robots, 0.5 * c * 2.0);
+    kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{&grid, c * 2.0}, 2, cut, gc);
+    const double kernel_peak = 1.0 / (2.0 * M_PI * n * 4.0);
+    double worst = 0.0;
+    for (int i = 0; i < n; ++i) {
+      EXPECT_LE(cut[i], exact[i]);  // it only leaves terms out
+      worst = std::max(worst, (exact[i] - cut[i]) / exact[i]);
+      EXPECT_LE(exact[i] - cut[i], n * kernel_peak * std::exp(-c * c / 2) + 1e-18);
+    }
+    EXPECT_LT(worst, std::exp(-c * c / 2) * 20.0) << "c = " << c;  // relative, for this fairly even swarm
+  }
+}
+
 Tube narrowing_bend(double upper_scale = 1.0) {
   return Tube(Curve({CurvePiece::arc({0, 0}, 12.0, -M_PI / 2, M_PI / 2)}, false),
               WidthProfile::piecewise({2.0, 16.0}, {3.0 * upper_scale, 1.2 * upper_scale}),
@@ -151,7 +195,10 @@ TEST(DensityError, MatchesAFineRiemannSum) {
       const double e = kernel_density(pos, robots, Vec2(x, y), 2.0).rho - 3.0 / r.A;
       sum += e * e * (r.l_f - r.l_b) / n * 6.0 / m;
     }
-  EXPECT_NEAR(density_l2_error(t, r, pos, robots, 2.0), std::sqrt(sum), 1e-5 * std::sqrt(sum));
+  NeighborGrid grid;
+  grid.build(pos, robots, 0.5 * kErrorCutoff * 2.0);
+  std::vector<double> scratch;
+  EXPECT_NEAR(density_l2_error(t, r, pos, robots, 2.0, grid, 1, scratch), std::sqrt(sum), 1e-5 * std::sqrt(sum));
 }
 
 }  // namespace

@@ -15,7 +15,8 @@ std::pair<Vec2, std::vector<ContactEvent>> drive(const Scene& scene, const Vec2&
   for (int k = 0; k < steps; ++k) {
     world.set_velocity(0, velocity);
     world.step(0.01, 8, 3);
-    for (const ContactEvent& e : world.take_contacts(k * 0.01)) contacts.push_back(e);
+    contacts.insert(contacts.end(), world.contacts().begin(), world.contacts().end());
+    world.clear_contacts();
   }
   return {world.position(0), contacts};
 }
@@ -76,7 +77,8 @@ TEST(Contacts, TwoRobotsDrivenTogetherTouchAndAreRecorded) {
     world.set_velocity(0, Vec2(1.0, 0.0));
     world.set_velocity(1, Vec2(-1.0, 0.0));
     world.step(0.01, 8, 3);
-    for (const ContactEvent& e : world.take_contacts(k * 0.01)) contacts.push_back(e);
+    contacts.insert(contacts.end(), world.contacts().begin(), world.contacts().end());
+    world.clear_contacts();
   }
   ASSERT_FALSE(contacts.empty());
   EXPECT_EQ(contacts.front().kind, ContactKind::RobotRobot);

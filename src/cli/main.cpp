@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench.hpp"
 #include "output.hpp"
 #include "scene_error.hpp"
 #include "scene_loader.hpp"
@@ -126,6 +127,22 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--duration", run_opts.duration, "Override simulation.duration [s]")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--quiet,-q", quiet, "Print nothing but errors");
+  int run_threads = -1;
+  run_cmd->add_option("--threads", run_threads, "Threads for the per-robot stages (0: every core; results do not depend on it)")
+      ->check(CLI::Range(0, 256));
+
+  SceneOptions bench_opts;
+  long bench_steps = 0, bench_robots = 0;
+  int bench_threads = -1;
+  CLI::App* bench_cmd = app.add_subcommand(
+      "bench", "Time a scene without rendering; print one JSON object (stage times, Box2D alone, memory)");
+  add_scene_options(*bench_cmd, bench_opts);
+  bench_cmd->add_option("--steps", bench_steps, "Steps to time (default: the scene's whole duration)")
+      ->check(CLI::PositiveNumber);
+  bench_cmd->add_option("--threads", bench_threads, "Threads for the per-robot stages (0: every core)")
+      ->check(CLI::Range(0, 256));
+  bench_cmd->add_option("--robots", bench_robots, "Keep only the scene's first N robots (robots.limit)")
+      ->check(CLI::PositiveNumber);
 
   SceneOptions validate_opts;
   CLI::App* validate_cmd = app.add_subcommand("validate", "Load and check a scene; describe it, or say what is wrong");
@@ -144,8 +161,16 @@ int main(int argc, char** argv) {
     return kBadInput;
   }
 
+  if (run_threads >= 0) run_opts.overrides.push_back("simulation.threads=" + std::to_string(run_threads));
+  if (bench_threads >= 0) bench_opts.overrides.push_back("simulation.threads=" + std::to_string(bench_threads));
+  if (bench_robots > 0) bench_opts.overrides.push_back("robots.limit=" + std::to_string(bench_robots));
   try {
     if (*run_cmd) return run_command(run_opts, out_dir, quiet);
+    if (*bench_cmd) {
+      const Scene scene = load_scene(bench_opts.scene, bench_opts.all_overrides());
+      std::cout << to_json(scene, bench_scene(scene, bench_steps)) << "\n";
+      return 0;
+    }
     if (*validate_cmd) {
       const Scene scene = load_scene(validate_opts.scene, validate_opts.all_overrides());
       std::cout << describe(scene);

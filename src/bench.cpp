@@ -1,0 +1,112 @@
+#include "bench.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <sys/resource.h>
+
+#include <nlohmann/json.hpp>
+
+#include "simulation.hpp"
+
+namespace tubeswarm {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+long peak_rss_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss * 1024L;  // Linux reports kilobytes
+}
+
+}  // namespace
+
+BenchResult bench_scene(const Scene& scene, long steps) {
+  if (steps <= 0) steps = scene.total_steps();
+  BenchResult r;
+  r.robots = scene.robot_count();
+  auto start = std::chrono::steady_clock::now();
+  State state = initial_state(scene);
+  r.setup_seconds = seconds_since(start);
+  r.threads = state.threads;
+
+  // Commands as Box2D received them, for the replay: per step the velocity of each robot in the tube (as
+  // floats, which is what Box2D keeps), and which robots left after it.
+  std::vector<std::vector<std::pair<int, b2Vec2>>> commands;
+  std::vector<std::vector<int>> leaving;
+  commands.reserve(static_cast<size_t>(steps));
+  leaving.reserve(static_cast<size_t>(steps));
+  double stepping = 0.0;
+  for (long k = 0; k < steps; ++k) {
+    const size_t before = state.active.size();
+    r.robot_steps += static_cast<double>(before);
+    start = std::chrono::steady_clock::now();
+    step(scene, state);
+    stepping += seconds_since(start);
+    std::vector<std::pair<int, b2Vec2>> cmd;
+    cmd.reserve(before);
+    std::vector<int> left;
+    for (int i = 0; i < scene.robot_count(); ++i) {
+      if (!std::isnan(state.exit_time[i]) && state.exit_time[i] != state.time) continue;
+      cmd.emplace_back(i, b2Vec2(static_cast<float>(state.vel(0, i)), static_cast<float>(state.vel(1, i))));
+      if (!std::isnan(state.exit_time[i])) left.push_back(i);
+    }
+    commands.push_back(std::move(cmd));
+    leaving.push_back(std::move(left));
+  }
+  r.wall_seconds = stepping;
+  r.steps = steps;
+  r.peak_rss_bytes = peak_rss_bytes();
+  r.exited = state.exited();
+  r.contacts_robot_robot = state.contacts_robot_robot;
+  r.contacts_robot_wall = state.contacts_robot_wall;
+  const State::StageSeconds& t = state.stage_seconds;
+  r.projection = t.projection;
+  r.density = t.density;
+  r.control = t.control;
+  r.physics = t.physics;
+  r.contacts = t.contacts;
+  r.metrics = t.metrics;
+  state = State();  // free the run's world before the replay builds its own
+
+  PhysicsWorld world(scene);
+  const SimulationParams& sim = scene.simulation;
+  start = std::chrono::steady_clock::now();
+  for (size_t k = 0; k < commands.size(); ++k) {
+    for (const auto& [i, v] : commands[k]) world.set_velocity(i, Vec2(v.x, v.y));
+    world.step(sim.dt, sim.velocity_iterations, sim.position_iterations);
+    world.clear_contacts();
+    for (int i : leaving[k]) world.remove(i);
+  }
+  r.box2d_only_seconds = seconds_since(start);
+  return r;
+}
+
+std::string to_json(const Scene& scene, const BenchResult& r) {
+  nlohmann::ordered_json j;
+  j["scene"] = scene.name;
+  j["controller"] = to_string(scene.controller.type);
+  j["kde_cutoff"] = scene.controller.kde_cutoff;
+  j["robots"] = r.robots;
+  j["steps"] = r.steps;
+  j["threads"] = r.threads;
+  j["setup_seconds"] = r.setup_seconds;
+  j["wall_seconds"] = r.wall_seconds;
+  j["robot_steps_per_second"] = r.wall_seconds > 0.0 ? r.robot_steps / r.wall_seconds : 0.0;
+  j["step_milliseconds"] = 1e3 * r.wall_seconds / static_cast<double>(r.steps);
+  j["stage_seconds"] = {{"projection", r.projection}, {"density", r.density}, {"control", r.control},
+                        {"physics", r.physics},       {"contacts", r.contacts}, {"metrics", r.metrics}};
+  j["box2d_only_seconds"] = r.box2d_only_seconds;
+  j["step_over_box2d"] = r.box2d_only_seconds > 0.0 ? r.wall_seconds / r.box2d_only_seconds : 0.0;
+  j["peak_rss_bytes"] = r.peak_rss_bytes;
+  j["peak_rss_bytes_per_robot"] = r.robots > 0 ? r.peak_rss_bytes / r.robots : 0;
+  j["exited"] = r.exited;
+  j["contacts"] = {{"robot_robot", r.contacts_robot_robot}, {"robot_wall", r.contacts_robot_wall}};
+  return j.dump();
+}
+
+}  // namespace tubeswarm

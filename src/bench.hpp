@@ -1,0 +1,31 @@
+// tubeswarm bench: a scene's step timed stage by stage without rendering, against Box2D stepping the same
+// bodies alone with the same velocities.
+#pragma once
+
+#include <string>
+
+#include "scene.hpp"
+
+namespace tubeswarm {
+
+struct BenchResult {
+  long robots = 0;
+  long steps = 0;
+  int threads = 1;
+  double setup_seconds = 0.0;       // building the state: Box2D world, projection, first metrics
+  double wall_seconds = 0.0;        // the steps
+  double robot_steps = 0.0;         // sum over steps of the robots in the tube
+  double box2d_only_seconds = 0.0;  // the same bodies stepped by Box2D alone with the same velocities
+  long peak_rss_bytes = 0;          // after the run, before the Box2D-only replay
+  int exited = 0;
+  long contacts_robot_robot = 0, contacts_robot_wall = 0;
+  double projection = 0.0, density = 0.0, control = 0.0, physics = 0.0, contacts = 0.0, metrics = 0.0;
+};
+
+// Runs `steps` steps of the scene (its whole duration if steps <= 0).
+BenchResult bench_scene(const Scene& scene, long steps);
+
+// The result as one JSON object.
+std::string to_json(const Scene& scene, const BenchResult& r);
+
+}  // namespace tubeswarm
