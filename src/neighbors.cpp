@@ -6,11 +6,11 @@ namespace tubeswarm {
 
 namespace {
 
-// v.assign(n, value), but growing the capacity by doubling: a grid that grows a little every step as the
-// swarm spreads then stops allocating after a few steps.
+// v.assign(n, value), reserving at least `bound` the first time: a grid whose cells are bounded then
+// never reallocates as the swarm spreads.
 template <class T>
-void assign_growing(std::vector<T>& v, size_t n, const T& value) {
-  if (n > v.capacity()) v.reserve(std::max(n, 2 * v.capacity()));
+void assign_reserved(std::vector<T>& v, size_t n, size_t bound, const T& value) {
+  if (n > v.capacity()) v.reserve(std::max({n, bound, 2 * v.capacity()}));
   v.assign(n, value);
 }
 
@@ -30,7 +30,7 @@ void NeighborGrid::build(const Eigen::Matrix2Xd& pos, const std::vector<int>& ro
   items_.clear();
   if (robots.empty()) {
     nx_ = ny_ = 1;
-    assign_growing(cell_start_, 2, 0);
+    assign_reserved(cell_start_, 2, 2, 0);
     return;
   }
   Vec2 lo = pos.col(robots[0]), hi = lo;
@@ -44,7 +44,9 @@ void NeighborGrid::build(const Eigen::Matrix2Xd& pos, const std::vector<int>& ro
   origin_ = lo;
   nx_ = static_cast<int>(size.x() / cell_) + 1;
   ny_ = static_cast<int>(size.y() / cell_) + 1;
-  assign_growing(cell_start_, static_cast<size_t>(nx_) * ny_ + 1, 0);
+  // nx ny <= max_cells + nx + ny + 1 by the choice of the cell size.
+  const size_t cells = static_cast<size_t>(nx_) * ny_;
+  assign_reserved(cell_start_, cells + 1, static_cast<size_t>(max_cells) + nx_ + ny_ + 2, 0);
   cell_of_.resize(robots.size());
   for (size_t k = 0; k < robots.size(); ++k) {
     const Vec2 p = pos.col(robots[k]);
