@@ -1,28 +1,28 @@
-# 100,000 robots in a long, wide tube (140 m) that narrows twice to a single file (r = 0.9 m, a narrow
-# cross-section: r_s < r_c <= 2 r_s). A benchmark scene for large swarms: `tubeswarm bench scenes/wide_100k.yaml`.
+# 100,000 robots in a wide tube (300 m) that narrows to a single file (r = 0.9 m) ahead of the swarm, then
+# bends and narrows again. The front reaches the first narrow section after about 35 s. A benchmark scene:
+# `tubeswarm bench scenes/wide_100k.yaml --steps 30`.
 name: wide_100k
-description: 100,000 robots, a 140 m wide tube with a bend and two narrow sections
+description: 100,000 robots, a 300 m wide tube with two narrow sections and a bend
 
 tube:
   curve:
-    - line: {from: [0, 0], to: [1350, 0]}
-    - spline: {points: [[1350, 0], [1500, 30], [1650, 0]], slopes: [0, 0]}
-    - line: {to: [1900, 0]}
+    - line: {from: [0, 0], to: [800, 0]}
+    - spline: {points: [[800, 0], [900, 30], [1000, 0]], slopes: [0, 0]}
   radius:
     piecewise:
-      - {at: {x: 1350}, r: 70}
-      - {at: {x: 1500}, r: 0.9}
-      - {at: {x: 1650}, r: 70}
-      - {at: {x: 1700}, r: 70}
-      - {at: {x: 1800}, r: 0.9}
-      - {at: {x: 1880}, r: 70}
+      - {at: {x: 660}, r: 150}
+      - {at: {x: 720}, r: 0.9}
+      - {at: {x: 800}, r: 40}
+      - {at: {x: 850}, r: 40}
+      - {at: {x: 900}, r: 0.9}
+      - {at: {x: 1000}, r: 40}
 
 robots:
   safety_radius: 0.5
   avoidance_radius: 0.7
   placement:
-    # 1000 columns along x, 100 rows across: 1300 m by 129 m, 1.3 m apart.
-    - grid: {origin: [2, -64.35], rows: 100, columns: 1000, spacing: 1.3}
+    # 500 columns along x, 200 rows across: 649 m by 259 m, 1.3 m apart.
+    - grid: {origin: [2, -129.35], rows: 200, columns: 500, spacing: 1.3}
 
 controller:
   type: flow_adaptive

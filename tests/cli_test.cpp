@@ -163,3 +163,21 @@ TEST(Cli, RunWritesMetricsAndSummaryAndRefusesAFileAsOutputFolder) {
 
 }  // namespace
 }  // namespace tubeswarm
+
+namespace tubeswarm {
+namespace {
+
+TEST(Cli, BenchPrintsOneJsonObjectWithStageTimesBox2DAloneAndMemory) {
+  const test::CommandResult r =
+      test::run_tubeswarm("bench " + test::source_path("scenes/paper_narrow.yaml") + " --steps 50 --threads 1 --robots 20");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* key : {"\"robots\":20", "\"steps\":50", "\"threads\":1", "\"wall_seconds\":", "\"robot_steps_per_second\":",
+                          "\"stage_seconds\":{\"projection\":", "\"density\":", "\"control\":", "\"physics\":",
+                          "\"contacts\":", "\"metrics\":", "\"box2d_only_seconds\":", "\"peak_rss_bytes\":"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1);  // one line
+  EXPECT_EQ(test::run_tubeswarm("bench " + test::source_path("scenes/paper_narrow.yaml") + " --robots 26").status, 2);
+}
+
+}  // namespace
+}  // namespace tubeswarm
