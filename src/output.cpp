@@ -40,11 +40,16 @@ void prepare_output_dir(const std::string& dir) {
     throw std::runtime_error("the output folder " + dir + " is a file, not a folder");
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create the output folder " + dir + ": " + ec.message());
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw std::runtime_error("cannot write into the output folder " + dir + ": " + std::strerror(errno));
+  // Probe by writing, before any work: access() says yes to root even where nothing can be written.
+  const std::string probe = (fs::path(dir) / ".tubeswarm-write-probe").string();
+  FILE* f = std::fopen(probe.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write into the output folder " + dir + ": " + std::strerror(errno));
+  std::fclose(f);
+  std::remove(probe.c_str());
 }
 
-std::string summary_json(const Scene& scene, const State& state, double wall_seconds, bool completed) {
+std::string summary_json(const Scene& scene, const State& state, double wall_seconds, bool completed,
+                         const std::string& stopped_by) {
   nlohmann::ordered_json j;
   j["scene"] = scene.name;
   j["source"] = scene.source;
@@ -89,13 +94,17 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["tube"] = {{"length", scene.tube.length()}, {"area", scene.tube.area()}, {"closed", scene.tube.closed()}};
   j["wall_seconds"] = wall_seconds;
   j["completed"] = completed;
+  if (!stopped_by.empty()) j["stopped_by"] = stopped_by;
+  if (state.fault.raised)
+    j["fault"] = {{"step", state.fault.step}, {"t", static_cast<double>(state.fault.step) * scene.simulation.dt},
+                  {"robot", state.fault.robot}, {"stage", state.fault.stage}, {"what", state.fault.what}};
   return j.dump(2) + "\n";
 }
 
 void write_run_outputs(const std::string& dir, const Scene& scene, const State& state, double wall_seconds,
-                       bool completed) {
+                       bool completed, const std::string& stopped_by) {
   write_atomically((fs::path(dir) / "metrics.csv").string(), metrics_csv(state.rows));
-  write_atomically((fs::path(dir) / "summary.json").string(), summary_json(scene, state, wall_seconds, completed));
+  write_atomically((fs::path(dir) / "summary.json").string(), summary_json(scene, state, wall_seconds, completed, stopped_by));
 }
 
 }  // namespace tubeswarm

@@ -13,13 +13,15 @@ namespace tubeswarm {
 void write_atomically(const std::string& path, const std::string& content);
 
 // summary.json as text.
-std::string summary_json(const Scene& scene, const State& state, double wall_seconds, bool completed);
+// `stopped_by` names what ended an incomplete run ("SIGINT", "SIGTERM"), if anything did.
+std::string summary_json(const Scene& scene, const State& state, double wall_seconds, bool completed,
+                         const std::string& stopped_by = "");
 
 // Creates `dir` (and parents) for outputs; throws std::runtime_error saying why it cannot.
 void prepare_output_dir(const std::string& dir);
 
 // Writes DIR/metrics.csv and DIR/summary.json.
 void write_run_outputs(const std::string& dir, const Scene& scene, const State& state, double wall_seconds,
-                       bool completed);
+                       bool completed, const std::string& stopped_by = "");
 
 }  // namespace tubeswarm

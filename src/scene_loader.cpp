@@ -1,6 +1,7 @@
 #include "scene_loader.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -33,6 +34,28 @@ std::string fmt(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + "
 double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
 double radians(double deg) { return deg * std::numbers::pi / 180.0; }
 
+// A point [x, y] with both coordinates within kMaxCoordinate.
+Vec2 bounded_point(const YamlValue& v) {
+  const Vec2 p = v.vec2();
+  if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    v.fail("coordinates must be within " + fmt(kMaxCoordinate) + " m of the origin, got " + fmt(p));
+  return p;
+}
+
+// A positive length within kMaxCoordinate.
+double bounded_length(const YamlValue& v) {
+  const double x = v.positive();
+  if (x > kMaxCoordinate) v.fail("expected at most " + fmt(kMaxCoordinate) + " m, got " + v.shown());
+  return x;
+}
+
+// The entries of a list with at most kMaxListEntries of them.
+std::vector<YamlValue> bounded_items(const YamlValue& v, size_t min_count) {
+  if (v.is_sequence() && v.node().size() > static_cast<size_t>(kMaxListEntries))
+    v.fail("has " + std::to_string(v.node().size()) + " entries, more than the " + std::to_string(kMaxListEntries) + " allowed");
+  return v.items(min_count);
+}
+
 // Column offset of an expression error inside its YAML scalar (past an opening quote, at most its end).
 int expression_column(const YamlValue& v, const ExpressionError& e) {
   const int length = static_cast<int>(v.node().Scalar().size());
@@ -48,7 +71,7 @@ struct CurveEnd {
 
 class SceneReader {
  public:
-  explicit SceneReader(YamlSource& source) : source_(source) {}
+  SceneReader(YamlSource& source, const SceneLimits& limits) : source_(source), limits_(limits) {}
   Scene read(const YAML::Node& root);
 
  private:
@@ -72,6 +95,7 @@ class SceneReader {
   void check_initial_swarm(const Scene& s) const;
 
   YamlSource& source_;
+  SceneLimits limits_;
   std::vector<YamlValue> robot_origin_;  // the placement entry each robot came from
 };
 
@@ -80,6 +104,7 @@ Scene SceneReader::read(const YAML::Node& root) {
   if (!root.IsDefined() || root.IsNull())
     top.fail("the scene is empty: expected a mapping with the fields tube and robots");
   YamlMap m(top);
+  m.reject_unknown({"name", "description", "tube", "robots", "controller", "simulation", "output"});
   Scene s;
   s.source = source_.file;
   s.name = std::filesystem::path(source_.file).stem().string();
@@ -148,7 +173,10 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
 
 void SceneReader::read_simulation(YamlMap& m, Scene& s) {
   SimulationParams& p = s.simulation;
-  p.dt = m.positive("dt", p.dt);
+  if (auto v = m.get("dt")) {
+    p.dt = v->positive();
+    if (p.dt > 1.0) v->fail("expected a time step of at most 1 s, got " + v->shown());
+  }
   p.duration = m.positive("duration", p.duration);
   if (auto v = m.get("seed")) p.seed = static_cast<std::uint64_t>(v->integer(0, 1L << 53));
   if (auto v = m.get("velocity_iterations")) p.velocity_iterations = static_cast<int>(v->integer(1, 1000));
@@ -214,7 +242,7 @@ Curve SceneReader::read_curve(const YamlValue& v, bool closed) {
   std::vector<CurvePiece> pieces;
   CurveEnd end;
   Vec2 first_point = Vec2::Zero(), first_tangent = Vec2::Zero();
-  for (const YamlValue& item : v.items(1)) {
+  for (const YamlValue& item : bounded_items(v, 1)) {
     std::vector<CurvePiece> more = read_piece(item, end);
     const CurveFrame start = more.front().frame(0.0);
     if (!pieces.empty()) {
@@ -235,6 +263,13 @@ Curve SceneReader::read_curve(const YamlValue& v, bool closed) {
       if (p.length() <= kJoinTolerance) item.fail("has zero length");
       pieces.push_back(std::move(p));
     }
+    if (static_cast<long>(pieces.size()) > kMaxPieces)
+      item.fail("the curve has more than " + std::to_string(kMaxPieces) + " pieces (splines and polylines count each segment)");
+    double length = 0.0;
+    for (const CurvePiece& p : pieces) length += p.length();
+    if (length > limits_.max_tube_length)
+      item.fail("the curve is " + fmt(length) + " m long by here, more than the " + fmt(limits_.max_tube_length) +
+                " m a tube may be");
     const CurveFrame last = pieces.back().frame(pieces.back().length());
     end = {true, last.point, last.tangent};
   }
@@ -266,7 +301,7 @@ std::vector<CurvePiece> SceneReader::read_piece(const YamlValue& v, CurveEnd& en
 }
 
 Vec2 SceneReader::start_point(YamlMap& m, const CurveEnd& end, const std::string& piece) {
-  if (auto from = m.get("from")) return from->vec2();
+  if (auto from = m.get("from")) return bounded_point(*from);
   if (!end.defined) m.value().fail("the first piece of the curve needs 'from': the " + piece + "'s start point [x, y]");
   return end.point;
 }
@@ -275,7 +310,7 @@ std::vector<CurvePiece> SceneReader::read_line(YamlMap& m, CurveEnd& end) {
   const Vec2 from = start_point(m, end, "line");
   if (m.has("to") && m.has("length")) m.value().fail("give either 'to' or 'length', not both");
   if (auto to = m.get("to")) {
-    const Vec2 p = to->vec2();
+    const Vec2 p = bounded_point(*to);
     if ((p - from).norm() <= kJoinTolerance) to->fail("the line ends where it starts, " + fmt(from) + ": zero length");
     return {CurvePiece::line(from, p)};
   }
@@ -283,7 +318,7 @@ std::vector<CurvePiece> SceneReader::read_line(YamlMap& m, CurveEnd& end) {
   Vec2 t = end.tangent;
   if (auto h = m.get("heading")) t = Vec2(std::cos(radians(h->number())), std::sin(radians(h->number())));
   else if (!end.defined) m.value().fail("a first line given by 'length' needs 'heading' (degrees from +x)");
-  return {CurvePiece::line(from, from + length.positive() * t)};
+  return {CurvePiece::line(from, from + bounded_length(length) * t)};
 }
 
 std::vector<CurvePiece> SceneReader::read_arc(YamlMap& m, CurveEnd& end) {
@@ -291,7 +326,7 @@ std::vector<CurvePiece> SceneReader::read_arc(YamlMap& m, CurveEnd& end) {
   Vec2 t = end.tangent;
   if (auto h = m.get("heading")) t = Vec2(std::cos(radians(h->number())), std::sin(radians(h->number())));
   else if (!end.defined) m.value().fail("a first arc needs 'heading': its start direction in degrees from +x");
-  const double radius = m.require("radius", "the arc's radius in metres").positive();
+  const double radius = bounded_length(m.require("radius", "the arc's radius in metres"));
   const YamlValue angle_v = m.require("angle", "the turn in degrees, positive to the left (counter-clockwise)");
   const double angle = angle_v.number();
   if (angle == 0.0 || std::abs(angle) > 360.0) angle_v.fail("expected a turn in degrees, non-zero and at most 360 in size, got " + angle_v.shown());
@@ -304,9 +339,10 @@ std::vector<CurvePiece> SceneReader::read_arc(YamlMap& m, CurveEnd& end) {
 std::vector<CurvePiece> SceneReader::read_polyline(YamlMap& m, CurveEnd& end) {
   const YamlValue points_v = m.require("points", "a list of at least two points [x, y]");
   std::vector<Vec2> p;
-  for (const YamlValue& item : points_v.items(2)) p.push_back(item.vec2());
+  for (const YamlValue& item : bounded_items(points_v, 2)) p.push_back(bounded_point(item));
   (void)end;
   const double r = m.get("corner_radius") ? m.get("corner_radius")->at_least(0.0) : 0.0;
+  if (r > kMaxCoordinate) m.get("corner_radius")->fail("expected at most " + fmt(kMaxCoordinate) + " m");
   for (size_t k = 0; k + 1 < p.size(); ++k)
     if ((p[k + 1] - p[k]).norm() <= kJoinTolerance)
       points_v.items()[k + 1].fail("repeats the previous point " + fmt(p[k]) + ": degenerate polyline");
@@ -347,8 +383,8 @@ std::vector<CurvePiece> SceneReader::read_polyline(YamlMap& m, CurveEnd& end) {
 std::vector<CurvePiece> SceneReader::read_spline(YamlMap& m, CurveEnd&) {
   const YamlValue points_v = m.require("points", "a list of at least two points [x, y]");
   std::vector<Vec2> p;
-  const std::vector<YamlValue> items = points_v.items(2);
-  for (const YamlValue& item : items) p.push_back(item.vec2());
+  const std::vector<YamlValue> items = bounded_items(points_v, 2);
+  for (const YamlValue& item : items) p.push_back(bounded_point(item));
   const std::string form = m.get("form") ? m.get("form")->choice({"y_of_x", "parametric"}) : "y_of_x";
   if (form == "y_of_x") {
     for (size_t k = 1; k < p.size(); ++k)
@@ -388,7 +424,7 @@ std::vector<CurvePiece> SceneReader::read_parametric(YamlMap& m) {
   if (sr.size() != 2) range.fail("expected [s0, s1]");
   const double s0 = sr[0].number(), s1 = sr[1].number();
   if (!(s1 > s0)) range.fail("expected s1 > s0, got [" + fmt(s0) + ", " + fmt(s1) + "]");
-  const long segments = m.get("segments") ? m.get("segments")->integer(1, 100000) : kDefaultParametricSegments;
+  const long segments = m.get("segments") ? m.get("segments")->integer(1, kMaxPieces) : kDefaultParametricSegments;
   auto compile = [](const YamlValue& v) {
     try {
       return Expression(v.text(), "s", {{"pi", std::numbers::pi}});
@@ -400,6 +436,8 @@ std::vector<CurvePiece> SceneReader::read_parametric(YamlMap& m) {
   auto at = [&](double s) {
     const Vec2 p(fx(s), fy(s));
     if (!p.allFinite()) m.value().fail("the curve is not finite at s = " + fmt(s) + ": " + fmt(p));
+    if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+      m.value().fail("the curve leaves the " + fmt(kMaxCoordinate) + " m around the origin at s = " + fmt(s) + ": " + fmt(p));
     return p;
   };
   const double ds = (s1 - s0) / static_cast<double>(segments);
@@ -436,16 +474,16 @@ double SceneReader::read_position(const YamlValue& v, const Curve& curve) {
 }
 
 Vec2 SceneReader::read_point(const YamlValue& v, const Curve& curve) {
-  if (v.is_sequence()) return v.vec2();
+  if (v.is_sequence()) return bounded_point(v);
   YamlMap m(v);
   const double l = read_position(m.require("on_curve", "a position on the curve: l in metres or {x: ...}"), curve);
-  const Vec2 offset = m.get("offset") ? m.get("offset")->vec2() : Vec2::Zero();
+  const Vec2 offset = m.get("offset") ? bounded_point(*m.get("offset")) : Vec2::Zero();
   m.finish();
   return curve.point(l) + offset;
 }
 
 WidthProfile SceneReader::read_width(const YamlValue& v, const Curve& curve) {
-  if (v.is_scalar()) return WidthProfile::constant(v.positive());
+  if (v.is_scalar()) return WidthProfile::constant(bounded_length(v));
   YamlMap m(v);
   const std::string kind = m.one_of({"piecewise", "table", "expression"}, "width form");
   const YamlValue body = *m.get(kind);
@@ -468,17 +506,19 @@ WidthProfile SceneReader::read_width(const YamlValue& v, const Curve& curve) {
       if (!std::isfinite(values[k]) || !std::isfinite(slopes[k]))
         body.fail("the width is not finite at l = " + fmt(l) + " m");
       if (values[k] <= 0.0) body.fail("the width must be positive, but is " + fmt(values[k]) + " m at l = " + fmt(l) + " m");
+      if (values[k] > kMaxCoordinate) body.fail("the width must be at most " + fmt(kMaxCoordinate) + " m, but is " + fmt(values[k]) + " m at l = " + fmt(l) + " m");
     }
     return WidthProfile::sampled(0.0, step, std::move(values), std::move(slopes));
   }
   std::vector<double> at, r;
-  for (const YamlValue& item : body.items(2)) {
+  for (const YamlValue& item : bounded_items(body, 2)) {
     YamlMap knot(item);
     const YamlValue pos = knot.require("at", "a position: l in metres, or {x: ...}");
     const double l = read_position(pos, curve);
     const YamlValue rv = knot.require("r", "the width in metres at this position");
     const double value = rv.number();
     if (!(value > 0.0)) rv.fail("a width must be positive, got " + rv.shown());
+    if (value > kMaxCoordinate) rv.fail("a width must be at most " + fmt(kMaxCoordinate) + " m, got " + rv.shown());
     knot.finish();
     if (!at.empty() && !(l > at.back()))
       pos.fail("positions must increase along the tube: l = " + fmt(l) + " m after l = " + fmt(at.back()) + " m");
@@ -496,7 +536,10 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
     outer.finish();
     std::vector<Vec2> placed;
     if (kind == "positions") {
-      for (const YamlValue& p : body.items(1)) {
+      if (body.is_sequence() && static_cast<long>(body.node().size()) + s.robot_count() > limits_.max_robots)
+        body.fail("asks for " + std::to_string(body.node().size() + s.robot_count()) + " robots, more than the " +
+                  std::to_string(limits_.max_robots) + " a scene may have");
+      for (const YamlValue& p : bounded_items(body, 1)) {
         placed.push_back(read_point(p, s.tube.curve()));
         robot_origin_.push_back(p);
       }
@@ -506,13 +549,14 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
       g.origin = read_point(m.require("origin", "the first robot's centre [x, y]"), s.tube.curve());
       g.rows = m.require("rows", "robots along y").integer(1, kMaxRobots);
       g.columns = m.require("columns", "robots along x").integer(1, kMaxRobots);
+      const long max_robots = limits_.max_robots;
       const YamlValue sp = m.require("spacing", "[dx, dy] in metres, or one number for both");
-      g.spacing = sp.is_scalar() ? Vec2(sp.positive(), sp.positive()) : sp.vec2();
+      g.spacing = sp.is_scalar() ? Vec2(bounded_length(sp), bounded_length(sp)) : bounded_point(sp);
       if (!(g.spacing.x() > 0.0 && g.spacing.y() > 0.0)) sp.fail("spacings must be positive");
       m.finish();
       const double total = static_cast<double>(g.rows) * static_cast<double>(g.columns) + s.robot_count();
-      if (total > kMaxRobots)
-        body.fail("asks for " + fmt(total) + " robots, more than the " + std::to_string(kMaxRobots) +
+      if (total > static_cast<double>(max_robots))
+        body.fail("asks for " + fmt(total) + " robots, more than the " + std::to_string(max_robots) +
                   " a scene may have (they would need about " + fmt(total * kBytesPerRobot / 1e9) + " GB)");
       placed = grid_positions(g);
       robot_origin_.insert(robot_origin_.end(), placed.size(), body);
@@ -521,13 +565,23 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
       RandomBlock r;
       const YamlValue count = m.require("count", "how many robots");
       r.count = count.integer(1, std::numeric_limits<long>::max());
-      if (static_cast<double>(r.count) + s.robot_count() > kMaxRobots)
+      if (static_cast<double>(r.count) + s.robot_count() > static_cast<double>(limits_.max_robots))
         count.fail("asks for " + fmt(static_cast<double>(r.count)) + " robots, more than the " +
-                   std::to_string(kMaxRobots) + " a scene may have (they would need about " +
+                   std::to_string(limits_.max_robots) + " a scene may have (they would need about " +
                    fmt(static_cast<double>(r.count) * kBytesPerRobot / 1e9) + " GB)");
       r.l_from = m.get("from") ? read_position(*m.get("from"), s.tube.curve()) : 0.0;
       r.l_to = m.get("to") ? read_position(*m.get("to"), s.tube.curve()) : s.tube.length();
       if (!(r.l_to > r.l_from)) body.fail("expected from < to along the tube");
+      // Discs pack at most pi / sqrt(12) = 0.907 of a plane's area.
+      double area = 0.0;  // of the stretch, by Gauss-Legendre over cells of at most a metre
+      const int cells = static_cast<int>(std::ceil(r.l_to - r.l_from));
+      for (int k = 0; k < cells; ++k)
+        area += gauss5([&](double l) { return s.tube.r_u(l).value + s.tube.r_d(l).value; },
+                       r.l_from + (r.l_to - r.l_from) * k / cells, r.l_from + (r.l_to - r.l_from) * (k + 1) / cells);
+      const double fits = 0.907 * area / (std::numbers::pi * s.robots.safety_radius * s.robots.safety_radius);
+      if (static_cast<double>(r.count) > fits)
+        count.fail(std::to_string(r.count) + " discs of radius r_s cannot fit between l = " + fmt(r.l_from) + " and " +
+                   fmt(r.l_to) + " m: its area of about " + fmt(area) + " m^2 holds at most " + fmt(std::floor(fits)));
       r.seed = m.get("seed") ? static_cast<std::uint64_t>(m.get("seed")->integer(0, 1L << 53)) : s.simulation.seed;
       m.finish();
       placed = random_positions(s.tube, s.walls, r, s.robots.safety_radius, s.initial_positions);
@@ -566,6 +620,12 @@ void SceneReader::check_initial_swarm(const Scene& s) const {
 }
 
 std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw SceneError(path, "", "is a folder, not a scene file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > static_cast<std::uintmax_t>(kMaxSceneBytes))
+    throw SceneError(path, "", "the scene file is " + std::to_string(size >> 20) + " MB, more than the " +
+                                   std::to_string(kMaxSceneBytes >> 20) + " MB a scene may be");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path, "", std::string("cannot read the scene file: ") + std::strerror(errno));
   std::ostringstream text;
@@ -575,7 +635,8 @@ std::string read_file(const std::string& path) {
 
 }  // namespace
 
-Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
+                      const SceneLimits& limits) {
   if (const size_t nul = text.find('\0'); nul != std::string::npos)
     throw SceneError(file + ":1:1", "", "not a text file (a NUL byte at offset " + std::to_string(nul) +
                                             "): expected a YAML scene");
@@ -589,7 +650,7 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   YamlSource source{file, {}};
   if (!overrides.empty() && (!root.IsDefined() || root.IsNull())) root = YAML::Node(YAML::NodeType::Map);
   for (const std::string& o : overrides) apply_override(root, o, source);
-  return SceneReader(source).read(root);
+  return SceneReader(source, limits).read(root);
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {

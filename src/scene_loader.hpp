@@ -9,14 +9,25 @@
 
 namespace tubeswarm {
 
-// Largest swarm a scene may ask for; bigger ones are refused before anything is allocated.
-inline constexpr long kMaxRobots = 2'000'000;
+// Limits that keep a hostile scene from making the loader hang or allocate without bound.
+inline constexpr long kMaxRobots = 2'000'000;          // bigger swarms are refused before anything is allocated
+inline constexpr double kMaxTubeLength = 10'000.0;     // [m]
+inline constexpr double kMaxCoordinate = 1e6;          // [m] largest |x|, |y|, radius or width
+inline constexpr long kMaxPieces = 10'000;             // curve pieces after expansion (splines, polylines, ...)
+inline constexpr long kMaxListEntries = 100'000;       // points of a piece, knots of a width
+inline constexpr long kMaxSceneBytes = 64L << 20;      // the scene file
+
+// Limits of one load, the defaults above unless a caller (such as the fuzzer) asks for tighter ones.
+struct SceneLimits {
+  long max_robots = kMaxRobots;
+  double max_tube_length = kMaxTubeLength;  // [m]
+};
 
 // Loads the scene file at `path`; `overrides` are --set texts "path.to.field=value".
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // Loads a scene from YAML text; `file` names it in messages.
 Scene load_scene_text(const std::string& text, const std::string& file,
-                      const std::vector<std::string>& overrides = {});
+                      const std::vector<std::string>& overrides = {}, const SceneLimits& limits = {});
 
 }  // namespace tubeswarm

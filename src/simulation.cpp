@@ -34,6 +34,18 @@ double section_distance(const Tube& tube, const Curvilinear& q) {
   return q.lambda >= 0.0 ? tube.r_u(q.l).value - q.lambda : tube.r_d(q.l).value + q.lambda;
 }
 
+// Raises a fault for the first robot in the tube whose value is not finite; false if there is one.
+template <class Value>
+bool all_finite(State& state, const char* stage, const char* what, Value&& value) {
+  if (state.fault.raised) return false;
+  for (int i : state.active) {
+    if (std::isfinite(value(i))) continue;
+    state.fault = {true, state.step, i, stage, what};
+    return false;
+  }
+  return true;
+}
+
 void robots_l(const State& state, std::vector<double>& l) {
   l.clear();
   for (int i : state.active) l.push_back(state.coord[i].l);
@@ -211,25 +223,33 @@ void record_metrics(const Scene& scene, State& state) {
 
 void step(const Scene& scene, State& state) {
   State::StageSeconds& t = state.stage_seconds;
+  auto coord = [&](int i) { return state.coord[i].l + state.coord[i].lambda; };
   timed(t.projection, [&] { project_robots(scene, state); });
+  if (!all_finite(state, "projection", "its curvilinear coordinates <l, lambda> are not finite", coord)) return;
   timed(t.density, [&] { estimate_density(scene, state); });
-  timed(t.control, [&] {
-    compute_control(scene, state);
-    apply_control(scene, state);
-  });
+  if (!all_finite(state, "density", "its density estimate rho_hat or its gradient is not finite",
+                  [&](int i) { return state.rho_hat[i] + state.grad_rho_hat.col(i).sum() + state.grad_rho_d.col(i).sum(); }))
+    return;
+  timed(t.control, [&] { compute_control(scene, state); });
+  if (!all_finite(state, "control", "its commanded velocity is not finite", [&](int i) { return state.vel.col(i).sum(); }))
+    return;  // before Box2D sees it
+  timed(t.control, [&] { apply_control(scene, state); });
   timed(t.physics, [&] { step_physics(scene, state); });
+  if (!all_finite(state, "physics", "its position after the Box2D step is not finite", [&](int i) { return state.pos.col(i).sum(); }))
+    return;
   timed(t.projection, [&] { remove_exits(scene, state); });
   timed(t.contacts, [&] { record_contacts(scene, state); });
   timed(t.metrics, [&] { record_metrics(scene, state); });
 }
 
-bool run(const Scene& scene, State& state, const std::function<bool(const State&)>& keep_going) {
+RunOutcome run(const Scene& scene, State& state, const std::function<bool(const State&)>& keep_going) {
   const long steps = scene.total_steps();
   while (state.step < steps) {
-    if (keep_going && !keep_going(state)) return false;
+    if (keep_going && !keep_going(state)) return RunOutcome::Stopped;
     step(scene, state);
+    if (state.fault.raised) return RunOutcome::Fault;
   }
-  return true;
+  return RunOutcome::Completed;
 }
 
 }  // namespace tubeswarm

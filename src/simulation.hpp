@@ -24,7 +24,13 @@ void record_metrics(const Scene& scene, State& state);    // running minima; a r
 // Advances the state by one step of scene.simulation.dt.
 void step(const Scene& scene, State& state);
 
-// Steps until the duration is reached or keep_going returns false; true when the duration was reached.
-bool run(const Scene& scene, State& state, const std::function<bool(const State&)>& keep_going = {});
+enum class RunOutcome {
+  Completed,  // the duration was reached
+  Stopped,    // keep_going said stop (an interrupt)
+  Fault,      // a robot's state became non-finite: state.fault says where
+};
+
+// Steps until the duration is reached, keep_going returns false, or a fault is raised.
+RunOutcome run(const Scene& scene, State& state, const std::function<bool(const State&)>& keep_going = {});
 
 }  // namespace tubeswarm

@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,6 +49,15 @@ struct State {
   double min_robot_distance = std::numeric_limits<double>::infinity();  // [m] centre to centre
   double min_wall_distance = std::numeric_limits<double>::infinity();   // [m] centre to wall curves
   double min_section_wall_distance = std::numeric_limits<double>::infinity();  // [m] d_t, along C(l)
+
+  // A runtime fault (style.md 7): a robot's state became non-finite. The run stops at the step it happened.
+  struct Fault {
+    bool raised = false;
+    long step = 0;
+    int robot = -1;
+    std::string stage;  // "projection", "density", "control" or "physics"
+    std::string what;
+  } fault;
 
   std::vector<MetricsRow> rows;  // one per output step
   std::unique_ptr<PhysicsWorld> physics;

@@ -10,6 +10,7 @@ namespace tubeswarm {
 namespace {
 
 constexpr long kAttemptsPerRobot = 2000;     // random placement gives up after count * this
+constexpr long kMaxMisses = 200'000;         // ... or after this many failed attempts in a row
 constexpr double kPlacementMargin = 1e-3;    // [m] extra clearance from walls and neighbours
 
 // Buckets of centres by cell of side `cell`, for overlap queries.
@@ -60,7 +61,8 @@ std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const R
   std::mt19937_64 rng(block.seed);
   std::vector<Vec2> out;
   const long attempts = block.count * kAttemptsPerRobot;
-  for (long a = 0; a < attempts && static_cast<long>(out.size()) < block.count; ++a) {
+  long misses = 0;
+  for (long a = 0; a < attempts && misses < kMaxMisses && static_cast<long>(out.size()) < block.count; ++a, ++misses) {
     const double l = block.l_from + (block.l_to - block.l_from) * uniform(rng);
     const double ru = tube.r_u(l).value, rd = tube.r_d(l).value;
     const double lambda = -rd + (ru + rd) * uniform(rng);
@@ -74,6 +76,7 @@ std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const R
     if (index.near(p, min_distance)) continue;
     index.add(p, static_cast<int>(existing.size() + out.size()));
     out.push_back(p);
+    misses = -1;  // the loop's ++ makes it 0
   }
   return out;
 }

@@ -214,6 +214,18 @@ void YamlMap::finish() const {
   }
 }
 
+void YamlMap::reject_unknown(const std::vector<std::string>& known) const {
+  for (const std::string& k : known) queried_.insert(k);
+  for (const auto& [key, node] : keys_) {
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string hint;
+    if (auto near = did_you_mean(key, known)) hint = " (did you mean " + quoted(*near) + "?)";
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    value_.child(node, key).fail("unknown field " + quoted(key) + hint + "; the fields here are " + list);
+  }
+}
+
 std::optional<std::string> did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
   std::optional<std::string> best;
   size_t best_d = std::max<size_t>(2, word.size() / 3) + 1;

@@ -70,6 +70,8 @@ class YamlMap {
   // Exactly one of the keys must be present; returns it (used for tagged pieces).
   std::string one_of(const std::vector<std::string>& keys, const std::string& what);
   void finish() const;
+  // Fails on a key that is none of `known` (with did-you-mean), before any field is read.
+  void reject_unknown(const std::vector<std::string>& known) const;
 
  private:
   YamlValue value_;

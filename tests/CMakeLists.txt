@@ -16,6 +16,7 @@ set(TUBESWARM_TESTS
   scale_test
   scenario_test
   scene_loader_test
+  signal_test
   swarm_test
   tube_test
   walls_test

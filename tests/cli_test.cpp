@@ -1,6 +1,7 @@
 // The command line as a user meets it: bad scenes get file:line:col, the field and exit status 2.
+#include <algorithm>
 #include <filesystem>
-#include <regex>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -11,14 +12,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct BadScene {
-  const char* name;
-  const char* yaml;
-  const char* where;     // "line:col" of the offending value or key
-  const char* field;     // the field named in the message
-  const char* says;      // part of what it says
-};
-
 constexpr const char* kGood = R"(tube:
   curve:
     - line: {from: [0, 0], to: [20, 0]}
@@ -28,74 +21,87 @@ robots:
     - positions: [[2, 0], [4, 0]]
 )";
 
-const BadScene kBadScenes[] = {
-    {"wrong_type", "controller: {k1: fast}\n", "1:18", "controller.k1", "expected a number, got 'fast'"},
-    {"quoted_number", "controller: {k1: \"2\"}\n", "1:18", "controller.k1", "quoted string"},
-    {"missing_field", "tube:\n  radius: 2\nrobots:\n  placement: []\n", "2:3", "tube", "missing field 'curve'"},
-    {"unknown_key", "controller:\n  kl: 2\n", "2:3", "controller.kl", "did you mean 'k1'?"},
-    {"negative_width", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: -2\nrobots:\n  placement: [{positions: [[2, 0]]}]\n",
-     "4:11", "tube.radius", "expected a positive number"},
-    {"avoidance_not_above_safety", "robots:\n  safety_radius: 0.5\n  avoidance_radius: 0.4\n  placement: []\ntube: {}\n",
-     "3:21", "robots.avoidance_radius", "must be larger than safety_radius"},
-    {"overlapping_robots", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: 2\nrobots:\n  placement:\n    - positions: [[2, 0], [2.5, 0]]\n",
-     "7:27", "robots.placement[0].positions[1]", "overlap"},
-    {"robot_outside", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: 2\nrobots:\n  placement:\n    - positions: [[2, 5]]\n",
-     "7:19", "robots.placement[0].positions[0]", "outside the tube"},
-    {"robot_touching_wall", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: 2\nrobots:\n  placement:\n    - positions: [[2, 1.8]]\n",
-     "7:19", "robots.placement[0].positions[0]", "from the wall"},
-    {"not_regular", "tube:\n  curve:\n    - arc: {from: [0, 0], heading: 0, radius: 1, angle: 90}\n  radius: 1.5\nrobots:\n  placement: [{positions: [[0.3, 0]]}]\n",
-     "2:3", "tube", "not regular"},
-    {"bad_expression", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  upper: 2\n  lower: {expression: \"1 + \"}\nrobots:\n  placement: [{positions: [[2, 0]]}]\n",
-     "5:28", "tube.lower.expression", "bad expression"},
-    {"yaml_syntax", "tube: [1, 2\nrobots: 3\n", "2:7", "", "YAML syntax error"},
-    {"duplicate_key", "controller: {k1: 1, k1: 2}\n", "1:21", "controller.k1", "duplicate field 'k1'"},
-    {"unknown_piece", "tube:\n  curve:\n    - lien: {from: [0, 0], to: [20, 0]}\n  radius: 2\nrobots:\n  placement: []\n",
-     "3:7", "tube.curve[0]", "did you mean 'line'?"},
-    {"pieces_apart", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n    - line: {from: [21, 0], to: [30, 0]}\n  radius: 2\nrobots:\n  placement: []\n",
-     "4:7", "tube.curve[1]", "must join"},
-    {"corner", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n    - line: {to: [30, 5]}\n  radius: 2\nrobots:\n  placement: []\n",
-     "4:7", "tube.curve[1]", "must be C^1"},
-    {"empty_file", "", "1:1", "", "the scene is empty"},
-    {"nan_literal", "controller: {k1: .nan}\n", "1:18", "controller.k1", "finite number"},
-    {"infinite_literal", "simulation: {dt: -.inf}\n", "1:18", "simulation.dt", "finite number"},
-    {"spline_x_backwards", "tube:\n  curve:\n    - spline: {points: [[0, 0], [10, 1], [5, 0]]}\n  radius: 2\nrobots:\n  placement: []\n",
-     "3:42", "tube.curve[0].spline.points[2]", "x must increase"},
-    {"loop_not_closed", "tube:\n  closed: true\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: 2\nrobots:\n  placement: []\n",
-     "4:5", "tube.curve", "not at its start"},
-    {"position_off_curve", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: {piecewise: [{at: 0, r: 2}, {at: {x: 80}, r: 1}]}\nrobots:\n  placement: []\n",
-     "4:48", "tube.radius.piecewise[1].at.x", "never reaches x = 80"},
-    {"unknown_controller", "controller: {type: flow}\n", "1:20", "controller.type", "expected one of flow_adaptive, baseline"},
-    {"too_narrow", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: 0.4\nrobots:\n  placement: []\n",
-     "2:3", "tube", "too narrow"},
-    {"huge_swarm", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: 2\nrobots:\n  placement:\n    - grid: {origin: [1, 0], rows: 100000, columns: 10000, spacing: 1.1}\n",
-     "7:13", "robots.placement[0].grid", "would need about 1024 GB"},
-    {"fractional_rows", "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: 2\nrobots:\n  placement:\n    - grid: {origin: [1, 0], rows: 2.5, columns: 2, spacing: 1.1}\n",
-     "7:36", "robots.placement[0].grid.rows", "whole number"},
+// The rows of a tab-separated file under tests/bad_scenes, comments left out.
+std::vector<std::vector<std::string>> table(const std::string& name) {
+  std::istringstream in(test::read_file(test::source_path("tests/bad_scenes/" + name)));
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, '\t');) cells.push_back(cell);
+    cells.resize(4);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// Runs tubeswarm from the repository root, as docs/reliability.md shows it.
+test::CommandResult run_at_root(const std::string& args) {
+  return test::run_tubeswarm_in(test::source_path(""), args);
+}
+
+struct BadScene {
+  std::string name, where, field, says;
 };
+
+std::vector<BadScene> bad_scenes() {
+  std::vector<BadScene> out;
+  for (const auto& r : table("expected.tsv")) out.push_back({r[0], r[1], r[2], r[3]});
+  return out;
+}
 
 void PrintTo(const BadScene& bad, std::ostream* os) { *os << bad.name; }
 
 class BadSceneTest : public ::testing::TestWithParam<BadScene> {};
 
+// Each scene in tests/bad_scenes is refused with file:line:col, the field and exit status 2; run refuses it
+// the same way and leaves no output folder behind.
 TEST_P(BadSceneTest, IsRefusedWithPositionFieldAndExitStatusTwo) {
   const BadScene& bad = GetParam();
-  const fs::path dir = test::temp_dir(bad.name);
-  const std::string file = test::write_file(dir / "scene.yaml", bad.yaml);
-  const test::CommandResult r = test::run_tubeswarm("validate " + file);
+  const std::string file = "tests/bad_scenes/" + bad.name + ".yaml";
+  const test::CommandResult r = run_at_root("validate " + file);
   EXPECT_EQ(r.status, 2) << r.output;
   std::string prefix = "tubeswarm: " + file + ":" + bad.where + ": ";
-  if (*bad.field) prefix += std::string(bad.field) + ": ";
+  if (!bad.field.empty()) prefix += bad.field + ": ";
   EXPECT_EQ(r.output.rfind(prefix, 0), 0u) << "expected it to start with\n  " << prefix << "\ngot\n  " << r.output;
   EXPECT_NE(r.output.find(bad.says), std::string::npos) << r.output;
-  // run refuses it the same way, and leaves no output folder behind.
-  const test::CommandResult run = test::run_tubeswarm("run " + file + " --out " + (dir / "out").string());
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+  const fs::path dir = test::temp_dir(bad.name);
+  const test::CommandResult run = run_at_root("run " + file + " --out " + (dir / "out").string());
   EXPECT_EQ(run.status, 2);
   EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Cli, BadSceneTest, ::testing::ValuesIn(kBadScenes),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Cli, BadSceneTest, ::testing::ValuesIn(bad_scenes()),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(Cli, BadCommandLinesAreRefusedWithExitStatusTwo) {
+  for (const auto& row : table("commands.tsv")) {
+    const test::CommandResult r = run_at_root(row[1]);
+    EXPECT_EQ(std::to_string(r.status), row[2]) << row[0] << ": " << r.output;
+    EXPECT_NE(r.output.find(row[3]), std::string::npos) << row[0] << ": " << r.output;
+  }
+}
+
+// docs/reliability.md shows, for every bad input above, exactly what the user sees.
+TEST(Cli, ReliabilityDocShowsWhatEachBadInputPrints) {
+  const std::string doc = test::read_file(test::source_path("docs/reliability.md"));
+  auto first_line = [](const std::string& s) { return s.substr(0, s.find('\n')); };
+  auto escaped = [](std::string s) {  // as a Markdown table cell shows it
+    for (size_t k = 0; (k = s.find('|', k)) != std::string::npos; k += 2) s.replace(k, 1, "\\|");
+    return s;
+  };
+  for (const BadScene& bad : bad_scenes()) {
+    const std::string line = first_line(run_at_root("validate tests/bad_scenes/" + bad.name + ".yaml").output);
+    EXPECT_NE(doc.find(escaped(line)), std::string::npos) << "docs/reliability.md lacks: " << line;
+  }
+  for (const auto& row : table("commands.tsv")) {
+    const std::string line = first_line(run_at_root(row[1]).output);
+    EXPECT_NE(doc.find(escaped(line)), std::string::npos) << "docs/reliability.md lacks: " << line;
+  }
+}
 
 TEST(Cli, BadSetValueNamesTheCommandLine) {
   const fs::path dir = test::temp_dir("set");
@@ -108,22 +114,6 @@ TEST(Cli, BadSetValueNamesTheCommandLine) {
   EXPECT_EQ(typo.status, 2);
   EXPECT_NE(typo.output.find("did you mean 'k4'?"), std::string::npos) << typo.output;
   fs::remove_all(dir);
-}
-
-TEST(Cli, BinaryFileIsNotAScene) {
-  const fs::path dir = test::temp_dir("binary");
-  const std::string file = test::write_file(dir / "scene.yaml", std::string("\x7f" "ELF\0\0\x01", 7));
-  const test::CommandResult r = test::run_tubeswarm("validate " + file);
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find(file + ":1:1: not a text file"), std::string::npos) << r.output;
-  fs::remove_all(dir);
-}
-
-TEST(Cli, MissingFileAndBadArgumentsExitTwo) {
-  EXPECT_EQ(test::run_tubeswarm("validate /nonexistent/scene.yaml").status, 2);
-  EXPECT_EQ(test::run_tubeswarm("run").status, 2);
-  EXPECT_EQ(test::run_tubeswarm("frobnicate").status, 2);
-  EXPECT_EQ(test::run_tubeswarm("run " + test::source_path("scenes/paper_narrow.yaml") + " --out /tmp/x --controller pid").status, 2);
 }
 
 TEST(Cli, HelpAnswersForTheToolAndEachCommand) {

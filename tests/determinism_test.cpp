@@ -70,3 +70,27 @@ TEST(Determinism, TwoRunsWriteByteIdenticalOutputsApartFromWallSeconds) {
 
 }  // namespace
 }  // namespace tubeswarm
+
+namespace tubeswarm {
+namespace {
+
+TEST(Determinism, OutputsAreByteIdenticalOnOneAndTwoThreads) {
+  // 2500 robots: the per-robot stages do split across threads.
+  const fs::path dir = test::temp_dir("threads");
+  const std::string scene = test::write_file(dir / "s.yaml",
+      "tube:\n  curve:\n    - line: {from: [0, 0], to: [200, 0]}\n  radius: 40\n"
+      "robots:\n  placement:\n    - grid: {origin: [2, -32], rows: 50, columns: 50, spacing: 1.3}\n"
+      "controller: {h: 1}\nsimulation: {duration: 0.4}\n");
+  for (const char* t : {"1", "2"}) {
+    const test::CommandResult r =
+        test::run_tubeswarm("run " + scene + " -q --threads " + t + " --out " + (dir / t).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  EXPECT_EQ(test::read_file(dir / "1" / "metrics.csv"), test::read_file(dir / "2" / "metrics.csv"));
+  EXPECT_EQ(without_wall_seconds(test::read_file(dir / "1" / "summary.json")),
+            without_wall_seconds(test::read_file(dir / "2" / "summary.json")));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tubeswarm

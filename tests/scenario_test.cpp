@@ -16,7 +16,7 @@ struct Outcome {
 Outcome run_paper(const std::string& controller) {
   const Scene scene = load_scene(test::source_path("scenes/paper_narrow.yaml"), {"controller.type=" + controller});
   State state = initial_state(scene);
-  EXPECT_TRUE(run(scene, state));
+  EXPECT_EQ(run(scene, state), RunOutcome::Completed);
   const double amd = amd_mean(state.rows, 5.0);
   return {std::move(state), amd};
 }

@@ -53,9 +53,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs the tubeswarm executable with `args` (already shell-quoted).
-inline CommandResult run_tubeswarm(const std::string& args) {
-  const std::string cmd = std::string(TUBESWARM_EXE) + " " + args + " 2>&1";
+// Runs the tubeswarm executable with `args` (already shell-quoted), in folder `dir` if one is given.
+inline CommandResult run_tubeswarm_in(const std::string& dir, const std::string& args) {
+  const std::string cmd = (dir.empty() ? "" : "cd '" + dir + "' && ") + std::string(TUBESWARM_EXE) + " " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   CommandResult r;
   std::array<char, 4096> buf;
@@ -65,6 +65,8 @@ inline CommandResult run_tubeswarm(const std::string& args) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+inline CommandResult run_tubeswarm(const std::string& args) { return run_tubeswarm_in("", args); }
 
 inline std::string source_path(const std::string& relative) {
   return std::string(TUBESWARM_SOURCE_DIR) + "/" + relative;

@@ -7,6 +7,7 @@ packages=(
   libbox2d-dev libeigen3-dev libyaml-cpp-dev libmuparser-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
+  clang libclang-rt-14-dev
   python3
 )
 

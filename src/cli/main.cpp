@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <csignal>
+
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +23,20 @@ namespace {
 using namespace tubeswarm;
 
 constexpr int kBadInput = 2;            // exit status for any bad input
+constexpr int kRuntimeFault = 3;        // exit status when a robot's state became non-finite
+
+// The signal that asked the run to stop (SIGINT, SIGTERM), or 0. Signals are process-wide by nature.
+volatile std::sig_atomic_t stop_signal = 0;
+
+void on_stop_signal(int signo) { stop_signal = signo; }
+
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
 constexpr double kProgressSeconds = 0.5;  // [s] between progress updates on a terminal
 
 struct SceneOptions {
@@ -81,7 +97,8 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   const bool terminal = !quiet && ::isatty(STDERR_FILENO);
   auto last = start;
   State state = initial_state(scene);
-  const bool completed = run(scene, state, [&](const State& s) {
+  const RunOutcome outcome = run(scene, state, [&](const State& s) {
+    if (stop_signal != 0) return false;
     if (terminal) {
       const auto now = std::chrono::steady_clock::now();
       if (std::chrono::duration<double>(now - last).count() > kProgressSeconds) {
@@ -94,7 +111,23 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   });
   if (terminal) std::fprintf(stderr, "\r%60s\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_run_outputs(out_dir, scene, state, wall, completed);
+  const bool completed = outcome == RunOutcome::Completed;
+  const std::string stopped_by = outcome != RunOutcome::Stopped ? "" : stop_signal == SIGINT ? "SIGINT" : "SIGTERM";
+  write_run_outputs(out_dir, scene, state, wall, completed, stopped_by);
+  if (outcome == RunOutcome::Fault) {
+    std::fprintf(stderr,
+                 "tubeswarm: %s: the run stopped at step %ld (t = %g s) in the %s stage: robot %d: %s; wrote "
+                 "%s/metrics.csv and %s/summary.json up to t = %g s, marked incomplete\n",
+                 scene.source.c_str(), state.fault.step, static_cast<double>(state.fault.step) * scene.simulation.dt,
+                 state.fault.stage.c_str(), state.fault.robot, state.fault.what.c_str(), out_dir.c_str(),
+                 out_dir.c_str(), state.time);
+    return kRuntimeFault;
+  }
+  if (outcome == RunOutcome::Stopped) {
+    std::fprintf(stderr, "tubeswarm: stopped by %s at t = %g s; wrote %s/metrics.csv and %s/summary.json, marked incomplete\n",
+                 stopped_by.c_str(), state.time, out_dir.c_str(), out_dir.c_str());
+    return 128 + stop_signal;
+  }
   if (!quiet) {
     std::printf("%s (%s): %d robots, %d exited by t = %.2f s; contacts robot-robot %ld, robot-wall %ld; "
                 "min robot distance %.4f m, min wall distance %.4f m; %.3f s\n",
@@ -109,6 +142,7 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  install_stop_handlers();
   CLI::App app{
       "tubeswarm: robot swarms through virtual tubes under the flow-adaptive distribution controller\n"
       "(Zhang et al. 2025), on Box2D disc robots whose contacts check the controller's safety.",
@@ -148,6 +182,16 @@ int main(int argc, char** argv) {
   CLI::App* validate_cmd = app.add_subcommand("validate", "Load and check a scene; describe it, or say what is wrong");
   add_scene_options(*validate_cmd, validate_opts);
 
+  if (argc > 1 && argv[1][0] != '-') {  // name an unknown command, rather than CLI11's "A subcommand is required"
+    const std::string command = argv[1];
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == command;
+    if (!known) {
+      std::cerr << "tubeswarm: unknown command '" << command << "'; the commands are run, validate and bench "
+                << "(tubeswarm --help)\n";
+      return kBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

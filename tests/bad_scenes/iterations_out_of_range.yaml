@@ -1,0 +1,1 @@
+simulation: {velocity_iterations: 0}

@@ -1,0 +1,7 @@
+tube:
+  closed: true
+  curve:
+    - line: {from: [0, 0], to: [20, 0]}
+  radius: 2
+robots:
+  placement: []

@@ -1,0 +1,4 @@
+tube:
+  radius: 2
+robots:
+  placement: []

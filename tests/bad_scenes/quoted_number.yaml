@@ -1,0 +1,1 @@
+controller: {k1: "2"}

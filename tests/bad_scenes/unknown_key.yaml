@@ -1,0 +1,2 @@
+controller:
+  kl: 2

@@ -1,0 +1,6 @@
+tube:
+  curve:
+    - lien: {from: [0, 0], to: [20, 0]}
+  radius: 2
+robots:
+  placement: []

@@ -1,0 +1,2 @@
+robot:
+  safety_radius: 0.5

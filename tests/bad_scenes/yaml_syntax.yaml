@@ -1,0 +1,2 @@
+tube: [1, 2
+robots: 3

@@ -1,0 +1,102 @@
+// Interrupted and faulted runs leave outputs that say exactly how far they got.
+#include <csignal>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+extern char** environ;
+
+namespace tubeswarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Starts `tubeswarm run SCENE --out DIR -q`, sends `signo` `delay` after the run began (the output folder
+// appears once the scene is loaded: loading takes longer under the sanitizers), and returns its exit status.
+int run_and_signal(const std::string& scene, const fs::path& out, int signo, std::chrono::milliseconds delay) {
+  const std::string exe = TUBESWARM_EXE, dir = out.string();
+  std::vector<std::string> args{exe, "run", scene, "--out", dir, "-q"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  for (int k = 0; k < 6000 && !fs::exists(out); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(delay);
+  kill(pid, signo);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status)) << "it must exit, not die by the signal";
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Every line of metrics.csv is a whole row: the header's 9 fields, times increasing, none past t_reached.
+void expect_whole_rows(const fs::path& csv, double t_reached) {
+  std::istringstream in(test::read_file(csv));
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line.rfind("t,in_tube,exited", 0), 0u);
+  double last = -1.0;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 8) << line;
+    const double t = std::stod(line.substr(0, line.find(',')));
+    EXPECT_GT(t, last);
+    EXPECT_LE(t, t_reached + 1e-9);
+    last = t;
+    ++rows;
+  }
+  EXPECT_GE(rows, 1);
+}
+
+class Interrupt : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupt, AfterASecondLeavesParseableOutputsMarkedIncomplete) {
+  const int signo = GetParam();
+  const fs::path dir = test::temp_dir("signal");
+  const int status = run_and_signal(test::source_path("scenes/wide_10k.yaml"), dir / "out", signo,
+                                    std::chrono::milliseconds(1000));
+  EXPECT_EQ(status, 128 + signo);
+  const auto summary = nlohmann::json::parse(test::read_file(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["completed"], false);
+  EXPECT_EQ(summary["stopped_by"], signo == SIGINT ? "SIGINT" : "SIGTERM");
+  const double t = summary["t_reached"].get<double>();
+  EXPECT_GT(t, 0.0);
+  EXPECT_LT(t, 60.0);
+  expect_whole_rows(dir / "out" / "metrics.csv", t);
+  for (const auto& entry : fs::directory_iterator(dir / "out"))
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "left behind: " << entry.path();
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM),
+                         [](const auto& info) { return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM"); });
+
+TEST(RuntimeFault, ANonFiniteVelocityStopsTheRunNamingRobotStepAndStage) {
+  const fs::path dir = test::temp_dir("fault");
+  // k2 = 1e308 overflows u2 between two robots within r_s + r_a of each other.
+  const std::string scene = test::write_file(dir / "nan.yaml", test::straight_tube_yaml(
+      20, 2, "    - positions: [[2, 0], [3.1, 0]]\n", "controller: {k2: 1e308}\n"));
+  const test::CommandResult r = test::run_tubeswarm("run " + scene + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("the run stopped at step 0 (t = 0 s) in the control stage: robot 0: its commanded velocity is not finite"),
+            std::string::npos) << r.output;
+  const auto summary = nlohmann::json::parse(test::read_file(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["completed"], false);
+  EXPECT_EQ(summary["fault"]["stage"], "control");
+  EXPECT_EQ(summary["fault"]["robot"], 0);
+  EXPECT_EQ(summary["fault"]["step"], 0);
+  expect_whole_rows(dir / "out" / "metrics.csv", 0.0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tubeswarm
