@@ -47,6 +47,7 @@ add_library(tubeswarm_core
   src/neighbors.cpp
   src/output.cpp
   src/physics.cpp
+  src/scene.cpp
   src/scene_loader.cpp
   src/simulation.cpp
   src/swarm.cpp

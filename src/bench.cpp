@@ -25,6 +25,32 @@ long peak_rss_bytes() {
 
 }  // namespace
 
+void CommandLog::record(const Scene& scene, const State& state) {
+  Step step;
+  step.velocities.reserve(state.active.size());
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    // In the tube during this step: still there, or left at its end.
+    const bool left_now = state.exit_time[i] == state.time;
+    if (!std::isnan(state.exit_time[i]) && !left_now) continue;
+    step.velocities.emplace_back(i, b2Vec2(static_cast<float>(state.vel(0, i)), static_cast<float>(state.vel(1, i))));
+    if (left_now) step.leaving.push_back(i);
+  }
+  steps_.push_back(std::move(step));
+}
+
+double CommandLog::replay(const Scene& scene) const {
+  PhysicsWorld world(scene);
+  const SimulationParams& sim = scene.simulation;
+  const auto start = std::chrono::steady_clock::now();
+  for (const Step& step : steps_) {
+    for (const auto& [i, v] : step.velocities) world.set_velocity(i, Vec2(v.x, v.y));
+    world.step(sim.dt, sim.velocity_iterations, sim.position_iterations);
+    world.clear_contacts();
+    for (int i : step.leaving) world.remove(i);
+  }
+  return seconds_since(start);
+}
+
 BenchResult bench_scene(const Scene& scene, long steps) {
   if (steps <= 0) steps = scene.total_steps();
   BenchResult r;
@@ -34,29 +60,14 @@ BenchResult bench_scene(const Scene& scene, long steps) {
   r.setup_seconds = seconds_since(start);
   r.threads = state.threads;
 
-  // Commands as Box2D received them, for the replay: per step the velocity of each robot in the tube (as
-  // floats, which is what Box2D keeps), and which robots left after it.
-  std::vector<std::vector<std::pair<int, b2Vec2>>> commands;
-  std::vector<std::vector<int>> leaving;
-  commands.reserve(static_cast<size_t>(steps));
-  leaving.reserve(static_cast<size_t>(steps));
+  CommandLog log;
   double stepping = 0.0;
   for (long k = 0; k < steps; ++k) {
-    const size_t before = state.active.size();
-    r.robot_steps += static_cast<double>(before);
+    r.robot_steps += static_cast<double>(state.active.size());
     start = std::chrono::steady_clock::now();
     step(scene, state);
     stepping += seconds_since(start);
-    std::vector<std::pair<int, b2Vec2>> cmd;
-    cmd.reserve(before);
-    std::vector<int> left;
-    for (int i = 0; i < scene.robot_count(); ++i) {
-      if (!std::isnan(state.exit_time[i]) && state.exit_time[i] != state.time) continue;
-      cmd.emplace_back(i, b2Vec2(static_cast<float>(state.vel(0, i)), static_cast<float>(state.vel(1, i))));
-      if (!std::isnan(state.exit_time[i])) left.push_back(i);
-    }
-    commands.push_back(std::move(cmd));
-    leaving.push_back(std::move(left));
+    log.record(scene, state);
   }
   r.wall_seconds = stepping;
   r.steps = steps;
@@ -73,16 +84,7 @@ BenchResult bench_scene(const Scene& scene, long steps) {
   r.metrics = t.metrics;
   state = State();  // free the run's world before the replay builds its own
 
-  PhysicsWorld world(scene);
-  const SimulationParams& sim = scene.simulation;
-  start = std::chrono::steady_clock::now();
-  for (size_t k = 0; k < commands.size(); ++k) {
-    for (const auto& [i, v] : commands[k]) world.set_velocity(i, Vec2(v.x, v.y));
-    world.step(sim.dt, sim.velocity_iterations, sim.position_iterations);
-    world.clear_contacts();
-    for (int i : leaving[k]) world.remove(i);
-  }
-  r.box2d_only_seconds = seconds_since(start);
+  r.box2d_only_seconds = log.replay(scene);
   return r;
 }
 

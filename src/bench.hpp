@@ -3,8 +3,13 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <box2d/box2d.h>
 
 #include "scene.hpp"
+#include "state.hpp"
 
 namespace tubeswarm {
 
@@ -20,6 +25,22 @@ struct BenchResult {
   int exited = 0;
   long contacts_robot_robot = 0, contacts_robot_wall = 0;
   double projection = 0.0, density = 0.0, control = 0.0, physics = 0.0, contacts = 0.0, metrics = 0.0;
+};
+
+// What Box2D received at each step of a run, to step the same bodies again with no controller.
+class CommandLog {
+ public:
+  // Call after each step: the velocities the robots in the tube were given, and which of them then left.
+  void record(const Scene& scene, const State& state);
+  // Wall seconds of Box2D alone stepping a fresh world of the scene through the recorded steps.
+  double replay(const Scene& scene) const;
+
+ private:
+  struct Step {
+    std::vector<std::pair<int, b2Vec2>> velocities;  // as Box2D keeps them, in floats
+    std::vector<int> leaving;
+  };
+  std::vector<Step> steps_;
 };
 
 // Runs `steps` steps of the scene (its whole duration if steps <= 0).

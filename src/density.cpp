@@ -1,10 +1,10 @@
 #include "density.hpp"
 
-#include "parallel.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include "parallel.hpp"
 
 namespace tubeswarm {
 

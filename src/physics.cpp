@@ -1,5 +1,7 @@
 #include "physics.hpp"
 
+#include <algorithm>
+
 namespace tubeswarm {
 
 namespace {

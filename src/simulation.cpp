@@ -53,12 +53,6 @@ void robots_l(const State& state, std::vector<double>& l) {
 
 }  // namespace
 
-long Scene::total_steps() const { return std::lround(simulation.duration / simulation.dt); }
-
-const char* to_string(ControllerType type) {
-  return type == ControllerType::FlowAdaptive ? "flow_adaptive" : "baseline";
-}
-
 State initial_state(const Scene& scene) {
   State s;
   const int n = scene.robot_count();

@@ -83,12 +83,11 @@ std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const R
 
 std::optional<std::pair<int, int>> first_overlap(const std::vector<Vec2>& centres, double min_distance) {
   CellIndex index(min_distance);
-  std::optional<std::pair<int, int>> first;
   for (size_t j = 0; j < centres.size(); ++j) {
     if (const auto i = index.near(centres[j], min_distance)) return std::make_pair(*i, static_cast<int>(j));
     index.add(centres[j], static_cast<int>(j));
   }
-  return first;
+  return std::nullopt;
 }
 
 }  // namespace tubeswarm
