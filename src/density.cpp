@@ -85,9 +85,64 @@ DensitySample kernel_density(const Eigen::Matrix2Xd& pos, const std::vector<int>
   return out;
 }
 
+namespace {
+
+// Chunks of the robot list whose pair sums are kept apart: fixed, so that results do not depend on threads.
+constexpr int kDensityChunks = 4;
+
+// rho_hat with a cutoff: each pair {i, j} within the radius once, from the end the grid shows it to. Robot
+// i's chunk keeps the pair's kernel for both robots: sums over the chunk's pairs, then over the chunks in
+// order, in the same sequence whatever the thread count.
+void kernel_density_pairs(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots, double inv_2h2,
+                          const KernelNeighbours& neighbours, int threads, std::vector<double>& rho,
+                          Eigen::Matrix2Xd& grad, std::vector<double>& scratch) {
+  const size_t n = static_cast<size_t>(pos.cols()), stride = 3 * n;  // per chunk: rho, grad x, grad y
+  if (scratch.size() < kDensityChunks * stride) scratch.resize(kDensityChunks * stride);
+  const size_t per_chunk = (robots.size() + kDensityChunks - 1) / kDensityChunks;
+  auto chunk = [&](size_t c) {
+    double* part = scratch.data() + c * stride;
+    for (int i : robots) part[3 * i] = part[3 * i + 1] = part[3 * i + 2] = 0.0;
+    const size_t end = std::min(robots.size(), (c + 1) * per_chunk);
+    for (size_t k = c * per_chunk; k < end; ++k) {
+      const int i = robots[k];
+      const Vec2 p = pos.col(i);
+      neighbours.grid->for_each_later_within_squared(i, neighbours.radius, [&](int j, double d2) {
+        const double w = std::exp(-d2 * inv_2h2);
+        const Vec2 d = p - pos.col(j);
+        part[3 * i] += w;
+        part[3 * j] += w;
+        part[3 * i + 1] -= w * d.x();
+        part[3 * i + 2] -= w * d.y();
+        part[3 * j + 1] += w * d.x();
+        part[3 * j + 2] += w * d.y();
+      });
+    }
+  };
+  if (threads > 1 && robots.size() >= kParallelThreshold) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (int c = 0; c < kDensityChunks; ++c) chunk(static_cast<size_t>(c));
+  } else {
+    for (int c = 0; c < kDensityChunks; ++c) chunk(static_cast<size_t>(c));
+  }
+  parallel_for(threads, robots.size(), [&](size_t k) {
+    const int i = robots[k];
+    double sum = 1.0, gx = 0.0, gy = 0.0;  // the robot's own kernel first, then the chunks in order
+    for (int c = 0; c < kDensityChunks; ++c) {
+      const double* part = scratch.data() + c * stride;
+      sum += part[3 * i];
+      gx += part[3 * i + 1];
+      gy += part[3 * i + 2];
+    }
+    rho[i] = sum;
+    grad.col(i) = Vec2(gx, gy);
+  });
+}
+
+}  // namespace
+
 void kernel_density_at_robots(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots, double h,
                               const KernelNeighbours& neighbours, int threads, std::vector<double>& rho,
-                              Eigen::Matrix2Xd& grad) {
+                              Eigen::Matrix2Xd& grad, std::vector<double>& scratch) {
   const double inv_2h2 = 1.0 / (2.0 * h * h);
   const double norm = 1.0 / (2.0 * std::numbers::pi * static_cast<double>(robots.size()) * h * h);
   // Every robot's sum starts with its own kernel, exp(0) = 1, then adds the others in a fixed order.
@@ -110,22 +165,20 @@ void kernel_density_at_robots(const Eigen::Matrix2Xd& pos, const std::vector<int
         grad.col(j) += w * d;
       }
     }
+  } else if (neighbours.grid) {
+    kernel_density_pairs(pos, robots, inv_2h2, neighbours, threads, rho, grad, scratch);
   } else {
     parallel_for(threads, robots.size(), [&](size_t k) {
       const int i = robots[k];
       const Vec2 p = pos.col(i);
       double sum = 1.0;
       Vec2 g = Vec2::Zero();
-      auto add = [&](int j, double d2) {
-        const double w = std::exp(-d2 * inv_2h2);
+      for (int j : robots) {
+        if (j == i) continue;
+        const Vec2 d = p - pos.col(j);
+        const double w = std::exp(-d.squaredNorm() * inv_2h2);
         sum += w;
-        g -= w * (p - pos.col(j));
-      };
-      if (neighbours.grid) {
-        neighbours.grid->for_each_near_squared(p, neighbours.radius, i, add);
-      } else {
-        for (int j : robots)
-          if (j != i) add(j, (p - pos.col(j)).squaredNorm());
+        g -= w * d;
       }
       rho[i] = sum;
       grad.col(i) = g;

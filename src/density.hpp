@@ -41,9 +41,12 @@ struct KernelNeighbours {
 
 // rho_hat and grad rho_hat at each of the robots themselves, into rho[i] and grad.col(i), on `threads`
 // threads. Each robot's sum runs in a fixed order, so the result does not depend on the thread count.
+// With a grid, each pair's kernel is computed once and added to both robots, into one of a fixed number of
+// partial sums (`scratch`), which are then added in order: the result depends on the chunking, which is
+// fixed, and not on the threads.
 void kernel_density_at_robots(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots, double h,
                               const KernelNeighbours& neighbours, int threads, std::vector<double>& rho,
-                              Eigen::Matrix2Xd& grad);
+                              Eigen::Matrix2Xd& grad, std::vector<double>& scratch);
 
 // rho_d(p) = r_c(l_p) / A inside R_O, 0 outside; grad rho_d = (r_c'(l_p) / A) grad l(p).
 DensitySample desired_density(const Tube& tube, const OccupiedRegion& region, const Curvilinear& q,

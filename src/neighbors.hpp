@@ -29,6 +29,11 @@ class NeighborGrid {
   // The same, passing the squared distance (no square root for sums that need none, such as kernels).
   template <class Visit>
   void for_each_near_squared(const Vec2& p, double radius, int skip, Visit&& visit) const;
+  // Calls visit(j, squared distance) once for each pair {i, j} within `radius` over all i: robot i sees the
+  // robots after it in its own cell and every robot of the cells after its own (row by row), so that every
+  // pair is met from exactly one of its two ends.
+  template <class Visit>
+  void for_each_later_within_squared(int i, double radius, Visit&& visit) const;
   // Distance from robot i to its nearest indexed neighbour (infinity when it is alone).
   double nearest_distance(int i) const;
 
@@ -56,6 +61,26 @@ void NeighborGrid::for_each_near_squared(const Vec2& p, double radius, int skip,
       for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
         const int j = items_[k];
         if (j == skip) continue;
+        const double d2 = (pos_->col(j) - p).squaredNorm();
+        if (d2 <= r2) visit(j, d2);
+      }
+    }
+  }
+}
+
+template <class Visit>
+void NeighborGrid::for_each_later_within_squared(int i, double radius, Visit&& visit) const {
+  const Vec2 p = pos_->col(i);
+  const double r2 = radius * radius;
+  const int cx = cell_x(p.x()), cy = cell_y(p.y());
+  const int x0 = cell_x(p.x() - radius), x1 = cell_x(p.x() + radius), y1 = cell_y(p.y() + radius);
+  for (int y = cy; y <= y1; ++y) {
+    for (int x = (y == cy ? cx : x0); x <= x1; ++x) {
+      const size_t c = static_cast<size_t>(y) * nx_ + x;
+      const bool own = x == cx && y == cy;  // items of a cell are in increasing robot index
+      for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        const int j = items_[k];
+        if (own && j <= i) continue;
         const double d2 = (pos_->col(j) - p).squaredNorm();
         if (d2 <= r2) visit(j, d2);
       }

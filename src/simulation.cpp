@@ -72,6 +72,7 @@ State initial_state(const Scene& scene) {
   s.scratch_l.reserve(n);
   s.scratch_nearest.assign(n, 0.0);
   s.scratch_wall.assign(n, 0.0);
+  s.scratch_density.reserve(12 * static_cast<size_t>(n));  // kDensityChunks x (rho, grad) per robot
   s.rows.reserve(static_cast<size_t>(scene.total_steps() / scene.output.every + 2));
   // Robots are placed in blocks, so each is usually near the one before: its l is the warm start.
   double guess = 0.0;
@@ -111,7 +112,7 @@ void estimate_density(const Scene& scene, State& state) {
     neighbours.grid = &state.density_grid;
   }
   kernel_density_at_robots(state.pos, state.active, c.h, neighbours, state.threads, state.rho_hat,
-                           state.grad_rho_hat);
+                           state.grad_rho_hat, state.scratch_density);
   parallel_for(state.threads, state.active.size(), [&](size_t k) {
     const int i = state.active[k];
     state.grad_rho_d.col(i) = desired_density(scene.tube, state.occupied, state.coord[i], state.frame[i]).grad;

@@ -71,6 +71,7 @@ struct State {
   // Scratch, kept between steps so that the hot path does not allocate.
   std::vector<double> scratch_l;        // l of the robots in the tube
   std::vector<double> scratch_error;    // the L2 error's partial sums
+  std::vector<double> scratch_density;  // the KDE's per-chunk pair sums
   std::vector<double> scratch_nearest;  // [m] per robot, distance to the nearest other robot
   std::vector<double> scratch_wall;     // [m] per robot, Euclidean distance to the walls
 

@@ -50,7 +50,8 @@ TEST(KernelDensity, AtTheRobotsEqualsThePointwiseSumOverTheRobotsInTheTube) {
   const std::vector<int> in_tube{0, 2, 3, 5};  // robots 1 and 4 have left
   std::vector<double> rho(6, -1.0);
   Eigen::Matrix2Xd grad = Eigen::Matrix2Xd::Zero(2, 6);
-  kernel_density_at_robots(pos, in_tube, 2.0, KernelNeighbours{}, 1, rho, grad);
+  std::vector<double> scratch;
+  kernel_density_at_robots(pos, in_tube, 2.0, KernelNeighbours{}, 1, rho, grad, scratch);
   for (int i : in_tube) {
     const DensitySample s = kernel_density(pos, in_tube, pos.col(i), 2.0);
     EXPECT_NEAR(rho[i], s.rho, 1e-15);
@@ -73,10 +74,28 @@ TEST(KernelDensity, ThePairwiseAndThePerRobotSumsGiveTheSameBits) {
   for (int i = 0; i < n; ++i) robots.push_back(i);
   std::vector<double> rho1(n), rho2(n);
   Eigen::Matrix2Xd g1(2, n), g2(2, n);
-  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 1, rho1, g1);  // pairwise
-  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 2, rho2, g2);  // per robot, 2 threads
+  std::vector<double> scratch;
+  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 1, rho1, g1, scratch);  // pairwise
+  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 2, rho2, g2, scratch);  // per robot, 2 threads
   EXPECT_EQ(rho1, rho2);
   EXPECT_TRUE((g1.array() == g2.array()).all());
+}
+
+TEST(KernelDensity, ThePairSumsWithACutoffGiveTheSameBitsOnOneAndTwoThreads) {
+  const int n = 2100;
+  const Eigen::Matrix2Xd pos = many_robots(n);
+  std::vector<int> robots;
+  for (int i = 0; i < n; ++i) robots.push_back(i);
+  NeighborGrid grid;
+  grid.build(pos, robots, 0.5 * 8.0 * 2.0);
+  std::vector<double> rho1(n), rho2(n), exact(n), scratch;
+  Eigen::Matrix2Xd g1(2, n), g2(2, n), ge(2, n);
+  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{&grid, 16.0}, 1, rho1, g1, scratch);
+  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{&grid, 16.0}, 2, rho2, g2, scratch);
+  EXPECT_EQ(rho1, rho2);
+  EXPECT_TRUE((g1.array() == g2.array()).all());
+  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 1, exact, ge, scratch);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(rho1[i], exact[i], 1e-13 * exact[i]);  // c = 8: 1.3e-14 left out
 }
 
 // What a cutoff of c bandwidths leaves out of rho_hat is at most exp(-c^2 / 2) of the kernel mass of the
@@ -88,15 +107,16 @@ TEST(KernelDensity, CutoffStaysWithinItsTruncationBound) {
   for (int i = 0; i < n; ++i) robots.push_back(i);
   std::vector<double> exact(n), cut(n);
   Eigen::Matrix2Xd ge(2, n), gc(2, n);
-  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 1, exact, ge);
+  std::vector<double> scratch;
+  kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{}, 1, exact, ge, scratch);
   for (double c : {3.0, 4.0, 5.0}) {
     NeighborGrid grid;
     grid.build(pos, robots, 0.5 * c * 2.0);
-    kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{&grid, c * 2.0}, 2, cut, gc);
+    kernel_density_at_robots(pos, robots, 2.0, KernelNeighbours{&grid, c * 2.0}, 2, cut, gc, scratch);
     const double kernel_peak = 1.0 / (2.0 * M_PI * n * 4.0);
     double worst = 0.0;
     for (int i = 0; i < n; ++i) {
-      EXPECT_LE(cut[i], exact[i]);  // it only leaves terms out
+      EXPECT_LE(cut[i], exact[i] * (1.0 + 1e-14));  // it only leaves terms out (summed in another order)
       worst = std::max(worst, (exact[i] - cut[i]) / exact[i]);
       EXPECT_LE(exact[i] - cut[i], n * kernel_peak * std::exp(-c * c / 2) + 1e-18);
     }
