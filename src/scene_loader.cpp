@@ -84,8 +84,8 @@ class SceneReader {
   std::vector<CurvePiece> read_piece(const YamlValue& v, CurveEnd& end);
   std::vector<CurvePiece> read_line(YamlMap& m, CurveEnd& end);
   std::vector<CurvePiece> read_arc(YamlMap& m, CurveEnd& end);
-  std::vector<CurvePiece> read_polyline(YamlMap& m, CurveEnd& end);
-  std::vector<CurvePiece> read_spline(YamlMap& m, CurveEnd& end);
+  std::vector<CurvePiece> read_polyline(YamlMap& m);
+  std::vector<CurvePiece> read_spline(YamlMap& m);
   std::vector<CurvePiece> read_parametric(YamlMap& m);
   Vec2 start_point(YamlMap& m, const CurveEnd& end, const std::string& piece);
   WidthProfile read_width(const YamlValue& v, const Curve& curve);
@@ -293,8 +293,8 @@ std::vector<CurvePiece> SceneReader::read_piece(const YamlValue& v, CurveEnd& en
   std::vector<CurvePiece> pieces;
   if (kind == "line") pieces = read_line(m, end);
   else if (kind == "arc") pieces = read_arc(m, end);
-  else if (kind == "polyline") pieces = read_polyline(m, end);
-  else if (kind == "spline") pieces = read_spline(m, end);
+  else if (kind == "polyline") pieces = read_polyline(m);  // starts at its first point
+  else if (kind == "spline") pieces = read_spline(m);      // likewise
   else pieces = read_parametric(m);
   m.finish();
   return pieces;
@@ -336,11 +336,10 @@ std::vector<CurvePiece> SceneReader::read_arc(YamlMap& m, CurveEnd& end) {
   return {CurvePiece::arc(center, radius, std::atan2(radial.y(), radial.x()), radians(angle))};
 }
 
-std::vector<CurvePiece> SceneReader::read_polyline(YamlMap& m, CurveEnd& end) {
+std::vector<CurvePiece> SceneReader::read_polyline(YamlMap& m) {
   const YamlValue points_v = m.require("points", "a list of at least two points [x, y]");
   std::vector<Vec2> p;
   for (const YamlValue& item : bounded_items(points_v, 2)) p.push_back(bounded_point(item));
-  (void)end;
   const double r = m.get("corner_radius") ? m.get("corner_radius")->at_least(0.0) : 0.0;
   if (r > kMaxCoordinate) m.get("corner_radius")->fail("expected at most " + fmt(kMaxCoordinate) + " m");
   for (size_t k = 0; k + 1 < p.size(); ++k)
@@ -380,7 +379,7 @@ std::vector<CurvePiece> SceneReader::read_polyline(YamlMap& m, CurveEnd& end) {
   return out;
 }
 
-std::vector<CurvePiece> SceneReader::read_spline(YamlMap& m, CurveEnd&) {
+std::vector<CurvePiece> SceneReader::read_spline(YamlMap& m) {
   const YamlValue points_v = m.require("points", "a list of at least two points [x, y]");
   std::vector<Vec2> p;
   const std::vector<YamlValue> items = bounded_items(points_v, 2);
