@@ -8,7 +8,9 @@ tools/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 
 echo "== the same tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/)"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUBESWARM_SANITIZE=ON -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
+# -O1 and no NDEBUG: quicker to build than -O2, and the assertions are checked too.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DTUBESWARM_SANITIZE=ON \
+  -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-asan -j "$(nproc)" >/dev/null
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 
