@@ -1,6 +1,7 @@
 #include "density.hpp"
 
 #include <cmath>
+#include <numeric>
 
 #include <gtest/gtest.h>
 
@@ -67,11 +68,17 @@ Eigen::Matrix2Xd many_robots(int n) {
   return pos;
 }
 
+// Robots 0 .. n - 1, all in the tube.
+std::vector<int> first_robots(int n) {
+  std::vector<int> robots(n);
+  std::iota(robots.begin(), robots.end(), 0);
+  return robots;
+}
+
 TEST(KernelDensity, ThePairwiseAndThePerRobotSumsGiveTheSameBits) {
   const int n = 2100;  // above the parallel threshold
   const Eigen::Matrix2Xd pos = many_robots(n);
-  std::vector<int> robots;
-  for (int i = 0; i < n; ++i) robots.push_back(i);
+  const std::vector<int> robots = first_robots(n);
   std::vector<double> rho1(n), rho2(n);
   Eigen::Matrix2Xd g1(2, n), g2(2, n);
   std::vector<double> scratch;
@@ -84,8 +91,7 @@ TEST(KernelDensity, ThePairwiseAndThePerRobotSumsGiveTheSameBits) {
 TEST(KernelDensity, ThePairSumsWithACutoffGiveTheSameBitsOnOneAndTwoThreads) {
   const int n = 2100;
   const Eigen::Matrix2Xd pos = many_robots(n);
-  std::vector<int> robots;
-  for (int i = 0; i < n; ++i) robots.push_back(i);
+  const std::vector<int> robots = first_robots(n);
   NeighborGrid grid;
   grid.build(pos, robots, 0.5 * 8.0 * 2.0);
   std::vector<double> rho1(n), rho2(n), exact(n), scratch;
@@ -103,8 +109,7 @@ TEST(KernelDensity, ThePairSumsWithACutoffGiveTheSameBitsOnOneAndTwoThreads) {
 TEST(KernelDensity, CutoffStaysWithinItsTruncationBound) {
   const int n = 700;
   const Eigen::Matrix2Xd pos = many_robots(n);
-  std::vector<int> robots;
-  for (int i = 0; i < n; ++i) robots.push_back(i);
+  const std::vector<int> robots = first_robots(n);
   std::vector<double> exact(n), cut(n);
   Eigen::Matrix2Xd ge(2, n), gc(2, n);
   std::vector<double> scratch;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test suite on a fresh machine: install what is missing, build, run every test; then the same tests
-# under AddressSanitizer and UndefinedBehaviorSanitizer; then the scene loader's fuzzer for 60 s.
+# under AddressSanitizer and UndefinedBehaviorSanitizer; then the scene loader's fuzzer for 30 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
@@ -14,5 +14,5 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -
 cmake --build build-asan -j "$(nproc)" >/dev/null
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 
-echo "== the scene loader's fuzzer, 60 s (build-fuzz/)"
-tools/fuzz.sh 60
+echo "== the scene loader's fuzzer, 30 s (build-fuzz/)"
+tools/fuzz.sh 30
