@@ -26,7 +26,7 @@ Vec2 u_avoid_pair(const ControllerParams& c, const RobotParams& r, const Vec2& o
 Vec2 u_keep(const ControllerParams& c, const RobotParams& r, const Tube& tube, const CurveFrame& frame,
             const Curvilinear& q) {
   const bool upper = q.lambda >= 0.0;
-  const double d_t = upper ? tube.r_u(q.l).value - q.lambda : tube.r_d(q.l).value + q.lambda;
+  const double d_t = tube.wall_gap(q);
   const Jet vt = keeping_barrier(d_t, r.safety_radius, r.avoidance_radius, c.eps_t, c.eps_s);
   const Vec2 grad_dt = upper ? Vec2(-frame.normal) : Vec2(frame.normal);  // -sign(lambda) n_c
   return -c.k3 * vt.slope * grad_dt;

@@ -37,17 +37,16 @@ OccupiedRegion occupied_region(const Tube& tube, std::vector<double>& l) {
     r.l_f = *hi;
   } else {
     // The occupied arc is the loop minus its largest empty gap.
-    std::vector<double>& s = l;
-    for (double& v : s) v = tube.curve().wrap(v);
-    std::sort(s.begin(), s.end());
-    double gap = s.front() + tube.length() - s.back();
+    for (double& v : l) v = tube.curve().wrap(v);
+    std::sort(l.begin(), l.end());
+    double gap = l.front() + tube.length() - l.back();
     size_t after = 0;
-    for (size_t k = 1; k < s.size(); ++k)
-      if (s[k] - s[k - 1] > gap) {
-        gap = s[k] - s[k - 1];
+    for (size_t k = 1; k < l.size(); ++k)
+      if (l[k] - l[k - 1] > gap) {
+        gap = l[k] - l[k - 1];
         after = k;
       }
-    r.l_b = s[after];
+    r.l_b = l[after];
     r.l_f = r.l_b + (tube.length() - gap);
   }
   r.A = tube.flow_integral(r.l_b, r.l_f);
@@ -118,12 +117,7 @@ void kernel_density_pairs(const Eigen::Matrix2Xd& pos, const std::vector<int>& r
       });
     }
   };
-  if (threads > 1 && robots.size() >= kParallelThreshold) {
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (int c = 0; c < kDensityChunks; ++c) chunk(static_cast<size_t>(c));
-  } else {
-    for (int c = 0; c < kDensityChunks; ++c) chunk(static_cast<size_t>(c));
-  }
+  parallel_for(threads, kDensityChunks, chunk, robots.size());
   parallel_for(threads, robots.size(), [&](size_t k) {
     const int i = robots[k];
     double sum = 1.0, gx = 0.0, gy = 0.0;  // the robot's own kernel first, then the chunks in order
@@ -200,9 +194,8 @@ DensitySample desired_density(const Tube& tube, const OccupiedRegion& region, co
   return out;
 }
 
-double density_l2_error(const Tube& tube, const OccupiedRegion& region, const Eigen::Matrix2Xd&,
-                        const std::vector<int>& robots, double h, const NeighborGrid& grid, int threads,
-                        std::vector<double>& scratch) {
+double density_l2_error(const Tube& tube, const OccupiedRegion& region, const std::vector<int>& robots, double h,
+                        const NeighborGrid& grid, int threads, std::vector<double>& scratch) {
   const double span = region.l_f - region.l_b;
   if (robots.empty() || region.A < kMinNormaliser) return 0.0;
   const double cell = h * kBandwidthsPerCell;

@@ -59,8 +59,7 @@ inline constexpr double kErrorCutoff = 6.0;
 // sqrt(integral over R_O of (rho_hat - rho_d)^2 dA), by Gauss-Legendre quadrature in <l, lambda> with
 // dA = (1 - kappa lambda) dl dlambda. `grid` indexes the robots (cells of at least kErrorCutoff h / 2);
 // `scratch` holds the quadrature's partial sums.
-double density_l2_error(const Tube& tube, const OccupiedRegion& region, const Eigen::Matrix2Xd& pos,
-                        const std::vector<int>& robots, double h, const NeighborGrid& grid, int threads,
-                        std::vector<double>& scratch);
+double density_l2_error(const Tube& tube, const OccupiedRegion& region, const std::vector<int>& robots, double h,
+                        const NeighborGrid& grid, int threads, std::vector<double>& scratch);
 
 }  // namespace tubeswarm

@@ -10,10 +10,11 @@ namespace tubeswarm {
 // Below this many items a stage runs on the calling thread: waking threads would cost more than it saves.
 inline constexpr std::size_t kParallelThreshold = 2048;
 
-// body(k) for every k in [0, n), on up to `threads` threads with a static schedule.
+// body(k) for every k in [0, n), on up to `threads` threads with a static schedule. `work` is the number of
+// robots the loop covers, for the threshold, when its items are chunks of robots rather than robots.
 template <class Body>
-void parallel_for(int threads, std::size_t n, Body&& body) {
-  if (threads <= 1 || n < kParallelThreshold) {  // a plain loop: even a one-thread OpenMP region costs
+void parallel_for(int threads, std::size_t n, Body&& body, std::size_t work = 0) {
+  if (threads <= 1 || (work ? work : n) < kParallelThreshold) {  // a plain loop: even a one-thread OpenMP region costs
     for (std::size_t k = 0; k < n; ++k) body(k);
     return;
   }

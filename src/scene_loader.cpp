@@ -56,6 +56,13 @@ std::vector<YamlValue> bounded_items(const YamlValue& v, size_t min_count) {
   return v.items(min_count);
 }
 
+// Refuses a placement that would bring the swarm to more than max_robots, before allocating it.
+void check_robot_budget(const YamlValue& at, double total, long max_robots) {
+  if (total > static_cast<double>(max_robots))
+    at.fail("asks for " + fmt(total) + " robots in all, more than the " + std::to_string(max_robots) +
+            " a scene may have (they would need about " + fmt(total * kBytesPerRobot / 1e9) + " GB)");
+}
+
 // Column offset of an expression error inside its YAML scalar (past an opening quote, at most its end).
 int expression_column(const YamlValue& v, const ExpressionError& e) {
   const int length = static_cast<int>(v.node().Scalar().size());
@@ -535,9 +542,8 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
     outer.finish();
     std::vector<Vec2> placed;
     if (kind == "positions") {
-      if (body.is_sequence() && static_cast<long>(body.node().size()) + s.robot_count() > limits_.max_robots)
-        body.fail("asks for " + std::to_string(body.node().size() + s.robot_count()) + " robots, more than the " +
-                  std::to_string(limits_.max_robots) + " a scene may have");
+      if (body.is_sequence())
+        check_robot_budget(body, static_cast<double>(body.node().size() + s.robot_count()), limits_.max_robots);
       for (const YamlValue& p : bounded_items(body, 1)) {
         placed.push_back(read_point(p, s.tube.curve()));
         robot_origin_.push_back(p);
@@ -548,15 +554,13 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
       g.origin = read_point(m.require("origin", "the first robot's centre [x, y]"), s.tube.curve());
       g.rows = m.require("rows", "robots along y").integer(1, kMaxRobots);
       g.columns = m.require("columns", "robots along x").integer(1, kMaxRobots);
-      const long max_robots = limits_.max_robots;
+
       const YamlValue sp = m.require("spacing", "[dx, dy] in metres, or one number for both");
       g.spacing = sp.is_scalar() ? Vec2(bounded_length(sp), bounded_length(sp)) : bounded_point(sp);
       if (!(g.spacing.x() > 0.0 && g.spacing.y() > 0.0)) sp.fail("spacings must be positive");
       m.finish();
       const double total = static_cast<double>(g.rows) * static_cast<double>(g.columns) + s.robot_count();
-      if (total > static_cast<double>(max_robots))
-        body.fail("asks for " + fmt(total) + " robots, more than the " + std::to_string(max_robots) +
-                  " a scene may have (they would need about " + fmt(total * kBytesPerRobot / 1e9) + " GB)");
+      check_robot_budget(body, total, limits_.max_robots);
       placed = grid_positions(g);
       robot_origin_.insert(robot_origin_.end(), placed.size(), body);
     } else {
@@ -564,10 +568,7 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
       RandomBlock r;
       const YamlValue count = m.require("count", "how many robots");
       r.count = count.integer(1, std::numeric_limits<long>::max());
-      if (static_cast<double>(r.count) + s.robot_count() > static_cast<double>(limits_.max_robots))
-        count.fail("asks for " + fmt(static_cast<double>(r.count)) + " robots, more than the " +
-                   std::to_string(limits_.max_robots) + " a scene may have (they would need about " +
-                   fmt(static_cast<double>(r.count) * kBytesPerRobot / 1e9) + " GB)");
+      check_robot_budget(count, static_cast<double>(r.count) + s.robot_count(), limits_.max_robots);
       r.l_from = m.get("from") ? read_position(*m.get("from"), s.tube.curve()) : 0.0;
       r.l_to = m.get("to") ? read_position(*m.get("to"), s.tube.curve()) : s.tube.length();
       if (!(r.l_to > r.l_from)) body.fail("expected from < to along the tube");

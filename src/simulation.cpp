@@ -29,11 +29,6 @@ void timed(double& seconds, Stage&& stage) {
   seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// d_t: distance to the wall on the robot's side, along its cross-section.
-double section_distance(const Tube& tube, const Curvilinear& q) {
-  return q.lambda >= 0.0 ? tube.r_u(q.l).value - q.lambda : tube.r_d(q.l).value + q.lambda;
-}
-
 // Raises a fault for the first robot in the tube whose value is not finite; false if there is one.
 template <class Value>
 bool all_finite(State& state, const char* stage, const char* what, Value&& value) {
@@ -180,7 +175,7 @@ void record_metrics(const Scene& scene, State& state) {
   // Euclidean wall distance from above, so the smallest d_t caps every robot's wall search.
   state.grid.build(state.pos, state.active, scene.robots.safety_radius + scene.robots.avoidance_radius);
   double section_min = INFINITY;
-  for (int i : state.active) section_min = std::min(section_min, section_distance(scene.tube, state.coord[i]));
+  for (int i : state.active) section_min = std::min(section_min, scene.tube.wall_gap(state.coord[i]));
   parallel_for(state.threads, state.active.size(), [&](size_t k) {
     const int i = state.active[k];
     state.scratch_nearest[i] = state.grid.nearest_distance(i);
@@ -209,8 +204,8 @@ void record_metrics(const Scene& scene, State& state) {
   const OccupiedRegion region = occupied_region(scene.tube, state.scratch_l);
   const double h = scene.controller.h;
   state.density_grid.build(state.pos, state.active, 0.5 * kErrorCutoff * h);
-  row.density_l2_error = density_l2_error(scene.tube, region, state.pos, state.active, h, state.density_grid,
-                                          state.threads, state.scratch_error);
+  row.density_l2_error =
+      density_l2_error(scene.tube, region, state.active, h, state.density_grid, state.threads, state.scratch_error);
   row.contacts_robot_robot = state.contacts_robot_robot;
   row.contacts_robot_wall = state.contacts_robot_wall;
   state.rows.push_back(row);

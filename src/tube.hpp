@@ -58,6 +58,10 @@ class Tube {
     return frame.tangent / (1.0 - frame.curvature * lambda);
   }
   Vec2 grad_l(const Curvilinear& q) const { return grad_l(frame(q.l), q.lambda); }
+  // d_t: distance from <l, lambda> to the wall on its side, along the cross-section C(l).
+  double wall_gap(const Curvilinear& q) const {
+    return q.lambda >= 0.0 ? r_u(q.l).value - q.lambda : r_d(q.l).value + q.lambda;
+  }
   // Is <l, lambda> inside the tube (0 <= l <= L on an open tube, -r_d <= lambda <= r_u)?
   bool contains(const Curvilinear& q) const;
 

@@ -202,28 +202,25 @@ std::string YamlMap::one_of(const std::vector<std::string>& keys, const std::str
   return present[0];
 }
 
+void YamlMap::fail_unknown(const std::string& key, const YAML::Node& node,
+                           const std::vector<std::string>& known) const {
+  std::string hint;
+  if (auto near = did_you_mean(key, known)) hint = " (did you mean " + quoted(*near) + "?)";
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  value_.child(node, key).fail("unknown field " + quoted(key) + hint + "; the fields here are " + list);
+}
+
 void YamlMap::finish() const {
   const std::vector<std::string> known(queried_.begin(), queried_.end());
-  for (const auto& [key, node] : keys_) {
-    if (used_.count(key)) continue;
-    std::string hint;
-    if (auto near = did_you_mean(key, known)) hint = " (did you mean " + quoted(*near) + "?)";
-    std::string list;
-    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-    value_.child(node, key).fail("unknown field " + quoted(key) + hint + "; the fields here are " + list);
-  }
+  for (const auto& [key, node] : keys_)
+    if (!used_.count(key)) fail_unknown(key, node, known);
 }
 
 void YamlMap::reject_unknown(const std::vector<std::string>& known) const {
   for (const std::string& k : known) queried_.insert(k);
-  for (const auto& [key, node] : keys_) {
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    std::string hint;
-    if (auto near = did_you_mean(key, known)) hint = " (did you mean " + quoted(*near) + "?)";
-    std::string list;
-    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-    value_.child(node, key).fail("unknown field " + quoted(key) + hint + "; the fields here are " + list);
-  }
+  for (const auto& [key, node] : keys_)
+    if (std::find(known.begin(), known.end(), key) == known.end()) fail_unknown(key, node, known);
 }
 
 std::optional<std::string> did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {

@@ -74,6 +74,9 @@ class YamlMap {
   void reject_unknown(const std::vector<std::string>& known) const;
 
  private:
+  [[noreturn]] void fail_unknown(const std::string& key, const YAML::Node& node,
+                                 const std::vector<std::string>& known) const;
+
   YamlValue value_;
   std::vector<std::pair<std::string, YAML::Node>> keys_;  // as written, with their key nodes
   std::set<std::string> used_;                            // keys read

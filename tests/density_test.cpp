@@ -223,7 +223,7 @@ TEST(DensityError, MatchesAFineRiemannSum) {
   NeighborGrid grid;
   grid.build(pos, robots, 0.5 * kErrorCutoff * 2.0);
   std::vector<double> scratch;
-  EXPECT_NEAR(density_l2_error(t, r, pos, robots, 2.0, grid, 1, scratch), std::sqrt(sum), 1e-5 * std::sqrt(sum));
+  EXPECT_NEAR(density_l2_error(t, r, robots, 2.0, grid, 1, scratch), std::sqrt(sum), 1e-5 * std::sqrt(sum));
 }
 
 }  // namespace
