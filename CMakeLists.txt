@@ -31,6 +31,10 @@ find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Threads for the per-robot stages; without OpenMP (clang's libomp is not installed) they run serially.
 find_package(OpenMP)
 
@@ -62,8 +66,41 @@ target_link_libraries(tubeswarm_core
   PRIVATE yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)
 target_compile_options(tubeswarm_core PRIVATE -Wall -Wextra -Wpedantic $<$<NOT:$<TARGET_EXISTS:OpenMP::OpenMP_CXX>>:-Wno-unknown-pragmas>)
 
-add_executable(tubeswarm src/cli/main.cpp)
-target_link_libraries(tubeswarm PRIVATE tubeswarm_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The renderer: OSMesa frames, PNG files, ffmpeg videos. Its shaders are embedded from shaders/ at build time.
+set(TUBESWARM_SHADERS
+  shaders/disc.frag shaders/disc.vert shaders/field.frag shaders/field.vert shaders/kernel.frag
+  shaders/kernel.vert shaders/shape.frag shaders/shape.vert shaders/text.frag shaders/text.vert)
+list(TRANSFORM TUBESWARM_SHADERS PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE shader_paths)
+string(REPLACE ";" "|" shader_list "${shader_paths}")  # one shell word
+set(embedded_shaders ${PROJECT_BINARY_DIR}/generated/embedded_shaders.cpp)
+add_custom_command(
+  OUTPUT ${embedded_shaders}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded_shaders} "-DSHADERS=${shader_list}"
+          -P ${PROJECT_SOURCE_DIR}/tools/embed_shaders.cmake
+  DEPENDS ${shader_paths} ${PROJECT_SOURCE_DIR}/tools/embed_shaders.cmake
+  COMMENT "Embedding shaders/ into the executable"
+  VERBATIM)
+add_library(tubeswarm_render
+  src/render/camera.cpp
+  src/render/colour_map.cpp
+  src/render/font.cpp
+  src/render/frame_renderer.cpp
+  src/render/gl_context.cpp
+  src/render/image.cpp
+  src/render/recording.cpp
+  src/render/shader_program.cpp
+  src/render/video_encoder.cpp
+  ${embedded_shaders}
+)
+target_link_libraries(tubeswarm_render PUBLIC tubeswarm_core PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype)
+target_compile_options(tubeswarm_render PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/plots.cpp)
+target_link_libraries(tubeswarm PRIVATE tubeswarm_core tubeswarm_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The plotting script beside the executable, so it is found wherever the executable is run from.
+add_custom_command(TARGET tubeswarm POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/tools/plots.py $<TARGET_FILE_DIR:tubeswarm>/plots.py)
 target_compile_options(tubeswarm PRIVATE -Wall -Wextra -Wpedantic)
 
 if(TUBESWARM_FUZZ)

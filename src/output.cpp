@@ -49,7 +49,7 @@ void prepare_output_dir(const std::string& dir) {
 }
 
 std::string summary_json(const Scene& scene, const State& state, double wall_seconds, bool completed,
-                         const std::string& stopped_by) {
+                         const std::string& stopped_by, const std::string& render) {
   nlohmann::ordered_json j;
   j["scene"] = scene.name;
   j["source"] = scene.source;
@@ -60,6 +60,7 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["steps"] = state.step;
   j["seed"] = scene.simulation.seed;
   j["robots"] = scene.robot_count();
+  j["safety_radius"] = scene.robots.safety_radius;
   j["exited"] = state.exited();
   nlohmann::json exits = nlohmann::json::array();
   std::vector<double> times;
@@ -98,13 +99,14 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   if (state.fault.raised)
     j["fault"] = {{"step", state.fault.step}, {"t", static_cast<double>(state.fault.step) * scene.simulation.dt},
                   {"robot", state.fault.robot}, {"stage", state.fault.stage}, {"what", state.fault.what}};
+  if (!render.empty()) j["render"] = nlohmann::ordered_json::parse(render);
   return j.dump(2) + "\n";
 }
 
 void write_run_outputs(const std::string& dir, const Scene& scene, const State& state, double wall_seconds,
-                       bool completed, const std::string& stopped_by) {
+                       bool completed, const std::string& stopped_by, const std::string& render) {
   write_atomically((fs::path(dir) / "metrics.csv").string(), metrics_csv(state.rows));
-  write_atomically((fs::path(dir) / "summary.json").string(), summary_json(scene, state, wall_seconds, completed, stopped_by));
+  write_atomically((fs::path(dir) / "summary.json").string(), summary_json(scene, state, wall_seconds, completed, stopped_by, render));
 }
 
 }  // namespace tubeswarm

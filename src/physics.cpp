@@ -83,4 +83,12 @@ void PhysicsWorld::remove(int robot) {
   bodies_[robot] = nullptr;
 }
 
+bool PhysicsWorld::touching(int robot) const {
+  const b2Body* body = bodies_[static_cast<size_t>(robot)];
+  if (body == nullptr) return false;
+  for (const b2ContactEdge* e = body->GetContactList(); e != nullptr; e = e->next)
+    if (e->contact->IsTouching()) return true;
+  return false;
+}
+
 }  // namespace tubeswarm

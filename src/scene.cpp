@@ -10,4 +10,15 @@ const char* to_string(ControllerType type) {
   return type == ControllerType::FlowAdaptive ? "flow_adaptive" : "baseline";
 }
 
+const char* to_string(DensityLayer layer) {
+  switch (layer) {
+    case DensityLayer::Density: return "density";
+    case DensityLayer::Error: return "error";
+    case DensityLayer::None: return "none";
+  }
+  return "?";
+}
+
+const char* to_string(CameraMode mode) { return mode == CameraMode::Fit ? "fit" : "follow"; }
+
 }  // namespace tubeswarm

@@ -59,6 +59,30 @@ struct OutputParams {
   double amd_window_start = 5.0;  // [s] amd_mean averages AMD over rows with t >= this
 };
 
+// What a rendered frame shows under the robots (the `render:` block, docs/scene-format.md).
+enum class DensityLayer {
+  Density,  // the KDE rho_hat over the tube
+  Error,    // (rho_hat - rho_d) / rho_d over the occupied region R_O (the paper's Fig. E2-30)
+  None,
+};
+
+enum class CameraMode {
+  Fit,     // the whole tube, fixed
+  Follow,  // the occupied region R_O, eased from frame to frame
+};
+
+struct RenderParams {
+  int width = 1280, height = 720;  // [px], even (H.264 in yuv420p)
+  int fps = 30;                    // frames per simulated second
+  int samples = 4;                 // MSAA samples per pixel (1: no anti-aliasing)
+  DensityLayer layer = DensityLayer::Density;
+  CameraMode camera = CameraMode::Fit;
+  bool velocity_arrows = true;
+  bool hud = true;                 // text, colour bar and scale bar
+  double density_scale = 0.0;      // [1/m^2] top of the density colour bar; 0: 1.25 x the largest rho_hat at t = 0
+  double error_scale = 1.0;        // the error colour bar spans -error_scale .. +error_scale
+};
+
 struct Scene {
   std::string name;    // defaults to the file's stem
   std::string source;  // the file it was loaded from
@@ -69,11 +93,14 @@ struct Scene {
   ControllerParams controller;
   SimulationParams simulation;
   OutputParams output;
+  RenderParams render;
 
   int robot_count() const { return static_cast<int>(initial_positions.size()); }
   long total_steps() const;
 };
 
 const char* to_string(ControllerType type);
+const char* to_string(DensityLayer layer);
+const char* to_string(CameraMode mode);
 
 }  // namespace tubeswarm

@@ -85,6 +85,7 @@ class SceneReader {
   void read_controller(YamlMap& m, Scene& s);
   void read_simulation(YamlMap& m, Scene& s);
   void read_output(YamlMap& m, Scene& s);
+  void read_render(YamlMap& m, Scene& s);
   void read_robot_params(YamlMap& robots, Scene& s);
   Tube read_tube(const YamlValue& v, const RobotParams& robots);
   Curve read_curve(const YamlValue& v, bool closed);
@@ -111,7 +112,7 @@ Scene SceneReader::read(const YAML::Node& root) {
   if (!root.IsDefined() || root.IsNull())
     top.fail("the scene is empty: expected a mapping with the fields tube and robots");
   YamlMap m(top);
-  m.reject_unknown({"name", "description", "tube", "robots", "controller", "simulation", "output"});
+  m.reject_unknown({"name", "description", "tube", "robots", "controller", "simulation", "output", "render"});
   Scene s;
   s.source = source_.file;
   s.name = std::filesystem::path(source_.file).stem().string();
@@ -128,6 +129,10 @@ Scene SceneReader::read(const YAML::Node& root) {
   if (auto v = m.get("output")) {
     YamlMap c(*v);
     read_output(c, s);
+  }
+  if (auto v = m.get("render")) {
+    YamlMap c(*v);
+    read_render(c, s);
   }
   const YamlValue tube_v = m.require("tube", "the virtual tube: its curve and widths");
   const YamlValue robots_v = m.require("robots", "the swarm: radii and placement");
@@ -198,6 +203,29 @@ void SceneReader::read_simulation(YamlMap& m, Scene& s) {
 void SceneReader::read_output(YamlMap& m, Scene& s) {
   if (auto v = m.get("every")) s.output.every = static_cast<int>(v->integer(1, 1'000'000'000));
   if (auto v = m.get("amd_window_start")) s.output.amd_window_start = v->at_least(0.0);
+  m.finish();
+}
+
+void SceneReader::read_render(YamlMap& m, Scene& s) {
+  RenderParams& r = s.render;
+  auto even = [](const YamlValue& v, long lo, long hi) {
+    const long n = v.integer(lo, hi);
+    if (n % 2 != 0) v.fail("expected an even number of pixels (H.264 in yuv420p halves it), got " + v.shown());
+    return static_cast<int>(n);
+  };
+  if (auto v = m.get("width")) r.width = even(*v, kMinFrameSize, kMaxFrameWidth);
+  if (auto v = m.get("height")) r.height = even(*v, kMinFrameSize, kMaxFrameHeight);
+  if (auto v = m.get("fps")) r.fps = static_cast<int>(v->integer(1, kMaxFps));
+  if (auto v = m.get("samples")) r.samples = std::stoi(v->choice({"1", "2", "4", "8"}));
+  if (auto v = m.get("layer")) {
+    const std::string layer = v->choice({"density", "error", "none"});
+    r.layer = layer == "density" ? DensityLayer::Density : layer == "error" ? DensityLayer::Error : DensityLayer::None;
+  }
+  if (auto v = m.get("camera")) r.camera = v->choice({"fit", "follow"}) == "fit" ? CameraMode::Fit : CameraMode::Follow;
+  if (auto v = m.get("velocity_arrows")) r.velocity_arrows = v->boolean();
+  if (auto v = m.get("hud")) r.hud = v->boolean();
+  if (auto v = m.get("density_scale")) r.density_scale = v->positive();
+  if (auto v = m.get("error_scale")) r.error_scale = v->positive();
   m.finish();
 }
 

@@ -16,6 +16,10 @@ inline constexpr double kMaxCoordinate = 1e6;          // [m] largest |x|, |y|, 
 inline constexpr long kMaxPieces = 10'000;             // curve pieces after expansion (splines, polylines, ...)
 inline constexpr long kMaxListEntries = 100'000;       // points of a piece, knots of a width
 inline constexpr long kMaxSceneBytes = 64L << 20;      // the scene file
+inline constexpr long kMinFrameSize = 32;              // [px] a rendered frame's width or height
+inline constexpr long kMaxFrameWidth = 7680;           // [px] 8K
+inline constexpr long kMaxFrameHeight = 4320;
+inline constexpr long kMaxFps = 240;
 
 // Limits of one load, the defaults above unless a caller (such as the fuzzer) asks for tighter ones.
 struct SceneLimits {

@@ -8,7 +8,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  python3
+  libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core ffmpeg
+  python3 python3-matplotlib
 )
 
 missing=()

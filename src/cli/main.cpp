@@ -1,8 +1,11 @@
 // tubeswarm: the command line. Thin: parse arguments, load the scene, run, write outputs.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,20 +16,22 @@
 #include <CLI/CLI.hpp>
 
 #include "bench.hpp"
+#include "cli/commands.hpp"
 #include "output.hpp"
+#include "render/recording.hpp"
+#include "render/video_encoder.hpp"
 #include "scene_error.hpp"
 #include "scene_loader.hpp"
 #include "simulation.hpp"
 
+namespace tubeswarm::cli {
+volatile std::sig_atomic_t stop_signal = 0;
+}
+
 namespace {
 
 using namespace tubeswarm;
-
-constexpr int kBadInput = 2;            // exit status for any bad input
-constexpr int kRuntimeFault = 3;        // exit status when a robot's state became non-finite
-
-// The signal that asked the run to stop (SIGINT, SIGTERM), or 0. Signals are process-wide by nature.
-volatile std::sig_atomic_t stop_signal = 0;
+using namespace tubeswarm::cli;
 
 void on_stop_signal(int signo) { stop_signal = signo; }
 
@@ -139,6 +144,196 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   return 0;
 }
 
+
+// The render block's command-line flags; each becomes a --set render.FIELD=VALUE, so that the scene
+// loader checks them as it checks the file.
+struct RenderOptions {
+  bool frames = false, no_video = false, no_plots = false;
+  std::string layer, camera;
+  int width = 0, height = 0, fps = 0, samples = 0;
+  int progress_fd = -1;  // batch's children report "t duration" lines here
+
+  void add_overrides(std::vector<std::string>& o) const {
+    if (!layer.empty()) o.push_back("render.layer=" + layer);
+    if (!camera.empty()) o.push_back("render.camera=" + camera);
+    if (width > 0) o.push_back("render.width=" + std::to_string(width));
+    if (height > 0) o.push_back("render.height=" + std::to_string(height));
+    if (fps > 0) o.push_back("render.fps=" + std::to_string(fps));
+    if (samples > 0) o.push_back("render.samples=" + std::to_string(samples));
+  }
+};
+
+void add_render_options(CLI::App& cmd, RenderOptions& r) {
+  cmd.add_flag("--frames", r.frames, "Also write every frame as DIR/frames/frame_NNNNN.png");
+  cmd.add_flag("--no-video", r.no_video, "Write no DIR/video.mp4 (with --frames: PNG frames only, no ffmpeg needed)");
+  cmd.add_flag("--no-plots", r.no_plots, "Make no plots in DIR/plots/");
+  cmd.add_option("--layer", r.layer, "Density layer under the robots (render.layer)")
+      ->check(CLI::IsMember({"density", "error", "none"}));
+  cmd.add_option("--camera", r.camera, "fit: the whole tube; follow: the occupied region (render.camera)")
+      ->check(CLI::IsMember({"fit", "follow"}));
+  cmd.add_option("--width", r.width, "Frame width [px], even (render.width, default 1280)");
+  cmd.add_option("--height", r.height, "Frame height [px], even (render.height, default 720)");
+  cmd.add_option("--fps", r.fps, "Frames per simulated second (render.fps, default 30)");
+  cmd.add_option("--samples", r.samples, "Anti-aliasing samples per pixel: 1, 2, 4 or 8 (render.samples, default 4)");
+}
+
+// Prints "t = ..., frame ..., ETA ..." on a terminal, or "t duration" lines to batch's progress pipe.
+class RenderProgress {
+ public:
+  RenderProgress(double duration, bool quiet, int fd)
+      : duration_(duration), terminal_(!quiet && fd < 0 && ::isatty(STDERR_FILENO)), fd_(fd) {}
+  void operator()(double t) {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_).count() < kProgressSeconds && t < duration_) return;
+    last_ = now;
+    if (fd_ >= 0) {
+      char line[64];
+      const int n = std::snprintf(line, sizeof line, "%.6g %.6g\n", t, duration_);
+      if (::write(fd_, line, static_cast<size_t>(n)) < 0) fd_ = -1;  // the batch has gone: carry on alone
+    } else if (terminal_) {
+      const double elapsed = std::chrono::duration<double>(now - start_).count();
+      const double eta = t > 0 ? elapsed * (duration_ - t) / t : 0.0;
+      std::fprintf(stderr, "\r  rendering t = %.2f / %.2f s, %3.0f%%, ETA %.0f s   ", t, duration_, 100.0 * t / duration_, eta);
+    }
+  }
+  ~RenderProgress() {
+    if (terminal_) std::fprintf(stderr, "\r%70s\r", "");
+  }
+
+ private:
+  double duration_;
+  bool terminal_;
+  int fd_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
+};
+
+// Whether a video can be made: ffmpeg on PATH. Without it, PNG frames still work (with a warning);
+// with neither, it is an error before any work.
+bool want_video(const RenderOptions& r) {
+  if (r.no_video) {
+    if (!r.frames) throw std::invalid_argument("--no-video without --frames leaves nothing to render (use `run`)");
+    return false;
+  }
+  if (find_program("ffmpeg")) return true;
+  if (!r.frames)
+    throw std::invalid_argument("ffmpeg is not on PATH, so no video can be written (apt-get install ffmpeg); "
+                                "PNG frames need no ffmpeg: add --frames --no-video");
+  std::fprintf(stderr, "tubeswarm: ffmpeg is not on PATH: no video.mp4, PNG frames only (apt-get install ffmpeg)\n");
+  return false;
+}
+
+std::string stopped_by_name() { return stop_signal == SIGINT ? "SIGINT" : stop_signal == SIGTERM ? "SIGTERM" : ""; }
+
+// Records the takes into out_dir (video, frames), reporting progress; a rendering failure is reported and
+// returns nullopt.
+std::optional<RecordingReport> record_into(std::vector<Take>& takes, const RenderOptions& r, bool video,
+                                           const std::string& out_dir, bool quiet) {
+  namespace fs = std::filesystem;
+  RecordingOptions options;
+  if (video) options.video_path = (fs::path(out_dir) / "video.mp4").string();
+  if (r.frames) {
+    options.frames_dir = (fs::path(out_dir) / "frames").string();
+    prepare_output_dir(options.frames_dir);
+  }
+  RenderProgress progress(takes.front().scene->simulation.duration, quiet, r.progress_fd);
+  options.progress = [&](double t) { progress(t); };
+  options.keep_going = [] { return stop_signal == 0; };
+  try {
+    return record(takes, options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tubeswarm: rendering failed: %s\n", e.what());
+    return std::nullopt;
+  }
+}
+
+// The exit status and message of a finished recording.
+int recording_status(const RecordingReport& report, const std::vector<Take>& takes, const std::string& out_dir) {
+  for (const Take& t : takes)
+    if (t.outcome == RunOutcome::Fault) {
+      const State::Fault& f = t.state.fault;
+      std::fprintf(stderr, "tubeswarm: %s (%s): the run stopped at step %ld in the %s stage: robot %d: %s; outputs in %s are "
+                   "marked incomplete\n", t.scene->source.c_str(), t.label.c_str(), f.step, f.stage.c_str(), f.robot,
+                   f.what.c_str(), out_dir.c_str());
+      return kRuntimeFault;
+    }
+  if (report.stopped) {
+    std::fprintf(stderr, "tubeswarm: stopped by %s at t = %g s after %ld frames; the video so far and the outputs in %s "
+                 "are marked incomplete\n", stopped_by_name().c_str(), takes.front().state.time, report.frames, out_dir.c_str());
+    return 128 + stop_signal;
+  }
+  return 0;
+}
+
+void print_recording(const RecordingReport& report, const std::string& out_dir, bool video, bool frames) {
+  const double n = std::max<double>(1.0, static_cast<double>(report.frames));
+  std::printf("rendered %ld frames of %dx%d at %d fps in %.1f s (per frame: render %.1f ms, readback %.1f ms, "
+              "png %.1f ms, video %.1f ms)\n", report.frames, report.width, report.height, report.fps,
+              report.wall_seconds, 1e3 * report.frame_times.render / n, 1e3 * report.frame_times.readback / n,
+              1e3 * report.png_seconds / n, 1e3 * report.video_seconds / n);
+  if (video) std::printf("wrote %s/video.mp4\n", out_dir.c_str());
+  if (frames) std::printf("wrote %s/frames/frame_00000.png .. frame_%05ld.png\n", out_dir.c_str(), report.frames - 1);
+}
+
+void print_run(const Scene& scene, const State& state) {
+  std::printf("%s (%s): %d robots, %d exited by t = %.2f s; contacts robot-robot %ld, robot-wall %ld; "
+              "min robot distance %.4f m, min wall distance %.4f m\n",
+              scene.name.c_str(), to_string(scene.controller.type), scene.robot_count(), state.exited(), state.time,
+              state.contacts_robot_robot, state.contacts_robot_wall, state.min_robot_distance, state.min_wall_distance);
+}
+
+int render_command(const SceneOptions& o, const RenderOptions& r, const std::string& out_dir, bool quiet) {
+  std::vector<std::string> overrides = o.all_overrides();
+  r.add_overrides(overrides);
+  const Scene scene = load_scene(o.scene, overrides);
+  const bool video = want_video(r);
+  prepare_output_dir(out_dir);
+  std::vector<Take> takes;
+  takes.push_back(start_take(scene, to_string(scene.controller.type)));
+  const auto report = record_into(takes, r, video, out_dir, quiet);
+  if (!report) return 1;
+  const State& state = takes.front().state;
+  write_run_outputs(out_dir, scene, state, report->wall_seconds, takes.front().outcome == RunOutcome::Completed,
+                    stopped_by_name(), render_json(*report));
+  if (!quiet) {
+    print_run(scene, state);
+    print_recording(*report, out_dir, video, r.frames);
+    std::printf("wrote %s/metrics.csv and %s/summary.json\n", out_dir.c_str(), out_dir.c_str());
+  }
+  if (!r.no_plots) make_plots(out_dir + "/plots", {out_dir}, quiet);
+  return recording_status(*report, takes, out_dir);
+}
+
+int compare_command(const SceneOptions& o, const RenderOptions& r, const std::string& out_dir, bool quiet) {
+  std::vector<std::string> overrides = o.all_overrides();
+  r.add_overrides(overrides);
+  std::vector<std::string> flow = overrides, base = overrides;
+  flow.push_back("controller.type=flow_adaptive");
+  base.push_back("controller.type=baseline");
+  const Scene flow_scene = load_scene(o.scene, flow);
+  const Scene base_scene = load_scene(o.scene, base);
+  const bool video = want_video(r);
+  prepare_output_dir(out_dir);
+  const std::vector<std::pair<const Scene*, std::string>> runs = {{&flow_scene, "flow_adaptive"}, {&base_scene, "baseline"}};
+  for (const auto& [scene, name] : runs) prepare_output_dir(out_dir + "/" + name);
+  std::vector<Take> takes;
+  for (const auto& [scene, name] : runs) takes.push_back(start_take(*scene, name));
+  const auto report = record_into(takes, r, video, out_dir, quiet);
+  if (!report) return 1;
+  for (size_t k = 0; k < takes.size(); ++k) {
+    const Take& t = takes[k];
+    write_run_outputs(out_dir + "/" + runs[k].second, *t.scene, t.state, report->wall_seconds,
+                      t.outcome == RunOutcome::Completed, stopped_by_name(), render_json(*report));
+    if (!quiet) print_run(*t.scene, t.state);
+  }
+  if (!quiet) {
+    print_recording(*report, out_dir, video, r.frames);
+    std::printf("wrote %s/flow_adaptive/ and %s/baseline/ (metrics.csv, summary.json)\n", out_dir.c_str(), out_dir.c_str());
+  }
+  if (!r.no_plots)
+    make_plots(out_dir + "/plots", {out_dir + "/flow_adaptive=flow-adaptive", out_dir + "/baseline=baseline"}, quiet);
+  return recording_status(*report, takes, out_dir);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -178,6 +373,53 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--robots", bench_robots, "Keep only the scene's first N robots (robots.limit)")
       ->check(CLI::PositiveNumber);
 
+  SceneOptions render_opts;
+  RenderOptions render_flags;
+  std::string render_out;
+  bool render_quiet = false;
+  int render_threads = -1;
+  CLI::App* render_cmd = app.add_subcommand(
+      "render", "Run a scene and render it: DIR/video.mp4 (H.264), DIR/frames/*.png with --frames, "
+                "DIR/metrics.csv, DIR/summary.json, DIR/plots/*.png");
+  add_scene_options(*render_cmd, render_opts);
+  render_cmd->add_option("--out", render_out, "Output folder (created if missing)")->required();
+  render_cmd->add_option("--controller", render_opts.controller, "Override controller.type")
+      ->check(CLI::IsMember({"flow_adaptive", "baseline"}));
+  render_cmd->add_option("--duration", render_opts.duration, "Override simulation.duration [s]")->check(CLI::PositiveNumber);
+  render_cmd->add_option("--threads", render_threads, "Threads for the per-robot stages (0: every core)")->check(CLI::Range(0, 256));
+  add_render_options(*render_cmd, render_flags);
+  render_cmd->add_flag("--quiet,-q", render_quiet, "Print nothing but errors");
+  render_cmd->add_option("--progress-fd", render_flags.progress_fd, "Write 't duration' progress lines to this file descriptor")
+      ->group("");  // for batch's children
+
+  SceneOptions compare_opts;
+  RenderOptions compare_flags;
+  std::string compare_out;
+  bool compare_quiet = false;
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare", "Run a scene under flow_adaptive and baseline side by side: DIR/video.mp4, "
+                 "DIR/plots/amd_comparison.png, DIR/flow_adaptive/ and DIR/baseline/ (metrics.csv, summary.json)");
+  add_scene_options(*compare_cmd, compare_opts);
+  compare_cmd->add_option("--out", compare_out, "Output folder (created if missing)")->required();
+  compare_cmd->add_option("--duration", compare_opts.duration, "Override simulation.duration [s]")->check(CLI::PositiveNumber);
+  add_render_options(*compare_cmd, compare_flags);
+  compare_cmd->add_flag("--quiet,-q", compare_quiet, "Print nothing but errors");
+
+  BatchOptions batch;
+  RenderOptions batch_flags;
+  std::vector<std::string> batch_overrides;
+  double batch_duration = 0.0;
+  CLI::App* batch_cmd = app.add_subcommand(
+      "batch", "Render many scenes in parallel, each into DIR/<scene>/ as `render` does; a progress bar, then a "
+               "table (also DIR/batch.csv); exit status 1 if any scene failed");
+  batch_cmd->add_option("scenes", batch.scenes, "Scene files (YAML)")->required();
+  batch_cmd->add_option("--out", batch.out_dir, "Output folder (created if missing)")->required();
+  batch_cmd->add_option("--jobs,-j", batch.jobs, "Scenes rendered at once (default: one per core)")->check(CLI::Range(1, 64));
+  batch_cmd->add_option("--set", batch_overrides, "Override a field of every scene (repeatable)")->type_name("PATH=VALUE");
+  batch_cmd->add_option("--duration", batch_duration, "Override simulation.duration [s] of every scene")->check(CLI::PositiveNumber);
+  add_render_options(*batch_cmd, batch_flags);
+  batch_cmd->add_flag("--quiet,-q", batch.quiet, "Print only the table and errors");
+
   SceneOptions validate_opts;
   CLI::App* validate_cmd = app.add_subcommand("validate", "Load and check a scene; describe it, or say what is wrong");
   add_scene_options(*validate_cmd, validate_opts);
@@ -187,7 +429,7 @@ int main(int argc, char** argv) {
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == command;
     if (!known) {
-      std::cerr << "tubeswarm: unknown command '" << command << "'; the commands are run, validate and bench "
+      std::cerr << "tubeswarm: unknown command '" << command << "'; the commands are run, render, compare, batch, validate and bench "
                 << "(tubeswarm --help)\n";
       return kBadInput;
     }
@@ -210,6 +452,24 @@ int main(int argc, char** argv) {
   if (bench_robots > 0) bench_opts.overrides.push_back("robots.limit=" + std::to_string(bench_robots));
   try {
     if (*run_cmd) return run_command(run_opts, out_dir, quiet);
+    if (*render_cmd) {
+      if (render_threads >= 0) render_opts.overrides.push_back("simulation.threads=" + std::to_string(render_threads));
+      return render_command(render_opts, render_flags, render_out, render_quiet);
+    }
+    if (*compare_cmd) return compare_command(compare_opts, compare_flags, compare_out, compare_quiet);
+    if (*batch_cmd) {
+      // Each child `tubeswarm render` gets the same flags; it checks them (and its scene) itself.
+      std::vector<std::string>& a = batch.render_args;
+      for (const std::string& o : batch_overrides) a.insert(a.end(), {"--set", o});
+      if (batch_duration > 0.0) a.insert(a.end(), {"--duration", std::to_string(batch_duration)});
+      if (batch_flags.frames) a.push_back("--frames");
+      if (batch_flags.no_video) a.push_back("--no-video");
+      if (batch_flags.no_plots) a.push_back("--no-plots");
+      std::vector<std::string> render_sets;
+      batch_flags.add_overrides(render_sets);
+      for (const std::string& o : render_sets) a.insert(a.end(), {"--set", o});
+      return run_batch(batch);
+    }
     if (*bench_cmd) {
       const Scene scene = load_scene(bench_opts.scene, bench_opts.all_overrides());
       std::cout << to_json(scene, bench_scene(scene, bench_steps)) << "\n";

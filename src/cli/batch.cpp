@@ -1,0 +1,289 @@
+// tubeswarm batch: every scene rendered by a `tubeswarm render` process of its own, so that a scene that
+// fails (bad input, a fault, a crash) cannot stop the others.
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "output.hpp"
+
+extern char** environ;
+
+namespace tubeswarm::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kChildProgressFd = 3;     // the descriptor a child writes its progress to
+constexpr int kPollMilliseconds = 200;
+constexpr int kBarWidth = 30;           // [characters] of the progress bar
+
+struct Job {
+  std::string scene, name, dir, log;
+  pid_t pid = -1;
+  int progress = -1;      // read end of the child's progress pipe
+  std::string pending;    // a progress line read in part
+  double t = 0.0, duration = 0.0;
+  bool finished = false;
+  int status = 0;         // exit status; 128 + signal if killed
+  Clock::time_point start;
+  double wall = 0.0;      // [s]
+  std::string error;      // the last line the child printed on stderr, if it failed
+};
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string duration_text(double seconds) {
+  char text[32];
+  const long s = std::lround(seconds);
+  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh %02ldm", s / 3600, s / 60 % 60);
+  else if (s >= 60) std::snprintf(text, sizeof text, "%ldm %02lds", s / 60, s % 60);
+  else std::snprintf(text, sizeof text, "%lds", s);
+  return text;
+}
+
+// The environment of a child: ours, with llvmpipe's rasteriser threads shared out among the jobs.
+std::vector<std::string> child_environment(int threads) {
+  std::vector<std::string> env;
+  bool has_lp = false;
+  for (char** e = environ; *e != nullptr; ++e) {
+    env.emplace_back(*e);
+    has_lp = has_lp || env.back().rfind("LP_NUM_THREADS=", 0) == 0;
+  }
+  if (!has_lp) env.push_back("LP_NUM_THREADS=" + std::to_string(threads));
+  return env;
+}
+
+void launch(Job& job, const BatchOptions& o, int threads) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
+  std::vector<std::string> args = {self_path(), "render", job.scene, "--out", job.dir, "--quiet",
+                                   "--progress-fd", std::to_string(kChildProgressFd),
+                                   "--threads", std::to_string(threads)};
+  args.insert(args.end(), o.render_args.begin(), o.render_args.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env = child_environment(threads);
+  std::vector<char*> envp;
+  for (std::string& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], kChildProgressFd);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, job.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int error = posix_spawn(&job.pid, argv[0], &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  if (error != 0) {
+    ::close(fds[0]);
+    throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(error));
+  }
+  ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  job.progress = fds[0];
+  job.start = Clock::now();
+}
+
+void read_progress(Job& job) {
+  char buffer[512];
+  for (;;) {
+    const ssize_t n = ::read(job.progress, buffer, sizeof buffer);
+    if (n <= 0) return;
+    job.pending.append(buffer, static_cast<size_t>(n));
+    size_t end;
+    while ((end = job.pending.find('\n')) != std::string::npos) {
+      std::istringstream line(job.pending.substr(0, end));
+      line >> job.t >> job.duration;
+      job.pending.erase(0, end + 1);
+    }
+  }
+}
+
+void reap(Job& job, int status) {
+  read_progress(job);
+  ::close(job.progress);
+  job.progress = -1;
+  job.finished = true;
+  job.wall = since(job.start);
+  job.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream in(job.log);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) job.error = line;
+  in.close();
+  if (job.status == 0) {
+    job.error.clear();
+    std::error_code ignored;
+    fs::remove(job.log, ignored);
+  } else if (job.error.empty()) {
+    job.error = WIFSIGNALED(status) ? std::string("killed by signal ") + strsignal(WTERMSIG(status))
+                                    : "exit status " + std::to_string(job.status);
+  }
+}
+
+struct Row {
+  std::string scene, robots = "-", exits = "-", contacts = "-", wall, status, output;
+};
+
+Row table_row(const Job& job) {
+  Row r;
+  r.scene = job.scene;
+  r.output = job.status == 0 || fs::exists(job.dir + "/summary.json") ? job.dir : "-";
+  char wall[32];
+  std::snprintf(wall, sizeof wall, "%.1f", job.wall);
+  r.wall = wall;
+  r.status = job.status == 0 ? "ok" : job.status == 2 ? "bad input" : job.status == 3 ? "fault" : job.status >= 128 ? "stopped" : "failed";
+  std::ifstream in(job.dir + "/summary.json");
+  if (in) {
+    try {
+      const nlohmann::json j = nlohmann::json::parse(in);
+      r.robots = std::to_string(j.at("robots").get<long>());
+      r.exits = std::to_string(j.at("exited").get<long>());
+      r.contacts = std::to_string(j.at("contacts").at("robot_robot").get<long>() + j.at("contacts").at("robot_wall").get<long>());
+    } catch (const std::exception&) {
+      // An interrupted child may leave no summary; its row keeps the dashes.
+    }
+  }
+  return r;
+}
+
+void print_table(const std::vector<Row>& rows) {
+  const std::vector<std::string> head = {"scene", "robots", "exits", "contacts", "wall [s]", "status", "output"};
+  std::vector<size_t> width(head.size());
+  auto cells = [](const Row& r) { return std::vector<std::string>{r.scene, r.robots, r.exits, r.contacts, r.wall, r.status, r.output}; };
+  for (size_t c = 0; c < head.size(); ++c) width[c] = head[c].size();
+  for (const Row& r : rows) {
+    const auto v = cells(r);
+    for (size_t c = 0; c < v.size(); ++c) width[c] = std::max(width[c], v[c].size());
+  }
+  auto print = [&](const std::vector<std::string>& v) {
+    for (size_t c = 0; c < v.size(); ++c) {
+      const bool numeric = c >= 1 && c <= 4;
+      std::printf(numeric ? "%*s" : "%-*s", static_cast<int>(width[c]), v[c].c_str());
+      std::printf(c + 1 < v.size() ? "  " : "\n");
+    }
+  };
+  print(head);
+  std::vector<std::string> rule;
+  for (size_t w : width) rule.emplace_back(w, '-');
+  print(rule);
+  for (const Row& r : rows) print(cells(r));
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+int run_batch(const BatchOptions& o) {
+  prepare_output_dir(o.out_dir);
+  const int cores = std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, static_cast<int>(o.scenes.size()));
+  const int threads = std::max(1, cores / jobs);
+
+  std::vector<Job> all;
+  std::map<std::string, int> names;
+  for (const std::string& scene : o.scenes) {
+    Job j;
+    j.scene = scene;
+    const std::string stem = fs::path(scene).stem().string();
+    const int seen = ++names[stem];
+    j.name = seen == 1 ? stem : stem + "_" + std::to_string(seen);
+    j.dir = (fs::path(o.out_dir) / j.name).string();
+    j.log = (fs::path(o.out_dir) / ("." + j.name + ".log")).string();
+    all.push_back(std::move(j));
+  }
+
+  const bool terminal = !o.quiet && ::isatty(STDERR_FILENO);
+  const auto start = Clock::now();
+  size_t next = 0, done = 0;
+  std::vector<size_t> running;
+  while (done < all.size()) {
+    while (stop_signal == 0 && running.size() < static_cast<size_t>(jobs) && next < all.size()) {
+      launch(all[next], o, threads);
+      running.push_back(next++);
+    }
+    if (running.empty()) break;  // stopped before the rest could start
+    std::vector<pollfd> fds;
+    for (size_t k : running) fds.push_back({all[k].progress, POLLIN, 0});
+    ::poll(fds.data(), fds.size(), kPollMilliseconds);
+    for (size_t k : running) read_progress(all[k]);
+    for (auto it = running.begin(); it != running.end();) {
+      Job& job = all[*it];
+      int status = 0;
+      if (::waitpid(job.pid, &status, WNOHANG) == job.pid) {
+        reap(job, status);
+        ++done;
+        it = running.erase(it);
+        if (!o.quiet) {
+          if (terminal) std::fprintf(stderr, "\r%100s\r", "");
+          std::fprintf(stderr, "%s %s in %.1f s%s%s\n", job.status == 0 ? "done  " : "FAILED", job.scene.c_str(), job.wall,
+                       job.error.empty() ? "" : ": ", job.error.c_str());
+        }
+      } else {
+        ++it;
+      }
+    }
+    if (terminal) {
+      double fraction = static_cast<double>(done);
+      for (size_t k : running)
+        if (all[k].duration > 0) fraction += std::min(1.0, all[k].t / all[k].duration);
+      fraction /= static_cast<double>(all.size());
+      const double elapsed = since(start);
+      const int filled = static_cast<int>(fraction * kBarWidth);
+      const std::string eta = fraction > 0.01 ? duration_text(elapsed * (1.0 - fraction) / fraction) : "?";
+      std::fprintf(stderr, "\r[%s%s] %3.0f%%  %zu/%zu scenes done, %zu running, elapsed %s, ETA %s   ",
+                   std::string(filled, '#').c_str(), std::string(kBarWidth - filled, '.').c_str(), 100.0 * fraction, done,
+                   all.size(), running.size(), duration_text(elapsed).c_str(), eta.c_str());
+    }
+  }
+  if (terminal) std::fprintf(stderr, "\r%110s\r", "");
+
+  std::vector<Row> rows;
+  std::string csv = "scene,robots,exits,contacts,wall_seconds,status,output,error\n";
+  bool failed = false;
+  for (const Job& job : all) {
+    if (!job.finished) continue;
+    rows.push_back(table_row(job));
+    const Row& r = rows.back();
+    failed = failed || job.status != 0;
+    csv += csv_field(r.scene) + "," + r.robots + "," + r.exits + "," + r.contacts + "," + r.wall + "," + r.status + "," +
+           csv_field(r.output) + "," + csv_field(job.error) + "\n";
+  }
+  print_table(rows);
+  const size_t skipped = all.size() - rows.size();
+  write_atomically((fs::path(o.out_dir) / "batch.csv").string(), csv);
+  std::printf("%zu of %zu scenes rendered%s; table in %s/batch.csv\n",
+              static_cast<size_t>(std::count_if(all.begin(), all.end(), [](const Job& j) { return j.finished && j.status == 0; })),
+              all.size(), skipped > 0 ? (", " + std::to_string(skipped) + " not started (stopped)").c_str() : "",
+              o.out_dir.c_str());
+  if (stop_signal != 0) return 128 + stop_signal;
+  return failed ? kBatchFailed : 0;
+}
+
+}  // namespace tubeswarm::cli

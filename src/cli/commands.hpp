@@ -1,0 +1,37 @@
+// What the command line's files share: the exit statuses, the stop signal, and the commands that live
+// outside main.cpp.
+#pragma once
+
+#include <csignal>
+#include <string>
+#include <vector>
+
+namespace tubeswarm::cli {
+
+constexpr int kBadInput = 2;       // exit status for any bad input
+constexpr int kRuntimeFault = 3;   // exit status when a robot's state became non-finite
+constexpr int kBatchFailed = 1;    // exit status of a batch in which a scene failed
+
+// The signal that asked the process to stop (SIGINT, SIGTERM), or 0. Signals are process-wide by nature.
+extern volatile std::sig_atomic_t stop_signal;
+
+// This executable's own path (for batch's children) and the folder it is in.
+std::string self_path();
+
+// Runs tools/plots.py (installed beside the executable) on run folders "DIR[=LABEL]" into plot_dir.
+// Returns false, having said why on stderr, if it could not (no python3, no matplotlib).
+bool make_plots(const std::string& plot_dir, const std::vector<std::string>& runs, bool quiet);
+
+struct BatchOptions {
+  std::vector<std::string> scenes;
+  std::string out_dir;
+  int jobs = 0;                             // 0: one per core
+  std::vector<std::string> render_args;     // passed to each `tubeswarm render`
+  bool quiet = false;
+};
+
+// Renders every scene in its own `tubeswarm render` process, `jobs` at a time; prints progress and a
+// table; returns the exit status (0 all succeeded, kBatchFailed if any failed).
+int run_batch(const BatchOptions& options);
+
+}  // namespace tubeswarm::cli

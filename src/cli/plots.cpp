@@ -1,0 +1,81 @@
+// The plots are matplotlib's (Debian's python3-matplotlib), drawn by tools/plots.py.
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli/commands.hpp"
+#include "render/video_encoder.hpp"
+
+extern char** environ;
+
+namespace tubeswarm::cli {
+
+namespace fs = std::filesystem;
+
+std::string self_path() {
+  std::error_code error;
+  const fs::path p = fs::read_symlink("/proc/self/exe", error);
+  return error ? std::string("tubeswarm") : p.string();
+}
+
+namespace {
+
+// plots.py beside the executable (the build copies it there), else in the source tree it was built from.
+std::string plots_script() {
+  const fs::path beside = fs::path(self_path()).parent_path() / "plots.py";
+  if (fs::exists(beside)) return beside.string();
+  return std::string(TUBESWARM_SOURCE_DIR) + "/tools/plots.py";
+}
+
+// TUBESWARM_PYTHON, else Debian's own python3 (which has python3-matplotlib), else python3 on PATH.
+std::string python() {
+  if (const char* p = std::getenv("TUBESWARM_PYTHON"); p != nullptr && *p != '\0') return p;
+  if (::access("/usr/bin/python3", X_OK) == 0) return "/usr/bin/python3";
+  return find_program("python3").value_or("");
+}
+
+}  // namespace
+
+bool make_plots(const std::string& plot_dir, const std::vector<std::string>& runs, bool quiet) {
+  const std::string interpreter = python();
+  if (interpreter.empty()) {
+    std::fprintf(stderr, "tubeswarm: no plots: python3 is not installed (apt-get install python3-matplotlib)\n");
+    return false;
+  }
+  std::vector<std::string> args = {interpreter, plots_script(), "--out", plot_dir};
+  args.insert(args.end(), runs.begin(), runs.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, interpreter.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) {
+    std::fprintf(stderr, "tubeswarm: no plots: cannot start %s\n", interpreter.c_str());
+    return false;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "tubeswarm: no plots in %s: %s %s failed (see its message above)\n", plot_dir.c_str(),
+                 interpreter.c_str(), args[1].c_str());
+    return false;
+  }
+  if (!quiet) std::printf("wrote %s/amd%s.png, distances.png, density_error.png\n", plot_dir.c_str(),
+                          runs.size() > 1 ? "_comparison" : "");
+  return true;
+}
+
+}  // namespace tubeswarm::cli

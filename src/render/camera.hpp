@@ -1,0 +1,65 @@
+// Where a panel of the frame looks: a world rectangle mapped onto a pixel rectangle, uniformly scaled.
+// `fit` frames the whole tube; `follow` frames the occupied region R_O and eases towards it.
+#pragma once
+
+#include <array>
+
+#include "geometry.hpp"
+#include "scene.hpp"
+#include "state.hpp"
+
+namespace tubeswarm {
+
+struct PixelRect {
+  int x = 0, y = 0;           // [px] top-left corner, y down from the frame's top
+  int width = 0, height = 0;  // [px]
+};
+
+struct Bounds {
+  Vec2 lo = Vec2::Constant(INFINITY), hi = Vec2::Constant(-INFINITY);  // [m]
+  void add(const Vec2& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  bool empty() const { return !(lo.x() <= hi.x()); }
+};
+
+using Mat3 = std::array<float, 9>;  // column-major, as glUniformMatrix3fv reads it
+
+struct View {
+  Vec2 centre = Vec2::Zero();     // [m] world point at the rectangle's centre
+  double pixels_per_metre = 1.0;
+  PixelRect rect;
+
+  Vec2 to_pixel(const Vec2& world) const;
+  // World -> clip space of a frame of frame_width x frame_height pixels; the frame's top row lands in
+  // the bottom row of OpenGL's buffer, which glReadPixels returns first, so frames read top row first.
+  Mat3 world_to_clip(int frame_width, int frame_height) const;
+  // The world rectangle the view shows.
+  Bounds visible() const;
+};
+
+// Frame pixels -> clip space, top row first as in View::world_to_clip.
+Mat3 pixel_to_clip(int frame_width, int frame_height);
+
+// The view showing `bounds` whole inside `rect`, centred, with `margin` pixels to spare on every side.
+View fit_view(const Bounds& bounds, const PixelRect& rect, int margin);
+
+// Both walls of the tube, whole.
+Bounds tube_bounds(const Walls& walls);
+
+class Camera {
+ public:
+  explicit Camera(CameraMode mode = CameraMode::Fit) : mode_(mode) {}
+  // The view for this frame of `state`, whose occupied region is `region`. `frame_seconds` is the simulated
+  // time since the last frame, for easing.
+  View view(const Scene& scene, const State& state, const OccupiedRegion& region, const PixelRect& rect, int margin,
+            double frame_seconds);
+
+ private:
+  CameraMode mode_;
+  bool started_ = false;
+  View current_;
+};
+
+}  // namespace tubeswarm

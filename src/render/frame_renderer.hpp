@@ -1,0 +1,79 @@
+// Draws frames of a run (the paper's figures are the model): the tube filled, its walls, the generating
+// curve dashed, narrow cross-sections shaded, entrance and exit marked; a density layer under the
+// robots; each robot a disc of radius r_s with an outline and a velocity arrow, red while Box2D sees it
+// touching; and a HUD of time, counts, controller, colour bar and scale bar. One frame may hold several
+// panels (tubeswarm compare draws two).
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/camera.hpp"
+#include "render/font.hpp"
+#include "render/gl_context.hpp"
+#include "render/image.hpp"
+#include "render/shader_program.hpp"
+#include "scene.hpp"
+#include "state.hpp"
+
+namespace tubeswarm {
+
+struct FrameTimes {
+  long frames = 0;
+  double render = 0.0;    // [s] drawing, up to the resolved frame
+  double readback = 0.0;  // [s] glReadPixels
+};
+
+class FrameRenderer {
+ public:
+  // A renderer of width x height frames with scene.render's layers; throws std::runtime_error if OpenGL
+  // or the font cannot be set up.
+  FrameRenderer(const Scene& scene, int width, int height, const std::string& font_file = kDefaultFontFile);
+  ~FrameRenderer();
+  FrameRenderer(const FrameRenderer&) = delete;
+  FrameRenderer& operator=(const FrameRenderer&) = delete;
+
+  void begin_frame();
+  // Draws `state` of the scene into `rect` of the frame; `label` names the controller in the HUD.
+  void draw_panel(const State& state, const std::string& label, Camera& camera, const PixelRect& rect);
+  // Resolves the anti-aliasing and reads the frame back, top row first.
+  const Image& end_frame();
+
+  const Image& image() const { return image_; }
+  const FrameTimes& times() const { return times_; }
+  std::string gl_renderer() const { return context_.renderer(); }
+  int samples() const;  // MSAA samples per pixel in use: scene.render.samples, or OpenGL's most if fewer
+  double density_scale() const { return density_scale_; }   // [1/m^2] top of the density colour bar
+  void set_density_scale(double scale) { density_scale_ = scale; }
+  // Where the HUD's text of a panel is drawn (tests look for it there).
+  PixelRect hud_text_area(const PixelRect& panel) const;
+  // The pixel rectangle of a panel in which the tube is framed.
+  PixelRect view_area(const PixelRect& panel) const;
+  int view_margin(const PixelRect& panel) const;
+
+ private:
+  struct Gpu;
+  struct Batch;
+  void splat_density(const State& state, const View& view, const PixelRect& rect);
+  void draw_interior(const OccupiedRegion& region, bool empty, const View& view);
+  void draw_hud(const State& state, const std::string& label, const View& view, const PixelRect& rect);
+
+  const Scene& scene_;
+  int width_, height_;
+  OffscreenContext context_;  // first: every member below needs its GL context
+  Font font_;
+  std::unique_ptr<Gpu> gpu_;
+  Image image_;
+  std::vector<double> robot_l_;  // [m] l of the robots in the tube, for R_O
+  FrameTimes times_;
+  double density_scale_ = 1.0;
+  std::chrono::steady_clock::time_point frame_start_;
+};
+
+// 1.25 x the largest rho_hat at a robot of `state`: a colour-bar top that the swarm's starting block,
+// usually its densest moment, does not saturate.
+double initial_density_scale(const Scene& scene, const State& state);
+
+}  // namespace tubeswarm
