@@ -216,7 +216,11 @@ void SceneReader::read_render(YamlMap& m, Scene& s) {
   if (auto v = m.get("width")) r.width = even(*v, kMinFrameSize, kMaxFrameWidth);
   if (auto v = m.get("height")) r.height = even(*v, kMinFrameSize, kMaxFrameHeight);
   if (auto v = m.get("fps")) r.fps = static_cast<int>(v->integer(1, kMaxFps));
-  if (auto v = m.get("samples")) r.samples = std::stoi(v->choice({"1", "2", "4", "8"}));
+  if (auto v = m.get("samples")) {
+    r.samples = static_cast<int>(v->integer(1, 8));
+    if (r.samples != 1 && r.samples != 2 && r.samples != 4 && r.samples != 8)
+      v->fail("expected 1, 2, 4 or 8 samples per pixel, got " + v->shown());
+  }
   if (auto v = m.get("layer")) {
     const std::string layer = v->choice({"density", "error", "none"});
     r.layer = layer == "density" ? DensityLayer::Density : layer == "error" ? DensityLayer::Error : DensityLayer::None;

@@ -66,7 +66,8 @@ void sample_wall(const Tube& tube, bool upper, std::vector<Vec2>& points, std::v
 }  // namespace
 
 Walls::Walls(const Tube& tube) : closed_(tube.closed()) {
-  std::vector<double> lu, ld;
+  std::vector<double>& lu = upper_l_;
+  std::vector<double>& ld = lower_l_;
   sample_wall(tube, true, upper_, lu);
   sample_wall(tube, false, lower_, ld);
   if (closed_) {

@@ -18,6 +18,8 @@ class Walls {
 
   const std::vector<Vec2>& upper() const { return upper_; }  // p_u, increasing l
   const std::vector<Vec2>& lower() const { return lower_; }  // p_d, increasing l
+  const std::vector<double>& upper_l() const { return upper_l_; }  // [m] the l of each vertex of upper()
+  const std::vector<double>& lower_l() const { return lower_l_; }
   bool closed() const { return closed_; }
 
   // Euclidean distance from p to the nearest point of either wall curve [m], or `limit` if that is
@@ -41,6 +43,7 @@ class Walls {
   std::pair<int, int> cell_of(const Vec2& p) const;
 
   std::vector<Vec2> upper_, lower_;
+  std::vector<double> upper_l_, lower_l_;
   bool closed_ = false;
   std::vector<Segment> segments_;
   std::vector<int> loop_size_;

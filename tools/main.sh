@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# The main job on a fresh machine: install what is missing, build, run the paper's main scenario.
+# The main job on a fresh machine: install what is missing, build, and render the paper's main scenario
+# under both controllers: a side-by-side video, the AMD comparison plot, and each run's metrics.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
 tools/build.sh
 out=out/paper_narrow
-build/tubeswarm run scenes/paper_narrow.yaml --out "$out/flow_adaptive" --controller flow_adaptive
-build/tubeswarm run scenes/paper_narrow.yaml --out "$out/baseline" --controller baseline
-echo "tubeswarm: outputs are in $(pwd)/$out (flow_adaptive/ and baseline/: metrics.csv, summary.json)"
+build/tubeswarm compare scenes/paper_narrow.yaml --out "$out"
+echo "tubeswarm: the paper's main scenario under both controllers is in $(pwd)/$out:"
+echo "  video.mp4 (flow_adaptive above, baseline below), plots/amd_comparison.png, plots/distances.png,"
+echo "  plots/density_error.png, flow_adaptive/ and baseline/ (metrics.csv, summary.json)"

@@ -215,7 +215,7 @@ int run_batch(const BatchOptions& o) {
     const int seen = ++names[stem];
     j.name = seen == 1 ? stem : stem + "_" + std::to_string(seen);
     j.dir = (fs::path(o.out_dir) / j.name).string();
-    j.log = (fs::path(o.out_dir) / ("." + j.name + ".log")).string();
+    j.log = (fs::path(o.out_dir) / (j.name + ".log")).string();  // kept if the scene fails
     all.push_back(std::move(j));
   }
 

@@ -40,8 +40,6 @@ constexpr Colour kWarningInk{0.8f, 0.1f, 0.1f};
 constexpr double kKernelReach = 5.0;   // [h] kernels are cut at 5 bandwidths: exp(-12.5) = 4e-6 of the peak
 constexpr double kFieldTexel = 0.25;   // [h] the density field's texel: the Gaussian is smooth at that spacing
 constexpr int kFieldMinTexels = 16;
-constexpr int kTubeMaxSamples = 20000;  // cross-sections of the interior strip
-constexpr double kTubeSampleStep = 0.05;  // [m]
 constexpr float kWallWidth = 2.0f;     // [px]
 constexpr float kCurveWidth = 1.5f;
 constexpr float kDash = 10.0f, kGap = 7.0f;  // [px] of the generating curve's dashes
@@ -179,7 +177,8 @@ FrameRenderer::FrameRenderer(const Scene& scene, int width, int height, const st
       height_(height),
       font_(font_file, std::clamp(static_cast<int>(std::lround(height / 34.0)), 10, 64)),
       gpu_(std::make_unique<Gpu>()),
-      image_(width, height) {
+      image_(width, height),
+      narrow_(scene.tube.narrow_sections(scene.robots.safety_radius)) {
   Gpu& g = *gpu_;
   g.shape = ShaderProgram("shape.vert", "shape.frag");
   g.disc = ShaderProgram("disc.vert", "disc.frag");
@@ -262,11 +261,17 @@ FrameRenderer::FrameRenderer(const Scene& scene, int width, int height, const st
     }
   }
 
-  // The tube's interior: a strip of cross-sections, each vertex with its l and r_c(l).
+  // The tube's interior: a strip of cross-sections, each vertex with its l and r_c(l), at the l of every
+  // vertex of either wall polyline (which follow the walls to 1e-4 m): quads as wide as the walls allow,
+  // since sliver triangles make every pixel an edge pixel, the slow path of multisampling.
   const Tube& tube = scene.tube;
-  const double step = std::max(tube.length() / kTubeMaxSamples, std::min(kTubeSampleStep, tube.length() / 256));
+  std::vector<double> ls(scene.walls.upper_l());
+  ls.insert(ls.end(), scene.walls.lower_l().begin(), scene.walls.lower_l().end());
+  if (tube.closed()) ls.push_back(tube.length());
+  std::sort(ls.begin(), ls.end());
+  ls.erase(std::unique(ls.begin(), ls.end(), [](double a, double b) { return b - a < 1e-9; }), ls.end());
   std::vector<float> strip;
-  for (double l : tube.samples(step)) {
+  for (double l : ls) {
     const float rc = static_cast<float>(tube.r_c(l).value);
     for (const Vec2& p : {tube.lower_wall(l), tube.upper_wall(l)})
       strip.insert(strip.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(l), rc});
@@ -428,7 +433,7 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
   // Under the robots: narrow sections, the generating curve, the walls, entrance and exit.
   Batch& under = g.under;
   under.clear();
-  for (const NarrowSection& n : tube.narrow_sections(scene_.robots.safety_radius)) {
+  for (const NarrowSection& n : narrow_) {
     const int steps = std::max(2, static_cast<int>(std::ceil((n.to - n.from) / (4 * px))));
     for (int k = 0; k < steps; ++k) {
       const double a = n.from + (n.to - n.from) * k / steps, b = n.from + (n.to - n.from) * (k + 1) / steps;
@@ -436,7 +441,7 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
     }
     for (double l : {n.from, n.to}) under.segment(tube.lower_wall(l), tube.upper_wall(l), kCurveWidth * px, kNarrowEdge);
   }
-  const Colour curve = r.layer == DensityLayer::None ? kCurveOnPlain : kCurveOnField;
+  const Colour curve = r.layer == DensityLayer::Density ? kCurveOnField : kCurveOnPlain;
   const double dash = kDash * px, gap = kGap * px;
   std::vector<Vec2> points;
   for (double l = 0.0; l < tube.length(); l += dash + gap) {
@@ -562,10 +567,10 @@ void FrameRenderer::draw_hud(const State& state, const std::string& label, const
         centred(format_number(density_scale_ * k / 2), bar_x0 + (bar_x1 - bar_x0) * k / 2, label_y, kInk);
       right_aligned("\u03C1 [1/m\u00B2]", bar_x0 - pad, bar_y + bar_h, kInk);
     } else {
-      const double e = 100.0 * r.error_scale;
-      centred("\u2212" + format_number(e) + "%", bar_x0, label_y, kInk);
+      const std::string percent = format_number(100.0 * r.error_scale).append("%");
+      centred(std::string("\u2212").append(percent), bar_x0, label_y, kInk);
       centred("0", 0.5f * (bar_x0 + bar_x1), label_y, kInk);
-      centred("+" + format_number(e) + "%", bar_x1, label_y, kInk);
+      centred(std::string("+").append(percent), bar_x1, label_y, kInk);
       right_aligned("(\u03C1 \u2212 \u03C1d) / \u03C1d", bar_x0 - pad, bar_y + bar_h, kInk);
     }
     hud.rect(bar_x0 - 1, bar_y - 1, bar_x1 + 1, bar_y, kInk);
@@ -573,12 +578,15 @@ void FrameRenderer::draw_hud(const State& state, const std::string& label, const
     hud.rect(bar_x0 - 1, bar_y, bar_x0, bar_y + bar_h, kInk);
     hud.rect(bar_x1, bar_y, bar_x1 + 1, bar_y + bar_h, kInk);
   }
-  // Entrance and exit labels beside their cross-sections.
+  // Entrance and exit labels above their cross-sections, when those are in view.
   if (!scene_.tube.closed()) {
-    const Vec2 in = view.to_pixel(scene_.tube.upper_wall(0.0));
-    const Vec2 out = view.to_pixel(scene_.tube.upper_wall(scene_.tube.length()));
-    inside("entrance", static_cast<float>(in.x()), static_cast<float>(in.y()) - 0.4f * line, kEntrance);
-    inside("exit", static_cast<float>(out.x()), static_cast<float>(out.y()) - 0.4f * line, kExit);
+    auto label_end = [&](double l, const char* name, const Colour& ink) {
+      const Vec2 p = view.to_pixel(scene_.tube.upper_wall(l));
+      if (p.x() < area.x || p.x() > area.x + area.width || p.y() < area.y || p.y() > area.y + area.height) return;
+      inside(name, static_cast<float>(p.x()), static_cast<float>(p.y()) - 0.4f * line, ink);
+    };
+    label_end(0.0, "entrance", kEntrance);
+    label_end(scene_.tube.length(), "exit", kExit);
   }
 
   // The colour bar's gradient, then the bars' lines.

@@ -67,6 +67,7 @@ class FrameRenderer {
   std::unique_ptr<Gpu> gpu_;
   Image image_;
   std::vector<double> robot_l_;  // [m] l of the robots in the tube, for R_O
+  std::vector<NarrowSection> narrow_;  // shaded light blue
   FrameTimes times_;
   double density_scale_ = 1.0;
   std::chrono::steady_clock::time_point frame_start_;

@@ -111,6 +111,7 @@ RecordingReport record(std::vector<Take>& takes, const RecordingOptions& options
   if (video) {
     video->finish();  // also after a stop: the frames so far make a valid video
     report.video_seconds = video->seconds();
+    report.ffmpeg_cpu_seconds = video->ffmpeg_cpu_seconds();
   }
   report.frame_times = renderer.times();
   report.wall_seconds = since(start);
@@ -131,7 +132,8 @@ std::string render_json(const RecordingReport& report) {
   j["ms_per_frame"] = {{"render", 1e3 * report.frame_times.render / n},
                        {"readback", 1e3 * report.frame_times.readback / n},
                        {"png", 1e3 * report.png_seconds / n},
-                       {"video", 1e3 * report.video_seconds / n}};
+                       {"video", 1e3 * report.video_seconds / n},
+                       {"ffmpeg_cpu", 1e3 * report.ffmpeg_cpu_seconds / n}};
   j["wall_seconds"] = report.wall_seconds;
   return j.dump();
 }

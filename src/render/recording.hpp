@@ -43,6 +43,7 @@ struct RecordingReport {
   FrameTimes frame_times;
   double png_seconds = 0.0;    // [s] encoding and writing PNG frames
   double video_seconds = 0.0;  // [s] sending frames to ffmpeg and waiting for it
+  double ffmpeg_cpu_seconds = 0.0;  // [s] ffmpeg's own CPU time, on the other core meanwhile
   double wall_seconds = 0.0;   // [s] the whole recording, simulation included
 };
 

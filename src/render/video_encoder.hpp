@@ -30,6 +30,7 @@ class VideoEncoder {
 
   long frames() const { return frames_; }
   double seconds() const { return seconds_; }  // [s] spent sending frames and waiting for ffmpeg
+  double ffmpeg_cpu_seconds() const { return ffmpeg_cpu_; }  // [s] ffmpeg's own user + system time, once finished
 
  private:
   std::string failure(const std::string& what) const;
@@ -41,6 +42,7 @@ class VideoEncoder {
   pid_t pid_ = -1;
   long frames_ = 0;
   double seconds_ = 0.0;
+  double ffmpeg_cpu_ = 0.0;
 };
 
 }  // namespace tubeswarm

@@ -1,0 +1,10 @@
+tube:
+  curve:
+    - line: {from: [0, 0], to: [20, 0]}
+  radius: 2
+robots:
+  placement:
+    - positions: [[2, 0]]
+render:
+  width: 1280
+  height: 721

@@ -1,0 +1,128 @@
+// Frames decoded as pictures: robots, background, heat map, HUD text, and a golden image.
+#include <cmath>
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "render/image.hpp"
+#include "render_support.hpp"
+
+namespace tubeswarm {
+namespace {
+
+using test::Frame;
+
+const Rgba kRobotColour = {54, 212, 143, 255};  // kRobot of frame_renderer.cpp, in 8-bit sRGB
+const Rgba kWhite = {255, 255, 255, 255};
+const Rgba kTubeFillColour = {236, 240, 245, 255};
+
+TEST(FrameRenderer, ThePixelAtEachRobotsCentreHasTheRobotColour) {
+  const Scene scene = test::scene_from(test::small_render_yaml("layer: density"));
+  const State state = initial_state(scene);
+  const Frame f = test::draw_frame(scene, state);
+  for (int i : state.active)
+    EXPECT_LE(test::channel_distance(f.at(state.pos.col(i)), kRobotColour), 2) << "robot " << i;
+}
+
+TEST(FrameRenderer, OutsideTheTubeIsBackgroundEvenWhereTheDensityIsHigh) {
+  const Scene scene = test::scene_from(test::small_render_yaml("layer: density"));
+  const State state = initial_state(scene);
+  const Frame f = test::draw_frame(scene, state);
+  // Just beyond the upper wall (r = 2 m) beside the block, where rho_hat is near its peak.
+  EXPECT_EQ(f.at({3.2, 2.4}), kWhite);
+  EXPECT_EQ(f.at({3.2, -2.4}), kWhite);
+  EXPECT_EQ(f.at({10.0, 3.0}), kWhite);
+  // And inside, beside the block, the heat map is drawn.
+  EXPECT_NE(f.at({3.2, 1.8}), kWhite);
+}
+
+TEST(FrameRenderer, TheHeatMapIsBrighterWhereRobotsAreDenser) {
+  const Scene scene = test::scene_from(test::small_render_yaml("layer: density, velocity_arrows: false"));
+  const State state = initial_state(scene);
+  const Frame f = test::draw_frame(scene, state);
+  // Between the block's robots, beside it, near the lone robot, and far from every robot.
+  const double among = luminance(f.at({2.6, -0.6}));
+  const double beside = luminance(f.at({6.0, 0.0}));
+  const double lone = luminance(f.at({15.0, -0.5}));
+  const double empty = luminance(f.at({10.0, 1.5}));
+  EXPECT_GT(among, beside);
+  EXPECT_GT(beside, lone);
+  EXPECT_GT(lone, empty);
+  // Far from every robot rho_hat is ~0: the colour map's bottom.
+  EXPECT_LE(test::channel_distance(f.at({10.0, 1.5}), colour_table(ColourMap::Density).front()), 3);
+}
+
+TEST(FrameRenderer, TheErrorLayerIsRedWhereDenserThanDesiredBlueWhereSparserAndPlainOutsideTheRegion) {
+  const Scene scene = test::scene_from(test::small_render_yaml("layer: error, velocity_arrows: false"));
+  const State state = initial_state(scene);
+  const Frame f = test::draw_frame(scene, state);
+  const Rgba dense = f.at({2.6, -0.6}), sparse = f.at({10.0, 1.5});
+  EXPECT_GT(dense[0], dense[2] + 60) << "rho_hat above rho_d: red";
+  EXPECT_GT(sparse[2], sparse[0] + 60) << "rho_hat below rho_d: blue";
+  // R_O spans l = 2 .. 15: beyond the lone robot the tube has its plain fill.
+  EXPECT_LE(test::channel_distance(f.at({18.0, 1.0}), kTubeFillColour), 2);
+  EXPECT_LE(test::channel_distance(f.at({1.0, 1.5}), kTubeFillColour), 2);
+}
+
+// Dark pixels (the HUD's ink) in a rectangle of the frame.
+int dark_pixels(const Image& image, const PixelRect& r) {
+  int n = 0;
+  for (int y = r.y; y < r.y + r.height; ++y)
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      const auto p = image.pixel(x, y);
+      n += luminance({p[0], p[1], p[2], 255}) < 0.25 ? 1 : 0;
+    }
+  return n;
+}
+
+TEST(FrameRenderer, TheHudsTextIsDrawnWhereTheHudIs) {
+  const Scene with = test::scene_from(test::small_render_yaml("hud: true"));
+  const Scene without = test::scene_from(test::small_render_yaml("hud: false"));
+  const Frame a = test::draw_frame(with, initial_state(with));
+  const Frame b = test::draw_frame(without, initial_state(without));
+  ASSERT_GT(a.hud_text.height, 0);
+  // "flow_adaptive  t = 0.00 s" and the counts: a few hundred pixels of ink, with glyph-shaped gaps.
+  const int ink = dark_pixels(a.image, a.hud_text);
+  EXPECT_GT(ink, 150);
+  EXPECT_LT(ink, a.hud_text.width * a.hud_text.height / 4);
+  EXPECT_EQ(dark_pixels(b.image, a.hud_text), 0) << "without the HUD that strip is background";
+}
+
+TEST(FrameRenderer, DrawingTheSameStateTwiceGivesTheSameBytes) {
+  const Scene scene = test::scene_from(test::small_render_yaml("layer: density"));
+  const State state = initial_state(scene);
+  EXPECT_EQ(test::draw_frame(scene, state).image.rgba, test::draw_frame(scene, state).image.rgba);
+}
+
+// The golden frame: tests/golden/small_density.png, made by this test with TUBESWARM_UPDATE_GOLDEN=1.
+// Tolerance: Mesa versions may round anti-aliased edges and the colour map's interpolation differently,
+// so a pixel may differ by up to 24 levels per channel, at most 0.5 % of pixels may differ by more, and
+// the mean difference must stay under 1 level.
+TEST(FrameRenderer, MatchesTheGoldenFrame) {
+  const Scene scene = test::scene_from(test::small_render_yaml("layer: density"));
+  State state = initial_state(scene);
+  for (int k = 0; k < 150; ++k) step(scene, state);  // 1.5 s: robots moving, arrows drawn
+  const Frame f = test::draw_frame(scene, state, 0.05);
+  const std::string golden = test::source_path("tests/golden/small_density.png");
+  if (std::getenv("TUBESWARM_UPDATE_GOLDEN") != nullptr) write_png(golden, f.image, 9);
+  const Image expected = read_png(golden);
+  ASSERT_EQ(expected.width, f.image.width);
+  ASSERT_EQ(expected.height, f.image.height);
+  long far = 0;
+  double total = 0.0;
+  for (size_t k = 0; k < expected.rgba.size(); k += 4) {
+    int most = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int d = std::abs(int(expected.rgba[k + c]) - int(f.image.rgba[k + c]));
+      total += d;
+      most = std::max(most, d);
+    }
+    far += most > 24 ? 1 : 0;
+  }
+  const double pixels = static_cast<double>(expected.width) * expected.height;
+  EXPECT_LE(far, static_cast<long>(0.005 * pixels));
+  EXPECT_LT(total / (3 * pixels), 1.0);
+}
+
+}  // namespace
+}  // namespace tubeswarm

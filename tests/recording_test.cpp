@@ -1,0 +1,122 @@
+// Recording: frames at the right times, panels laid out, PNG frames and an H.264 video checked by ffprobe.
+#include <cstdio>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "render/image.hpp"
+#include "render/recording.hpp"
+#include "render_support.hpp"
+
+namespace tubeswarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Recording, FramesRunFromZeroToTheDurationAtTheFrameRate) {
+  Scene scene = test::scene_from(test::small_render_yaml("fps: 10") + "simulation: {duration: 1.25}\n");
+  EXPECT_EQ(frame_count(scene), 13);  // t = 0, 0.1, ..., 1.2
+  scene.render.fps = 4;
+  EXPECT_EQ(frame_count(scene), 6);   // t = 0, 0.25, ..., 1.25
+}
+
+TEST(Recording, TwoPanelsOfALongTubeAreStackedAndOfATallOneSideBySide) {
+  const Scene wide = test::scene_from(test::small_render_yaml("fps: 10"));
+  const auto stacked = panel_layout(wide, 2, 320, 180);
+  ASSERT_EQ(stacked.size(), 2u);
+  EXPECT_EQ(stacked[0].width, 320);
+  EXPECT_EQ(stacked[1].y, 90);
+  const Scene tall = test::scene_from(
+      "tube:\n  curve:\n    - line: {from: [0, 0], to: [0, 20]}\n  radius: 2\n"
+      "robots:\n  placement:\n    - positions: [[0, 2]]\n");
+  const auto across = panel_layout(tall, 2, 320, 180);
+  EXPECT_EQ(across[0].height, 180);
+  EXPECT_EQ(across[1].x, 160);
+}
+
+// ffprobe's view of a video: codec, size, pixel format and the frames it decodes.
+nlohmann::json probe(const fs::path& video) {
+  const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                          "stream=codec_name,width,height,pix_fmt,nb_read_frames -of json '" + video.string() + "'";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  ::pclose(p);
+  return nlohmann::json::parse(out).at("streams").at(0);
+}
+
+TEST(Recording, WritesAnH264VideoOfEveryFrameAndTheSameFramesAsPng) {
+  const Scene scene = test::scene_from(test::small_render_yaml("fps: 10", "width: 160, height: 96") +
+                                       "simulation: {duration: 1}\n");
+  const fs::path dir = test::temp_dir("recording");
+  std::vector<Take> takes;
+  takes.push_back(start_take(scene, "flow_adaptive"));
+  RecordingOptions options;
+  options.video_path = (dir / "video.mp4").string();
+  options.frames_dir = dir.string();
+  const RecordingReport report = record(takes, options);
+  EXPECT_EQ(report.frames, 11);
+  EXPECT_FALSE(report.stopped);
+  EXPECT_EQ(takes[0].state.step, scene.total_steps());
+  const nlohmann::json v = probe(dir / "video.mp4");
+  EXPECT_EQ(v.at("codec_name"), "h264");
+  EXPECT_EQ(v.at("pix_fmt"), "yuv420p");
+  EXPECT_EQ(v.at("width"), 160);
+  EXPECT_EQ(v.at("height"), 96);
+  EXPECT_EQ(v.at("nb_read_frames"), "11");
+  for (int k = 0; k < 11; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", k);
+    const Image frame = read_png((dir / name).string());
+    EXPECT_EQ(frame.width, 160);
+    EXPECT_EQ(frame.height, 96);
+  }
+  EXPECT_FALSE(fs::exists(dir / "frame_00011.png"));
+  EXPECT_FALSE(fs::exists(dir / "video.mp4.partial"));
+  fs::remove_all(dir);
+}
+
+TEST(Recording, AStopFinishesAValidVideoOfTheFramesSoFar) {
+  const Scene scene = test::scene_from(test::small_render_yaml("fps: 10", "width: 160, height: 96") +
+                                       "simulation: {duration: 5}\n");
+  const fs::path dir = test::temp_dir("recording_stop");
+  std::vector<Take> takes;
+  takes.push_back(start_take(scene, "flow_adaptive"));
+  RecordingOptions options;
+  options.video_path = (dir / "video.mp4").string();
+  long steps = 0;
+  options.keep_going = [&] { return ++steps <= 120; };  // stop in the step to t = 1.21 s
+  const RecordingReport report = record(takes, options);
+  EXPECT_TRUE(report.stopped);
+  EXPECT_EQ(report.frames, 13);  // t = 0 .. 1.2 s
+  EXPECT_EQ(takes[0].outcome, RunOutcome::Stopped);
+  EXPECT_EQ(probe(dir / "video.mp4").at("nb_read_frames"), "13");
+  fs::remove_all(dir);
+}
+
+TEST(Recording, TheSameSceneGivesTheSameFramesBitForBit) {
+  const Scene scene = test::scene_from(test::small_render_yaml("fps: 5", "width: 160, height: 96") +
+                                       "simulation: {duration: 1}\n");
+  std::vector<std::string> frames[2];
+  for (int run = 0; run < 2; ++run) {
+    const fs::path dir = test::temp_dir("recording_same");
+    std::vector<Take> takes;
+    takes.push_back(start_take(scene, "flow_adaptive"));
+    RecordingOptions options;
+    options.frames_dir = dir.string();
+    record(takes, options);
+    for (int k = 0; k < 6; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.png", k);
+      frames[run].push_back(test::read_file(dir / name));
+    }
+    fs::remove_all(dir);
+  }
+  EXPECT_EQ(frames[0], frames[1]);
+}
+
+}  // namespace
+}  // namespace tubeswarm

@@ -1,0 +1,202 @@
+// render, compare and batch as a user runs them: the files they write, their errors, Ctrl-C.
+#include <csignal>
+#include <filesystem>
+#include <thread>
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "render/image.hpp"
+#include "test_support.hpp"
+
+extern char** environ;
+
+namespace tubeswarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A short, small scene: 1 s at 10 fps of 160 x 96 frames.
+std::string short_scene(const fs::path& dir, const std::string& name = "short.yaml") {
+  return test::write_file(dir / name, test::straight_tube_yaml(20, 2,
+                                                               "    - grid: {origin: [2, -1], rows: 2, columns: 3, spacing: [1.2, 1.2]}\n",
+                                                               "simulation: {duration: 1}\nrender: {width: 160, height: 96, fps: 10}\n"));
+}
+
+nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(test::read_file(path)); }
+
+nlohmann::json probe(const fs::path& video) {
+  const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                          "stream=codec_name,width,height,pix_fmt,nb_read_frames -of json '" + video.string() + "'";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  ::pclose(p);
+  return nlohmann::json::parse(out).at("streams").at(0);
+}
+
+TEST(RenderCommand, WritesVideoFramesMetricsSummaryAndPlots) {
+  const fs::path dir = test::temp_dir("render_cli");
+  const auto r = test::run_tubeswarm("render '" + short_scene(dir) + "' --out '" + (dir / "out").string() + "' --frames");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path out = dir / "out";
+  const auto v = probe(out / "video.mp4");
+  EXPECT_EQ(v.at("codec_name"), "h264");
+  EXPECT_EQ(v.at("nb_read_frames"), "11");
+  EXPECT_EQ(v.at("width"), 160);
+  EXPECT_TRUE(fs::exists(out / "frames" / "frame_00010.png"));
+  EXPECT_FALSE(fs::exists(out / "frames" / "frame_00011.png"));
+  const auto summary = read_json(out / "summary.json");
+  EXPECT_TRUE(summary.at("completed").get<bool>());
+  EXPECT_EQ(summary.at("render").at("frames"), 11);
+  EXPECT_EQ(summary.at("render").at("layer"), "density");
+  EXPECT_TRUE(fs::exists(out / "metrics.csv"));
+  for (const char* plot : {"amd.png", "distances.png", "density_error.png"}) {
+    const Image image = read_png((out / "plots" / plot).string());
+    EXPECT_GT(image.width, 400) << plot;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RenderCommand, FlagsOverrideTheRenderBlock) {
+  const fs::path dir = test::temp_dir("render_flags");
+  const auto r = test::run_tubeswarm("render '" + short_scene(dir) + "' --out '" + (dir / "out").string() +
+                                     "' --no-video --frames --no-plots --width 128 --height 64 --fps 5 --layer error "
+                                     "--camera follow --samples 1 -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto render = read_json(dir / "out" / "summary.json").at("render");
+  EXPECT_EQ(render.at("frames"), 6);
+  EXPECT_EQ(render.at("layer"), "error");
+  EXPECT_EQ(render.at("camera"), "follow");
+  EXPECT_EQ(read_png((dir / "out" / "frames" / "frame_00005.png").string()).width, 128);
+  EXPECT_FALSE(fs::exists(dir / "out" / "video.mp4"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "plots"));
+  fs::remove_all(dir);
+}
+
+TEST(RenderCommand, WithoutFfmpegItSaysSoAndPngFramesStillWork) {
+  const fs::path dir = test::temp_dir("render_noffmpeg");
+  const std::string scene = short_scene(dir), out = (dir / "out").string();
+  const auto r = test::run_tubeswarm_in("", "render '" + scene + "' --out '" + out + "' -q; exit $?");
+  ASSERT_EQ(r.status, 0) << r.output;  // with ffmpeg on PATH
+  const std::string exe = TUBESWARM_EXE;
+  auto without = [&](const std::string& args) {
+    test::CommandResult c;
+    const std::string cmd = "PATH=/nonexistent '" + exe + "' " + args + " 2>&1";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    char buf[4096];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) c.output.append(buf, n);
+    const int st = ::pclose(p);
+    c.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return c;
+  };
+  const auto a = without("render '" + scene + "' --out '" + (dir / "a").string() + "'");
+  EXPECT_EQ(a.status, 2) << a.output;
+  EXPECT_NE(a.output.find("ffmpeg is not on PATH"), std::string::npos) << a.output;
+  EXPECT_FALSE(fs::exists(dir / "a")) << "nothing is written before the error";
+  const auto b = without("render '" + scene + "' --out '" + (dir / "b").string() + "' --frames --no-plots -q");
+  EXPECT_EQ(b.status, 0) << b.output;
+  EXPECT_NE(b.output.find("PNG frames only"), std::string::npos) << b.output;
+  EXPECT_TRUE(fs::exists(dir / "b" / "frames" / "frame_00010.png"));
+  EXPECT_FALSE(fs::exists(dir / "b" / "video.mp4"));
+  fs::remove_all(dir);
+}
+
+TEST(RenderCommand, BadRenderFieldsNameTheFieldAndWriteNothing) {
+  const fs::path dir = test::temp_dir("render_bad");
+  const std::string scene = short_scene(dir);
+  const auto odd = test::run_tubeswarm("render '" + scene + "' --out '" + (dir / "o").string() + "' --width 161");
+  EXPECT_EQ(odd.status, 2);
+  EXPECT_NE(odd.output.find("render.width"), std::string::npos) << odd.output;
+  EXPECT_NE(odd.output.find("even"), std::string::npos) << odd.output;
+  const auto layer = test::run_tubeswarm("render '" + scene + "' --out '" + (dir / "o").string() + "' --set render.layer=densty");
+  EXPECT_EQ(layer.status, 2);
+  EXPECT_NE(layer.output.find("did you mean 'density'?"), std::string::npos) << layer.output;
+  const auto nothing = test::run_tubeswarm("render '" + scene + "' --out '" + (dir / "o").string() + "' --no-video");
+  EXPECT_EQ(nothing.status, 2);
+  EXPECT_NE(nothing.output.find("--no-video without --frames"), std::string::npos) << nothing.output;
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  fs::remove_all(dir);
+}
+
+TEST(RenderCommand, CtrlCFinishesTheVideoSoFarAndMarksTheSummaryIncomplete) {
+  const fs::path dir = test::temp_dir("render_sigint");
+  const std::string scene = test::write_file(dir / "long.yaml",
+      test::straight_tube_yaml(40, 2, "    - grid: {origin: [2, -1], rows: 2, columns: 3, spacing: [1.2, 1.2]}\n",
+                               "simulation: {duration: 60}\nrender: {width: 160, height: 96, fps: 30}\n"));
+  const fs::path out = dir / "out";
+  const std::string exe = TUBESWARM_EXE, out_s = out.string();
+  std::vector<std::string> args{exe, "render", scene, "--out", out_s, "-q", "--no-plots"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  for (int k = 0; k < 6000 && !fs::exists(out / "video.mp4.partial"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const auto summary = read_json(out / "summary.json");
+  EXPECT_FALSE(summary.at("completed").get<bool>());
+  EXPECT_EQ(summary.at("stopped_by"), "SIGINT");
+  const long frames = summary.at("render").at("frames").get<long>();
+  EXPECT_GT(frames, 0);
+  EXPECT_LT(frames, 1801);
+  EXPECT_EQ(probe(out / "video.mp4").at("nb_read_frames"), std::to_string(frames));
+  EXPECT_FALSE(fs::exists(out / "video.mp4.partial"));
+  fs::remove_all(dir);
+}
+
+TEST(CompareCommand, RunsBothControllersIntoOneVideoAndOneAmdPlot) {
+  const fs::path dir = test::temp_dir("compare_cli");
+  const auto r = test::run_tubeswarm("compare '" + short_scene(dir) + "' --out '" + (dir / "out").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path out = dir / "out";
+  EXPECT_EQ(read_json(out / "flow_adaptive" / "summary.json").at("controller"), "flow_adaptive");
+  EXPECT_EQ(read_json(out / "baseline" / "summary.json").at("controller"), "baseline");
+  EXPECT_EQ(probe(out / "video.mp4").at("nb_read_frames"), "11");
+  EXPECT_GT(read_png((out / "plots" / "amd_comparison.png").string()).width, 400);
+  EXPECT_NE(r.output.find("baseline"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(BatchCommand, AFailingSceneDoesNotStopTheOthersAndTheExitStatusSaysSo) {
+  const fs::path dir = test::temp_dir("batch_cli");
+  const std::string good = short_scene(dir, "good.yaml"), other = short_scene(dir, "other.yaml");
+  const std::string bad = test::write_file(dir / "bad.yaml", "tube: {curve: [{line: {to: [10, 0]}}], radius: 2}\nrobots: 3\n");
+  const auto r = test::run_tubeswarm("batch '" + good + "' '" + bad + "' '" + other + "' --out '" + (dir / "out").string() +
+                                     "' --jobs 2 --no-plots");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("2 of 3 scenes rendered"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad input"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:2:9"), std::string::npos) << "the child's message, with its place: " << r.output;
+  EXPECT_EQ(probe(dir / "out" / "good" / "video.mp4").at("nb_read_frames"), "11");
+  EXPECT_TRUE(fs::exists(dir / "out" / "other" / "summary.json"));
+  const std::string csv = test::read_file(dir / "out" / "batch.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
+  EXPECT_NE(csv.find(",ok,"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(BatchCommand, AllGoodScenesExitZero) {
+  const fs::path dir = test::temp_dir("batch_ok");
+  const auto r = test::run_tubeswarm("batch '" + short_scene(dir) + "' --out '" + (dir / "out").string() +
+                                     "' --no-video --frames --no-plots");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("1 of 1 scenes rendered"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "short" / "frames" / "frame_00010.png"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tubeswarm

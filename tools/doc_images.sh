@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The pictures of docs/rendering.md, made by tubeswarm's own commands (after tools/build.sh):
+#   docs/images/frame_density.png   render, layer density, the frame at t = 12 s
+#   docs/images/frame_error.png     render, layer error, the frame at t = 12 s
+#   docs/images/compare_20s.png     compare (flow_adaptive above, baseline below), the frame at t = 20 s
+#   docs/images/amd_comparison.png  compare's plots/amd_comparison.png over the whole 30 s
+set -euo pipefail
+cd "$(dirname "$0")/.."
+exe=build/tubeswarm
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mkdir -p docs/images
+for layer in density error; do
+  "$exe" render scenes/paper_narrow.yaml --out "$work/$layer" --layer "$layer" --duration 12 --frames --no-video --no-plots -q
+  cp "$work/$layer/frames/frame_00360.png" "docs/images/frame_$layer.png"
+done
+"$exe" compare scenes/paper_narrow.yaml --out "$work/compare" --frames --no-video -q
+cp "$work/compare/frames/frame_00600.png" docs/images/compare_20s.png
+cp "$work/compare/plots/amd_comparison.png" docs/images/amd_comparison.png
+ls -l docs/images
