@@ -157,6 +157,42 @@ TEST(RenderCommand, CtrlCFinishesTheVideoSoFarAndMarksTheSummaryIncomplete) {
   fs::remove_all(dir);
 }
 
+TEST(RenderCommand, AnFfmpegThatFailsIsReportedInItsOwnWordsAndLeavesNoVideo) {
+  const fs::path dir = test::temp_dir("render_badffmpeg");
+  const std::string scene = short_scene(dir);
+  fs::create_directories(dir / "bin");
+  test::write_file(dir / "bin" / "ffmpeg", "#!/bin/sh\necho 'fake ffmpeg: Unknown encoder libx264' >&2\nexit 1\n");
+  fs::permissions(dir / "bin" / "ffmpeg", fs::perms::owner_all);
+  const auto r = test::run_tubeswarm_in("", "render '" + scene + "' --out '" + (dir / "out").string() +
+                                             "' --no-plots 2>&1; exit $?");
+  ASSERT_EQ(r.status, 0) << "the real ffmpeg works: " << r.output;
+  const std::string cmd = "PATH='" + (dir / "bin").string() + "':$PATH '" + std::string(TUBESWARM_EXE) + "' render '" +
+                          scene + "' --out '" + (dir / "bad").string() + "' --no-plots 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string output;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) output.append(buf, n);
+  const int st = ::pclose(p);
+  EXPECT_EQ(WEXITSTATUS(st), 1) << output;
+  EXPECT_NE(output.find("rendering failed"), std::string::npos) << output;
+  EXPECT_NE(output.find("fake ffmpeg: Unknown encoder libx264"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(dir / "bad" / "video.mp4"));
+  EXPECT_FALSE(fs::exists(dir / "bad" / "video.mp4.partial"));
+  EXPECT_FALSE(fs::exists(dir / "bad" / "video.mp4.ffmpeg.log"));
+  fs::remove_all(dir);
+}
+
+TEST(RenderCommand, FindsItsShadersAndPlotsWhereverItIsRunFrom) {
+  const fs::path dir = test::temp_dir("render_anywhere");
+  const std::string scene = short_scene(dir);
+  const auto r = test::run_tubeswarm_in("/", "render '" + scene + "' --out '" + (dir / "out").string() + "' --no-video --frames -q");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "frames" / "frame_00010.png"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "plots" / "amd.png"));
+  fs::remove_all(dir);
+}
+
 TEST(CompareCommand, RunsBothControllersIntoOneVideoAndOneAmdPlot) {
   const fs::path dir = test::temp_dir("compare_cli");
   const auto r = test::run_tubeswarm("compare '" + short_scene(dir) + "' --out '" + (dir / "out").string() + "'");
@@ -195,6 +231,41 @@ TEST(BatchCommand, AllGoodScenesExitZero) {
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("1 of 1 scenes rendered"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out" / "short" / "frames" / "frame_00010.png"));
+  fs::remove_all(dir);
+}
+
+TEST(BatchCommand, CtrlCStopsEveryRenderPrintsTheTableAndExits130) {
+  const fs::path dir = test::temp_dir("batch_sigint");
+  const std::string body = test::straight_tube_yaml(40, 2, "    - grid: {origin: [2, -1], rows: 2, columns: 3, spacing: [1.2, 1.2]}\n",
+                                                    "simulation: {duration: 600}\nrender: {width: 320, height: 180, fps: 60}\n");
+  const std::string a = test::write_file(dir / "a.yaml", body), b = test::write_file(dir / "b.yaml", body),
+                    c = test::write_file(dir / "c.yaml", body);
+  const fs::path out = dir / "out";
+  // Through a shell in its own process group, as a terminal's Ctrl-C reaches every process of the job.
+  const std::string cmd = "setsid sh -c '\"" + std::string(TUBESWARM_EXE) + "\" batch " + a + " " + b + " " + c + " --out " +
+                          out.string() + " --jobs 2 --no-plots > " + (dir / "log").string() + " 2>&1; echo $? > " +
+                          (dir / "status").string() + "' & echo $!";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  char pid_text[32] = {};
+  ASSERT_NE(std::fgets(pid_text, sizeof pid_text, p), nullptr);
+  ::pclose(p);
+  const pid_t group = static_cast<pid_t>(std::stol(pid_text));
+  for (int k = 0; k < 6000 && !(fs::exists(out / "a" / "video.mp4.partial") && fs::exists(out / "b" / "video.mp4.partial")); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ::kill(-group, SIGINT);
+  for (int k = 0; k < 6000 && !fs::exists(dir / "status"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const std::string status = test::read_file(dir / "status"), log = test::read_file(dir / "log");
+  EXPECT_EQ(status, "130\n") << log;
+  EXPECT_NE(log.find("not started (stopped)"), std::string::npos) << log;
+  EXPECT_NE(log.find("stopped"), std::string::npos) << log;
+  for (const char* name : {"a", "b"}) {
+    const auto summary = read_json(out / name / "summary.json");
+    EXPECT_FALSE(summary.at("completed").get<bool>()) << name;
+    EXPECT_EQ(probe(out / name / "video.mp4").at("nb_read_frames"), std::to_string(summary.at("render").at("frames").get<long>()));
+  }
+  EXPECT_FALSE(fs::exists(out / "c")) << "c was never started";
   fs::remove_all(dir);
 }
 
