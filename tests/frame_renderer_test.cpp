@@ -64,6 +64,28 @@ TEST(FrameRenderer, TheErrorLayerIsRedWhereDenserThanDesiredBlueWhereSparserAndP
   EXPECT_LE(test::channel_distance(f.at({1.0, 1.5}), kTubeFillColour), 2);
 }
 
+TEST(FrameRenderer, ARobotTouchingAnotherIsDrawnInTheWarningColour) {
+  // The controller keeps robots apart, so Box2D is driven directly: two robots pushed into each other.
+  const Scene scene = test::scene_from(test::straight_tube_yaml(
+      20, 2, "    - positions: [[2, 0.6], [2, -0.6], [8, 0]]\n",
+      "render: {width: 320, height: 180, velocity_arrows: false}\n"));
+  State state = initial_state(scene);
+  for (int k = 0; k < 20 && !state.physics->touching(0); ++k) {
+    state.physics->set_velocity(0, {0.0, -2.0});
+    state.physics->set_velocity(1, {0.0, 2.0});
+    state.physics->step(scene.simulation.dt, 8, 3);
+    for (int i = 0; i < 3; ++i) state.pos.col(i) = state.physics->position(i);
+  }
+  ASSERT_TRUE(state.physics->touching(0)) << "the robots never touched";
+  EXPECT_TRUE(state.physics->touching(1));
+  EXPECT_FALSE(state.physics->touching(2));
+  const Frame f = test::draw_frame(scene, state);
+  const Rgba touching = {255, 43, 43, 255};  // kTouching
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(0)), touching), 2);
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(1)), touching), 2);
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(2)), kRobotColour), 2) << "the third robot touches nothing";
+}
+
 // Dark pixels (the HUD's ink) in a rectangle of the frame.
 int dark_pixels(const Image& image, const PixelRect& r) {
   int n = 0;
@@ -96,8 +118,8 @@ TEST(FrameRenderer, DrawingTheSameStateTwiceGivesTheSameBytes) {
 
 // The golden frame: tests/golden/small_density.png, made by this test with TUBESWARM_UPDATE_GOLDEN=1.
 // Tolerance: Mesa versions may round anti-aliased edges and the colour map's interpolation differently,
-// so a pixel may differ by up to 24 levels per channel, at most 0.5 % of pixels may differ by more, and
-// the mean difference must stay under 1 level.
+// so a pixel may differ by up to 24 levels per channel, at most 0.2 % of pixels (115) may differ by more,
+// and the mean difference must stay under half a level. A changed word of the HUD fails it.
 TEST(FrameRenderer, MatchesTheGoldenFrame) {
   const Scene scene = test::scene_from(test::small_render_yaml("layer: density"));
   State state = initial_state(scene);
@@ -120,8 +142,8 @@ TEST(FrameRenderer, MatchesTheGoldenFrame) {
     far += most > 24 ? 1 : 0;
   }
   const double pixels = static_cast<double>(expected.width) * expected.height;
-  EXPECT_LE(far, static_cast<long>(0.005 * pixels));
-  EXPECT_LT(total / (3 * pixels), 1.0);
+  EXPECT_LE(far, static_cast<long>(0.002 * pixels));
+  EXPECT_LT(total / (3 * pixels), 0.5);
 }
 
 }  // namespace

@@ -63,6 +63,21 @@ TEST(RenderCommand, WritesVideoFramesMetricsSummaryAndPlots) {
   fs::remove_all(dir);
 }
 
+TEST(RenderCommand, RenderingDoesNotChangeTheRunsMetrics) {
+  const fs::path dir = test::temp_dir("render_same");
+  const std::string scene = short_scene(dir);
+  ASSERT_EQ(test::run_tubeswarm("run '" + scene + "' --out '" + (dir / "run").string() + "' -q").status, 0);
+  ASSERT_EQ(test::run_tubeswarm("render '" + scene + "' --out '" + (dir / "render").string() + "' --no-plots -q").status, 0);
+  EXPECT_EQ(test::read_file(dir / "run" / "metrics.csv"), test::read_file(dir / "render" / "metrics.csv"));
+  auto a = read_json(dir / "run" / "summary.json"), b = read_json(dir / "render" / "summary.json");
+  for (auto* j : {&a, &b}) {
+    j->erase("wall_seconds");
+    j->erase("render");
+  }
+  EXPECT_EQ(a, b);
+  fs::remove_all(dir);
+}
+
 TEST(RenderCommand, FlagsOverrideTheRenderBlock) {
   const fs::path dir = test::temp_dir("render_flags");
   const auto r = test::run_tubeswarm("render '" + short_scene(dir) + "' --out '" + (dir / "out").string() +

@@ -36,6 +36,7 @@ constexpr Colour kArrowOnField{0.97f, 0.97f, 0.97f};
 constexpr Colour kArrowOnPlain{0.1f, 0.1f, 0.12f};
 constexpr Colour kInk{0.1f, 0.11f, 0.13f};
 constexpr Colour kWarningInk{0.8f, 0.1f, 0.1f};
+constexpr Colour kSeparator{0.75f, 0.77f, 0.8f};
 
 constexpr double kKernelReach = 5.0;   // [h] kernels are cut at 5 bandwidths: exp(-12.5) = 4e-6 of the peak
 constexpr double kFieldTexel = 0.25;   // [h] the density field's texel: the Gaussian is smooth at that spacing
@@ -502,6 +503,13 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
   }
   g.draw_batch(over, world);
   if (r.hud) draw_hud(state, label, view, rect);
+  if (rect.x > 0 || rect.y > 0) {  // a hairline between the panels of one frame
+    Batch& line = g.hud;
+    line.clear();
+    if (rect.y > 0) line.rect(rect.x, rect.y, rect.x + rect.width, rect.y + 1, kSeparator);
+    if (rect.x > 0) line.rect(rect.x, rect.y, rect.x + 1, rect.y + rect.height, kSeparator);
+    g.draw_batch(line, pixel_to_clip(width_, height_));
+  }
   glDisable(GL_SCISSOR_TEST);
   check_gl("drawing a panel");
 }
@@ -537,10 +545,14 @@ void FrameRenderer::draw_hud(const State& state, const std::string& label, const
   char text[160];
   std::snprintf(text, sizeof text, "%s    t = %.2f s", label.c_str(), state.time);
   texts.push_back({text, static_cast<float>(rect.x) + pad, baseline, kInk});
+  const float left_end = static_cast<float>(rect.x) + pad + font_.measure(text);
   const long contacts = state.contacts_robot_robot + state.contacts_robot_wall;
   std::snprintf(text, sizeof text, "in tube %zu    exited %d    contacts %ld", state.active.size(), state.exited(),
                 contacts);
-  right_aligned(text, static_cast<float>(rect.x + rect.width) - pad, baseline, contacts > 0 ? kWarningInk : kInk);
+  const float right = static_cast<float>(rect.x + rect.width) - pad;
+  if (right - font_.measure(text) < left_end + 2.0f * pad)  // a narrow panel: the short form
+    std::snprintf(text, sizeof text, "%zu in, %d out, %ld contacts", state.active.size(), state.exited(), contacts);
+  right_aligned(text, right, baseline, contacts > 0 ? kWarningInk : kInk);
 
   // Bottom band: scale bar on the left, colour bar on the right.
   Batch& hud = g.hud;
