@@ -35,7 +35,7 @@ find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-# Threads for the per-robot stages; without OpenMP (clang's libomp is not installed) they run serially.
+# Threads for the per-robot stages (g++'s libgomp, or clang's libomp); without OpenMP they run serially.
 find_package(OpenMP)
 
 # The simulation: everything but the command line.

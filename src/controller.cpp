@@ -7,8 +7,7 @@
 namespace tubeswarm {
 
 namespace {
-constexpr double kScaleStep = 0.05;  // the reference's u4 scaling step
-constexpr int kScaleSteps = 20;      // c = 1, 0.95, ..., 0
+constexpr int kScaleSteps = 20;  // the reference's u4 scaling: c = 1, 0.95, ..., 0, in steps of 1/20
 }  // namespace
 
 Vec2 saturate(const Vec2& u, double v_max) {
@@ -36,7 +35,9 @@ double u_density_scale(U4Scaling scaling, double u123_norm, double u4_norm) {
   if (u4_norm <= u123_norm) return 1.0;
   if (scaling == U4Scaling::Exact) return u123_norm / u4_norm;
   for (int k = 0; k <= kScaleSteps; ++k) {
-    const double scale = 1.0 - kScaleStep * k;
+    // (20 - k) / 20 is correctly rounded and exactly 0 at the end; 1 - 0.05 k is -5.6e-17 there when a
+    // compiler fuses it into one multiply-add (clang does).
+    const double scale = static_cast<double>(kScaleSteps - k) / kScaleSteps;
     if (scale * u4_norm <= u123_norm) return scale;
   }
   return 0.0;

@@ -7,7 +7,7 @@ packages=(
   libbox2d-dev libeigen3-dev libyaml-cpp-dev libmuparser-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libomp-14-dev
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core ffmpeg
   python3 python3-matplotlib
 )

@@ -7,10 +7,15 @@ tools/install-deps.sh
 tools/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 
-echo "== the same tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/)"
-# -O1 and no NDEBUG: quicker to build than -O2, and the assertions are checked too.
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DTUBESWARM_SANITIZE=ON \
-  -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
+echo "== the same tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/, clang)"
+# clang, -O1 and no NDEBUG: clang compiles instrumented code about twice as fast as g++ (the whole tree in
+# 2.6 minutes here; render_cli_test.cpp alone 14 s against 24 s), a second compiler checks the code, and the
+# assertions are checked too.
+if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang' build-asan/CMakeCache.txt; then
+  rm -rf build-asan  # configured with another compiler by an older version of this script
+fi
+cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+  -DTUBESWARM_SANITIZE=ON -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-asan -j "$(nproc)" >/dev/null
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 
