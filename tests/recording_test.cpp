@@ -35,19 +35,6 @@ TEST(Recording, TwoPanelsOfALongTubeAreStackedAndOfATallOneSideBySide) {
   EXPECT_EQ(across[1].x, 160);
 }
 
-// ffprobe's view of a video: codec, size, pixel format and the frames it decodes.
-nlohmann::json probe(const fs::path& video) {
-  const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                          "stream=codec_name,width,height,pix_fmt,nb_read_frames -of json '" + video.string() + "'";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  ::pclose(p);
-  return nlohmann::json::parse(out).at("streams").at(0);
-}
-
 TEST(Recording, WritesAnH264VideoOfEveryFrameAndTheSameFramesAsPng) {
   const Scene scene = test::scene_from(test::small_render_yaml("fps: 10", "width: 160, height: 96") +
                                        "simulation: {duration: 1}\n");
@@ -61,16 +48,14 @@ TEST(Recording, WritesAnH264VideoOfEveryFrameAndTheSameFramesAsPng) {
   EXPECT_EQ(report.frames, 11);
   EXPECT_FALSE(report.stopped);
   EXPECT_EQ(takes[0].state.step, scene.total_steps());
-  const nlohmann::json v = probe(dir / "video.mp4");
+  const nlohmann::json v = test::probe_video(dir / "video.mp4");
   EXPECT_EQ(v.at("codec_name"), "h264");
   EXPECT_EQ(v.at("pix_fmt"), "yuv420p");
   EXPECT_EQ(v.at("width"), 160);
   EXPECT_EQ(v.at("height"), 96);
   EXPECT_EQ(v.at("nb_read_frames"), "11");
   for (int k = 0; k < 11; ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%05d.png", k);
-    const Image frame = read_png((dir / name).string());
+    const Image frame = read_png((dir / test::frame_name(k)).string());
     EXPECT_EQ(frame.width, 160);
     EXPECT_EQ(frame.height, 96);
   }
@@ -93,7 +78,7 @@ TEST(Recording, AStopFinishesAValidVideoOfTheFramesSoFar) {
   EXPECT_TRUE(report.stopped);
   EXPECT_EQ(report.frames, 13);  // t = 0 .. 1.2 s
   EXPECT_EQ(takes[0].outcome, RunOutcome::Stopped);
-  EXPECT_EQ(probe(dir / "video.mp4").at("nb_read_frames"), "13");
+  EXPECT_EQ(test::probe_video(dir / "video.mp4").at("nb_read_frames"), "13");
   fs::remove_all(dir);
 }
 
@@ -108,11 +93,7 @@ TEST(Recording, TheSameSceneGivesTheSameFramesBitForBit) {
     RecordingOptions options;
     options.frames_dir = dir.string();
     record(takes, options);
-    for (int k = 0; k < 6; ++k) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05d.png", k);
-      frames[run].push_back(test::read_file(dir / name));
-    }
+    for (int k = 0; k < 6; ++k) frames[run].push_back(test::read_file(dir / test::frame_name(k)));
     fs::remove_all(dir);
   }
   EXPECT_EQ(frames[0], frames[1]);

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "render/image.hpp"
-#include "test_support.hpp"
+#include "render_support.hpp"
 
 extern char** environ;
 
@@ -28,24 +28,12 @@ std::string short_scene(const fs::path& dir, const std::string& name = "short.ya
 
 nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(test::read_file(path)); }
 
-nlohmann::json probe(const fs::path& video) {
-  const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                          "stream=codec_name,width,height,pix_fmt,nb_read_frames -of json '" + video.string() + "'";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  ::pclose(p);
-  return nlohmann::json::parse(out).at("streams").at(0);
-}
-
 TEST(RenderCommand, WritesVideoFramesMetricsSummaryAndPlots) {
   const fs::path dir = test::temp_dir("render_cli");
   const auto r = test::run_tubeswarm("render '" + short_scene(dir) + "' --out '" + (dir / "out").string() + "' --frames");
   ASSERT_EQ(r.status, 0) << r.output;
   const fs::path out = dir / "out";
-  const auto v = probe(out / "video.mp4");
+  const auto v = test::probe_video(out / "video.mp4");
   EXPECT_EQ(v.at("codec_name"), "h264");
   EXPECT_EQ(v.at("nb_read_frames"), "11");
   EXPECT_EQ(v.at("width"), 160);
@@ -100,17 +88,7 @@ TEST(RenderCommand, WithoutFfmpegItSaysSoAndPngFramesStillWork) {
   const auto r = test::run_tubeswarm_in("", "render '" + scene + "' --out '" + out + "' -q; exit $?");
   ASSERT_EQ(r.status, 0) << r.output;  // with ffmpeg on PATH
   const std::string exe = TUBESWARM_EXE;
-  auto without = [&](const std::string& args) {
-    test::CommandResult c;
-    const std::string cmd = "PATH=/nonexistent '" + exe + "' " + args + " 2>&1";
-    FILE* p = ::popen(cmd.c_str(), "r");
-    char buf[4096];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) c.output.append(buf, n);
-    const int st = ::pclose(p);
-    c.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return c;
-  };
+  auto without = [&](const std::string& args) { return test::run_shell("PATH=/nonexistent '" + exe + "' " + args + " 2>&1"); };
   const auto a = without("render '" + scene + "' --out '" + (dir / "a").string() + "'");
   EXPECT_EQ(a.status, 2) << a.output;
   EXPECT_NE(a.output.find("ffmpeg is not on PATH"), std::string::npos) << a.output;
@@ -167,7 +145,7 @@ TEST(RenderCommand, CtrlCFinishesTheVideoSoFarAndMarksTheSummaryIncomplete) {
   const long frames = summary.at("render").at("frames").get<long>();
   EXPECT_GT(frames, 0);
   EXPECT_LT(frames, 1801);
-  EXPECT_EQ(probe(out / "video.mp4").at("nb_read_frames"), std::to_string(frames));
+  EXPECT_EQ(test::probe_video(out / "video.mp4").at("nb_read_frames"), std::to_string(frames));
   EXPECT_FALSE(fs::exists(out / "video.mp4.partial"));
   fs::remove_all(dir);
 }
@@ -183,13 +161,8 @@ TEST(RenderCommand, AnFfmpegThatFailsIsReportedInItsOwnWordsAndLeavesNoVideo) {
   ASSERT_EQ(r.status, 0) << "the real ffmpeg works: " << r.output;
   const std::string cmd = "PATH='" + (dir / "bin").string() + "':$PATH '" + std::string(TUBESWARM_EXE) + "' render '" +
                           scene + "' --out '" + (dir / "bad").string() + "' --no-plots 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::string output;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) output.append(buf, n);
-  const int st = ::pclose(p);
-  EXPECT_EQ(WEXITSTATUS(st), 1) << output;
+  const auto [status, output] = test::run_shell(cmd);
+  EXPECT_EQ(status, 1) << output;
   EXPECT_NE(output.find("rendering failed"), std::string::npos) << output;
   EXPECT_NE(output.find("fake ffmpeg: Unknown encoder libx264"), std::string::npos) << output;
   EXPECT_FALSE(fs::exists(dir / "bad" / "video.mp4"));
@@ -215,7 +188,7 @@ TEST(CompareCommand, RunsBothControllersIntoOneVideoAndOneAmdPlot) {
   const fs::path out = dir / "out";
   EXPECT_EQ(read_json(out / "flow_adaptive" / "summary.json").at("controller"), "flow_adaptive");
   EXPECT_EQ(read_json(out / "baseline" / "summary.json").at("controller"), "baseline");
-  EXPECT_EQ(probe(out / "video.mp4").at("nb_read_frames"), "11");
+  EXPECT_EQ(test::probe_video(out / "video.mp4").at("nb_read_frames"), "11");
   EXPECT_GT(read_png((out / "plots" / "amd_comparison.png").string()).width, 400);
   EXPECT_NE(r.output.find("baseline"), std::string::npos);
   fs::remove_all(dir);
@@ -231,7 +204,7 @@ TEST(BatchCommand, AFailingSceneDoesNotStopTheOthersAndTheExitStatusSaysSo) {
   EXPECT_NE(r.output.find("2 of 3 scenes rendered"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("bad input"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("bad.yaml:2:9"), std::string::npos) << "the child's message, with its place: " << r.output;
-  EXPECT_EQ(probe(dir / "out" / "good" / "video.mp4").at("nb_read_frames"), "11");
+  EXPECT_EQ(test::probe_video(dir / "out" / "good" / "video.mp4").at("nb_read_frames"), "11");
   EXPECT_TRUE(fs::exists(dir / "out" / "other" / "summary.json"));
   const std::string csv = test::read_file(dir / "out" / "batch.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
@@ -278,7 +251,7 @@ TEST(BatchCommand, CtrlCStopsEveryRenderPrintsTheTableAndExits130) {
   for (const char* name : {"a", "b"}) {
     const auto summary = read_json(out / name / "summary.json");
     EXPECT_FALSE(summary.at("completed").get<bool>()) << name;
-    EXPECT_EQ(probe(out / name / "video.mp4").at("nb_read_frames"), std::to_string(summary.at("render").at("frames").get<long>()));
+    EXPECT_EQ(test::probe_video(out / name / "video.mp4").at("nb_read_frames"), std::to_string(summary.at("render").at("frames").get<long>()));
   }
   EXPECT_FALSE(fs::exists(out / "c")) << "c was never started";
   fs::remove_all(dir);

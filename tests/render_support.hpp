@@ -2,7 +2,11 @@
 // and pixel lookups at world points.
 #pragma once
 
+#include <cstdio>
+#include <filesystem>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "render/camera.hpp"
 #include "render/colour_map.hpp"
@@ -47,6 +51,21 @@ inline Frame draw_frame(const Scene& scene, const State& state, double density_s
   f.view = again.view(scene, state, state.occupied, renderer.view_area(f.panel), renderer.view_margin(f.panel), 0.0);
   f.hud_text = renderer.hud_text_area(f.panel);
   return f;
+}
+
+// ffprobe's view of a video's first stream: codec_name, width, height, pix_fmt and nb_read_frames.
+inline nlohmann::json probe_video(const std::filesystem::path& video) {
+  const CommandResult r = run_shell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                                    "stream=codec_name,width,height,pix_fmt,nb_read_frames -of json '" +
+                                    video.string() + "'");
+  return nlohmann::json::parse(r.output).at("streams").at(0);
+}
+
+// frame_NNNNN.png, as `tubeswarm render --frames` names frame k.
+inline std::string frame_name(long k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05ld.png", k);
+  return name;
 }
 
 inline int channel_distance(const Rgba& a, const Rgba& b) {

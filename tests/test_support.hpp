@@ -53,9 +53,8 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs the tubeswarm executable with `args` (already shell-quoted), in folder `dir` if one is given.
-inline CommandResult run_tubeswarm_in(const std::string& dir, const std::string& args) {
-  const std::string cmd = (dir.empty() ? "" : "cd '" + dir + "' && ") + std::string(TUBESWARM_EXE) + " " + args + " 2>&1";
+// Runs a shell command line; its stdout (and whatever it redirects there) is the output.
+inline CommandResult run_shell(const std::string& cmd) {
   FILE* p = ::popen(cmd.c_str(), "r");
   CommandResult r;
   std::array<char, 4096> buf;
@@ -64,6 +63,11 @@ inline CommandResult run_tubeswarm_in(const std::string& dir, const std::string&
   const int st = ::pclose(p);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+// Runs the tubeswarm executable with `args` (already shell-quoted), in folder `dir` if one is given.
+inline CommandResult run_tubeswarm_in(const std::string& dir, const std::string& args) {
+  return run_shell((dir.empty() ? "" : "cd '" + dir + "' && ") + std::string(TUBESWARM_EXE) + " " + args + " 2>&1");
 }
 
 inline CommandResult run_tubeswarm(const std::string& args) { return run_tubeswarm_in("", args); }

@@ -165,6 +165,14 @@ GLuint colour_map_texture(ColourMap map) {
   return t;
 }
 
+// A new vertex array with a new buffer, both bound, for the attributes that follow.
+void vertex_array(GLuint& vao, GLuint& vbo) {
+  glGenVertexArrays(1, &vao);
+  glGenBuffers(1, &vbo);
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+}
+
 void float_attribute(GLuint index, int size, GLsizei stride, size_t offset) {
   glEnableVertexAttribArray(index);
   glVertexAttribPointer(index, size, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offset));
@@ -233,10 +241,7 @@ FrameRenderer::FrameRenderer(const Scene& scene, int width, int height, const st
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 
   // Shapes: x, y, r, g, b, a.
-  glGenVertexArrays(1, &g.shape_vao);
-  glGenBuffers(1, &g.shape_vbo);
-  glBindVertexArray(g.shape_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.shape_vbo);
+  vertex_array(g.shape_vao, g.shape_vbo);
   float_attribute(0, 2, 6 * sizeof(float), 0);
   float_attribute(1, 4, 6 * sizeof(float), 2 * sizeof(float));
 
@@ -278,27 +283,18 @@ FrameRenderer::FrameRenderer(const Scene& scene, int width, int height, const st
       strip.insert(strip.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(l), rc});
   }
   g.interior_vertices = static_cast<GLsizei>(strip.size() / 4);
-  glGenVertexArrays(1, &g.interior_vao);
-  glGenBuffers(1, &g.interior_vbo);
-  glBindVertexArray(g.interior_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.interior_vbo);
+  vertex_array(g.interior_vao, g.interior_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(strip.size() * sizeof(float)), strip.data(), GL_STATIC_DRAW);
   float_attribute(0, 2, 4 * sizeof(float), 0);
   float_attribute(1, 1, 4 * sizeof(float), 2 * sizeof(float));
   float_attribute(2, 1, 4 * sizeof(float), 3 * sizeof(float));
 
   // The colour bar: a quad in pixels through the field shader's layer 2 (attributes 1 and 2 unused).
-  glGenVertexArrays(1, &g.bar_vao);
-  glGenBuffers(1, &g.bar_vbo);
-  glBindVertexArray(g.bar_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.bar_vbo);
+  vertex_array(g.bar_vao, g.bar_vbo);
   float_attribute(0, 2, 2 * sizeof(float), 0);
 
   // Text: x, y, u, v.
-  glGenVertexArrays(1, &g.text_vao);
-  glGenBuffers(1, &g.text_vbo);
-  glBindVertexArray(g.text_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.text_vbo);
+  vertex_array(g.text_vao, g.text_vbo);
   float_attribute(0, 2, 4 * sizeof(float), 0);
   float_attribute(1, 2, 4 * sizeof(float), 2 * sizeof(float));
   glBindVertexArray(0);
