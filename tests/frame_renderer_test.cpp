@@ -119,7 +119,8 @@ TEST(FrameRenderer, DrawingTheSameStateTwiceGivesTheSameBytes) {
 // The golden frame: tests/golden/small_density.png, made by this test with TUBESWARM_UPDATE_GOLDEN=1.
 // Tolerance: Mesa versions may round anti-aliased edges and the colour map's interpolation differently,
 // so a pixel may differ by up to 24 levels per channel, at most 0.2 % of pixels (115) may differ by more,
-// and the mean difference must stay under half a level. A changed word of the HUD fails it.
+// and the mean difference must stay under half a level: not enough for a robot drawn elsewhere or a changed
+// label (the controller's name is 152 dark pixels here).
 TEST(FrameRenderer, MatchesTheGoldenFrame) {
   const Scene scene = test::scene_from(test::small_render_yaml("layer: density"));
   State state = initial_state(scene);
