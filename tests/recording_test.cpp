@@ -35,9 +35,14 @@ TEST(Recording, TwoPanelsOfALongTubeAreStackedAndOfATallOneSideBySide) {
   EXPECT_EQ(across[1].x, 160);
 }
 
+// The small scene in 160 x 96 frames at `fps`, for `duration` seconds.
+Scene tiny_scene(int fps, int duration) {
+  return test::scene_from(test::small_render_yaml("fps: " + std::to_string(fps), "width: 160, height: 96") +
+                          "simulation: {duration: " + std::to_string(duration) + "}\n");
+}
+
 TEST(Recording, WritesAnH264VideoOfEveryFrameAndTheSameFramesAsPng) {
-  const Scene scene = test::scene_from(test::small_render_yaml("fps: 10", "width: 160, height: 96") +
-                                       "simulation: {duration: 1}\n");
+  const Scene scene = tiny_scene(10, 1);
   const fs::path dir = test::temp_dir("recording");
   std::vector<Take> takes;
   takes.push_back(start_take(scene, "flow_adaptive"));
@@ -65,8 +70,7 @@ TEST(Recording, WritesAnH264VideoOfEveryFrameAndTheSameFramesAsPng) {
 }
 
 TEST(Recording, AStopFinishesAValidVideoOfTheFramesSoFar) {
-  const Scene scene = test::scene_from(test::small_render_yaml("fps: 10", "width: 160, height: 96") +
-                                       "simulation: {duration: 5}\n");
+  const Scene scene = tiny_scene(10, 5);
   const fs::path dir = test::temp_dir("recording_stop");
   std::vector<Take> takes;
   takes.push_back(start_take(scene, "flow_adaptive"));
@@ -83,8 +87,7 @@ TEST(Recording, AStopFinishesAValidVideoOfTheFramesSoFar) {
 }
 
 TEST(Recording, TheSameSceneGivesTheSameFramesBitForBit) {
-  const Scene scene = test::scene_from(test::small_render_yaml("fps: 5", "width: 160, height: 96") +
-                                       "simulation: {duration: 1}\n");
+  const Scene scene = tiny_scene(5, 1);
   std::vector<std::string> frames[2];
   for (int run = 0; run < 2; ++run) {
     const fs::path dir = test::temp_dir("recording_same");

@@ -95,6 +95,22 @@ std::string describe(const Scene& s) {
   return out.str();
 }
 
+// The signal that stopped a run, for summary.json's stopped_by: none unless the run was stopped.
+std::string stopped_by(RunOutcome outcome) {
+  if (outcome != RunOutcome::Stopped) return "";
+  return stop_signal == SIGINT ? "SIGINT" : stop_signal == SIGTERM ? "SIGTERM" : "";
+}
+
+// One line of a run's totals; with the wall time if it is given.
+void print_run(const Scene& scene, const State& state, double wall_seconds = -1.0) {
+  std::printf("%s (%s): %d robots, %d exited by t = %.2f s; contacts robot-robot %ld, robot-wall %ld; "
+              "min robot distance %.4f m, min wall distance %.4f m",
+              scene.name.c_str(), to_string(scene.controller.type), scene.robot_count(), state.exited(), state.time,
+              state.contacts_robot_robot, state.contacts_robot_wall, state.min_robot_distance, state.min_wall_distance);
+  if (wall_seconds >= 0.0) std::printf("; %.3f s", wall_seconds);
+  std::printf("\n");
+}
+
 int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   const Scene scene = load_scene(o.scene, o.all_overrides());
   prepare_output_dir(out_dir);
@@ -117,8 +133,7 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   if (terminal) std::fprintf(stderr, "\r%60s\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool completed = outcome == RunOutcome::Completed;
-  const std::string stopped_by = outcome != RunOutcome::Stopped ? "" : stop_signal == SIGINT ? "SIGINT" : "SIGTERM";
-  write_run_outputs(out_dir, scene, state, wall, completed, stopped_by);
+  write_run_outputs(out_dir, scene, state, wall, completed, stopped_by(outcome));
   if (outcome == RunOutcome::Fault) {
     std::fprintf(stderr,
                  "tubeswarm: %s: the run stopped at step %ld (t = %g s) in the %s stage: robot %d: %s; wrote "
@@ -130,15 +145,11 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   }
   if (outcome == RunOutcome::Stopped) {
     std::fprintf(stderr, "tubeswarm: stopped by %s at t = %g s; wrote %s/metrics.csv and %s/summary.json, marked incomplete\n",
-                 stopped_by.c_str(), state.time, out_dir.c_str(), out_dir.c_str());
+                 stopped_by(outcome).c_str(), state.time, out_dir.c_str(), out_dir.c_str());
     return 128 + stop_signal;
   }
   if (!quiet) {
-    std::printf("%s (%s): %d robots, %d exited by t = %.2f s; contacts robot-robot %ld, robot-wall %ld; "
-                "min robot distance %.4f m, min wall distance %.4f m; %.3f s\n",
-                scene.name.c_str(), to_string(scene.controller.type), scene.robot_count(), state.exited(), state.time,
-                state.contacts_robot_robot, state.contacts_robot_wall, state.min_robot_distance,
-                state.min_wall_distance, wall);
+    print_run(scene, state, wall);
     std::printf("wrote %s/metrics.csv and %s/summary.json\n", out_dir.c_str(), out_dir.c_str());
   }
   return 0;
@@ -222,7 +233,6 @@ bool want_video(const RenderOptions& r) {
   return false;
 }
 
-std::string stopped_by_name() { return stop_signal == SIGINT ? "SIGINT" : stop_signal == SIGTERM ? "SIGTERM" : ""; }
 
 // Records the takes into out_dir (video, frames), reporting progress; a rendering failure is reported and
 // returns nullopt.
@@ -258,7 +268,7 @@ int recording_status(const RecordingReport& report, const std::vector<Take>& tak
     }
   if (report.stopped) {
     std::fprintf(stderr, "tubeswarm: stopped by %s at t = %g s after %ld frames; the video so far and the outputs in %s "
-                 "are marked incomplete\n", stopped_by_name().c_str(), takes.front().state.time, report.frames, out_dir.c_str());
+                 "are marked incomplete\n", stopped_by(RunOutcome::Stopped).c_str(), takes.front().state.time, report.frames, out_dir.c_str());
     return 128 + stop_signal;
   }
   return 0;
@@ -274,12 +284,6 @@ void print_recording(const RecordingReport& report, const std::string& out_dir, 
   if (frames) std::printf("wrote %s/frames/frame_00000.png .. frame_%05ld.png\n", out_dir.c_str(), report.frames - 1);
 }
 
-void print_run(const Scene& scene, const State& state) {
-  std::printf("%s (%s): %d robots, %d exited by t = %.2f s; contacts robot-robot %ld, robot-wall %ld; "
-              "min robot distance %.4f m, min wall distance %.4f m\n",
-              scene.name.c_str(), to_string(scene.controller.type), scene.robot_count(), state.exited(), state.time,
-              state.contacts_robot_robot, state.contacts_robot_wall, state.min_robot_distance, state.min_wall_distance);
-}
 
 int render_command(const SceneOptions& o, const RenderOptions& r, const std::string& out_dir, bool quiet) {
   std::vector<std::string> overrides = o.all_overrides();
@@ -293,7 +297,7 @@ int render_command(const SceneOptions& o, const RenderOptions& r, const std::str
   if (!report) return 1;
   const State& state = takes.front().state;
   write_run_outputs(out_dir, scene, state, report->wall_seconds, takes.front().outcome == RunOutcome::Completed,
-                    stopped_by_name(), render_json(*report));
+                    stopped_by(takes.front().outcome), render_json(*report));
   if (!quiet) {
     print_run(scene, state);
     print_recording(*report, out_dir, video, r.frames);
@@ -322,7 +326,7 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
   for (size_t k = 0; k < takes.size(); ++k) {
     const Take& t = takes[k];
     write_run_outputs(out_dir + "/" + runs[k].second, *t.scene, t.state, report->wall_seconds,
-                      t.outcome == RunOutcome::Completed, stopped_by_name(), render_json(*report));
+                      t.outcome == RunOutcome::Completed, stopped_by(t.outcome), render_json(*report));
     if (!quiet) print_run(*t.scene, t.state);
   }
   if (!quiet) {
