@@ -53,6 +53,8 @@ add_library(tubeswarm_core
   src/physics.cpp
   src/scene.cpp
   src/scene_loader.cpp
+  src/preflight.cpp
+  src/safety.cpp
   src/simulation.cpp
   src/swarm.cpp
   src/tube.cpp

@@ -4,6 +4,7 @@
 //   layer 1: (rho_hat - rho_d) / rho_d over R_O, rho_d = r_c(l) / A (model.md section 3), diverging map
 //            from -scale to +scale; outside R_O the tube's plain fill.
 //   layer 2: the value of the colour bar, v_field.x in [0, 1].
+//   layer 3: none, the tube's plain fill everywhere (no field is splatted for it).
 in vec2 v_field;
 in float v_l;
 in float v_r_c;
@@ -21,6 +22,10 @@ out vec4 colour;
 void main() {
   if (layer == 2) {
     colour = texture(colour_map, v_field.x);
+    return;
+  }
+  if (layer == 3) {
+    colour = plain;
     return;
   }
   float rho = texture(field, v_field).r;

@@ -82,6 +82,7 @@ BenchResult bench_scene(const Scene& scene, long steps) {
   r.physics = t.physics;
   r.contacts = t.contacts;
   r.metrics = t.metrics;
+  r.safety = t.safety;
   state = State();  // free the run's world before the replay builds its own
 
   r.box2d_only_seconds = log.replay(scene);
@@ -101,7 +102,8 @@ std::string to_json(const Scene& scene, const BenchResult& r) {
   j["robot_steps_per_second"] = r.wall_seconds > 0.0 ? r.robot_steps / r.wall_seconds : 0.0;
   j["step_milliseconds"] = 1e3 * r.wall_seconds / static_cast<double>(r.steps);
   j["stage_seconds"] = {{"projection", r.projection}, {"density", r.density}, {"control", r.control},
-                        {"physics", r.physics},       {"contacts", r.contacts}, {"metrics", r.metrics}};
+                        {"physics", r.physics},       {"contacts", r.contacts}, {"metrics", r.metrics},
+                        {"safety", r.safety}};
   j["box2d_only_seconds"] = r.box2d_only_seconds;
   j["step_over_box2d"] = r.box2d_only_seconds > 0.0 ? r.wall_seconds / r.box2d_only_seconds : 0.0;
   j["peak_rss_bytes"] = r.peak_rss_bytes;

@@ -1,7 +1,10 @@
 // Box2D's contacts as the independent check of the controller's safety guarantee: every robot-robot or
-// robot-wall contact that begins is a violation of Problem 1, recorded with time, bodies and place.
+// robot-wall contact that begins is a violation of Problem 1, recorded with its end, bodies, place,
+// penetration depth and normal impulse (docs/safety.md).
 #pragma once
 
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <box2d/box2d.h>
@@ -11,27 +14,46 @@
 namespace tubeswarm {
 
 enum class ContactKind { RobotRobot, RobotWall };
+enum class ContactPhase { Begin, End };
 
 struct ContactEvent {
-  double time = 0.0;  // [s] end of the step in which it began
+  double time = 0.0;  // [s] end of the step in which it began or ended
+  long step = 0;      // that step
+  ContactPhase phase = ContactPhase::Begin;
   ContactKind kind = ContactKind::RobotRobot;
   int a = -1;         // robot index
   int b = -1;         // the other robot's index, or -1 for a wall
-  Vec2 where = Vec2::Zero();  // [m] contact point
+  int wall_side = -1;     // robot-wall: 0 for p_u, 1 for p_d
+  int wall_segment = -1;  // robot-wall: the wall polyline's edge, counted from C(0) (Walls::upper(), lower())
+  Vec2 where = Vec2::Zero();  // [m] contact point (at the end: the last one Box2D gave)
+  double depth = 0.0;    // [m] penetration depth from the manifold; at the end the largest over the contact
+  double impulse = 0.0;  // [N s] normal impulse of Box2D's solver; 0 at the begin, at the end the largest
 };
 
-// A body's user data: robot index + 1, or 0 for the walls.
+// contacts.csv as text: a header, then one line per begin or end, in the order they happened.
+std::string contacts_csv(const std::vector<ContactEvent>& events);
+
+// A body's user data: robot index + 1, or 0 for the walls; a wall fixture's user data: its side + 1.
 constexpr uintptr_t kWallTag = 0;
 
 class ContactRecorder : public b2ContactListener {
  public:
+  // `lower_vertices`: the vertices of p_d's chain, which runs backwards, so that Box2D's child k of it is
+  // edge lower_vertices - 2 - k of p_d (modulo lower_vertices on a closed loop).
+  explicit ContactRecorder(int lower_vertices = 0) : lower_vertices_(lower_vertices) {}
   void BeginContact(b2Contact* contact) override;
-  // Events begun since the last clear(); their time is the caller's to stamp.
+  void EndContact(b2Contact* contact) override;
+  void PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) override;
+  // Events since the last clear(), in Box2D's order; their time and step are the caller's to stamp.
   const std::vector<ContactEvent>& pending() const { return pending_; }
   void clear() { pending_.clear(); }
 
  private:
+  ContactEvent describe(b2Contact* contact) const;
+
+  int lower_vertices_;
   std::vector<ContactEvent> pending_;
+  std::unordered_map<const b2Contact*, ContactEvent> open_;  // touching now: the begin, with the largest depth and impulse
 };
 
 }  // namespace tubeswarm

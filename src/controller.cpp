@@ -31,7 +31,21 @@ Vec2 u_keep(const ControllerParams& c, const RobotParams& r, const Tube& tube, c
   return -c.k3 * vt.slope * grad_dt;
 }
 
-double u_density_scale(U4Scaling scaling, double u123_norm, double u4_norm) {
+Vec2 u_keep_euclidean(const ControllerParams& c, const RobotParams& r, const Tube& tube, const Walls& walls,
+                      const CurveFrame& frame, const Curvilinear& q, const Vec2& p) {
+  if (tube.wall_gap(q) <= 0.0) return u_keep(c, r, tube, frame, q);
+  Vec2 u = Vec2::Zero();
+  for (const Walls::Side side : {Walls::Side::Upper, Walls::Side::Lower}) {
+    const Walls::Nearest w = walls.nearest(p, side, r.avoidance_radius);  // V_t = 0 from r_a on
+    if (!(w.distance > 0.0) || !std::isfinite(w.distance)) continue;
+    const Jet vt = keeping_barrier(w.distance, r.safety_radius, r.avoidance_radius, c.eps_t, c.eps_s);
+    u += -c.k3 * vt.slope * (p - w.point) / w.distance;  // grad d_w points from the wall to p
+  }
+  return u;
+}
+
+double u_density_scale(U4Scaling scaling, double u4_cap, double u123_norm, double u4_norm) {
+  if (scaling == U4Scaling::Capped) return u4_norm <= u4_cap * u123_norm ? 1.0 : u4_cap * u123_norm / u4_norm;
   if (u4_norm <= u123_norm) return 1.0;
   if (scaling == U4Scaling::Exact) return u123_norm / u4_norm;
   for (int k = 0; k <= kScaleSteps; ++k) {
@@ -46,7 +60,7 @@ double u_density_scale(U4Scaling scaling, double u123_norm, double u4_norm) {
 Vec2 u_density(const ControllerParams& c, double rho_hat, const Vec2& grad_rho_hat,
                const Vec2& grad_rho_d, const Vec2& u123) {
   const Vec2 u4 = -c.k4 * (grad_rho_hat - grad_rho_d) / rho_hat;
-  return u_density_scale(c.u4_scaling, u123.norm(), u4.norm()) * u4;
+  return u_density_scale(c.u4_scaling, c.u4_cap, u123.norm(), u4.norm()) * u4;
 }
 
 }  // namespace tubeswarm

@@ -4,6 +4,7 @@
 
 #include "curve.hpp"
 #include "scene.hpp"
+#include "walls.hpp"
 
 namespace tubeswarm {
 
@@ -20,8 +21,15 @@ Vec2 u_avoid_pair(const ControllerParams& c, const RobotParams& r, const Vec2& o
 Vec2 u_keep(const ControllerParams& c, const RobotParams& r, const Tube& tube, const CurveFrame& frame,
             const Curvilinear& q);
 
-// The factor c in [0, 1] that scales u4 so that |c u4| <= |u123| (condition (1)).
-double u_density_scale(U4Scaling scaling, double u123_norm, double u4_norm);
+// u3 on the Euclidean distance to the walls: -k3 V_t'(d_w) grad d_w summed over p_u and p_d, each within
+// r_a, with grad d_w the unit vector from the nearest wall point to p. Beyond a wall curve (d_t <= 0 on
+// the robot's side) the section form takes over, which points back inside.
+Vec2 u_keep_euclidean(const ControllerParams& c, const RobotParams& r, const Tube& tube, const Walls& walls,
+                      const CurveFrame& frame, const Curvilinear& q, const Vec2& p);
+
+// The factor c in [0, 1] that scales u4 so that |c u4| <= |u123| (condition (1)); with the capped
+// scaling, so that |c u4| <= u4_cap |u123|.
+double u_density_scale(U4Scaling scaling, double u4_cap, double u123_norm, double u4_norm);
 
 // u4 = -alpha (grad rho_hat - grad rho_d) / rho_hat, scaled by u_density_scale against u123.
 Vec2 u_density(const ControllerParams& c, double rho_hat, const Vec2& grad_rho_hat,

@@ -9,10 +9,7 @@ const char* const kMetricsColumns =
     "t,in_tube,exited,amd,min_robot_distance,min_wall_distance,density_l2_error,"
     "contacts_robot_robot,contacts_robot_wall";
 
-namespace {
-
-// Shortest text that reads back to the same double: byte-identical and lossless.
-void put(std::string& out, double v) {
+void append_number(std::string& out, double v) {
   if (!std::isfinite(v)) {
     out += "nan";
     return;
@@ -22,6 +19,8 @@ void put(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
+namespace {
+void put(std::string& out, double v) { append_number(out, v); }
 }  // namespace
 
 std::string metrics_csv(const std::vector<MetricsRow>& rows) {

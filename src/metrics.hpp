@@ -18,6 +18,9 @@ struct MetricsRow {
   long contacts_robot_wall = 0;
 };
 
+// Appends the shortest text that reads back to the same double (byte-identical and lossless), or nan.
+void append_number(std::string& out, double v);
+
 // The header of metrics.csv, in column order.
 extern const char* const kMetricsColumns;
 

@@ -13,7 +13,7 @@ constexpr double kTunnelingFraction = 0.25;
 b2Vec2 to_b2(const Vec2& v) { return b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())); }
 
 // A chain along `points`; Box2D collides only on the right of the direction of travel.
-void add_chain(b2Body* ground, std::vector<Vec2> points, bool reverse, bool loop) {
+void add_chain(b2Body* ground, std::vector<Vec2> points, bool reverse, bool loop, uintptr_t tag) {
   if (reverse) std::reverse(points.begin(), points.end());
   std::vector<b2Vec2> v;
   v.reserve(points.size());
@@ -29,6 +29,7 @@ void add_chain(b2Body* ground, std::vector<Vec2> points, bool reverse, bool loop
   }
   b2FixtureDef fixture;
   fixture.shape = &chain;
+  fixture.userData.pointer = tag;  // which wall, for the contact record
   // No skin: Box2D's default b2_polygonRadius (0.01 m) would report contacts before discs touch. Set on
   // the fixture's own copy, since b2ChainShape::Clone resets the radius.
   ground->CreateFixture(&fixture)->GetShape()->m_radius = 0.0f;
@@ -36,7 +37,9 @@ void add_chain(b2Body* ground, std::vector<Vec2> points, bool reverse, bool loop
 
 }  // namespace
 
-PhysicsWorld::PhysicsWorld(const Scene& scene) : world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
+PhysicsWorld::PhysicsWorld(const Scene& scene)
+    : world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))),
+      recorder_(static_cast<int>(scene.walls.lower().size())) {
   world_->SetAllowSleeping(false);
   world_->SetContinuousPhysics(scene.controller.v_max * scene.simulation.dt >
                                kTunnelingFraction * scene.robots.safety_radius);
@@ -46,8 +49,8 @@ PhysicsWorld::PhysicsWorld(const Scene& scene) : world_(std::make_unique<b2World
   ground_def.userData.pointer = kWallTag;
   b2Body* ground = world_->CreateBody(&ground_def);
   // The interior lies at -n_c from p_u (right of increasing l) and at +n_c from p_d (left of it).
-  add_chain(ground, scene.walls.upper(), false, scene.walls.closed());
-  add_chain(ground, scene.walls.lower(), true, scene.walls.closed());
+  add_chain(ground, scene.walls.upper(), false, scene.walls.closed(), 1);  // side 0 + 1
+  add_chain(ground, scene.walls.lower(), true, scene.walls.closed(), 2);
 
   b2CircleShape disc;
   disc.m_radius = static_cast<float>(scene.robots.safety_radius);

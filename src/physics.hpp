@@ -25,7 +25,7 @@ class PhysicsWorld {
   void remove(int robot);
   // Is the robot touching another robot or a wall now (a contact of Box2D's, touching after the last step)?
   bool touching(int robot) const;
-  // Contacts begun since the last clear_contacts().
+  // Contacts begun or ended since the last clear_contacts().
   const std::vector<ContactEvent>& contacts() const { return recorder_.pending(); }
   void clear_contacts() { recorder_.clear(); }
 

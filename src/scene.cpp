@@ -10,6 +10,17 @@ const char* to_string(ControllerType type) {
   return type == ControllerType::FlowAdaptive ? "flow_adaptive" : "baseline";
 }
 
+const char* to_string(TubeKeeping keeping) { return keeping == TubeKeeping::Section ? "section" : "euclidean"; }
+
+const char* to_string(U4Scaling scaling) {
+  switch (scaling) {
+    case U4Scaling::Capped: return "capped";
+    case U4Scaling::Exact: return "exact";
+    case U4Scaling::Steps: return "steps";
+  }
+  return "?";
+}
+
 const char* to_string(DensityLayer layer) {
   switch (layer) {
     case DensityLayer::Density: return "density";

@@ -100,11 +100,13 @@ class SceneReader {
   double read_position(const YamlValue& v, const Curve& curve);
   Vec2 read_point(const YamlValue& v, const Curve& curve);
   void read_placement(const YamlValue& v, Scene& s);
+  void read_safety(YamlMap& m, Scene& s);
   void check_initial_swarm(const Scene& s) const;
 
   YamlSource& source_;
   SceneLimits limits_;
   std::vector<YamlValue> robot_origin_;  // the placement entry each robot came from
+  std::vector<double> robot_jitter_;     // [m] the jitter of that entry
 };
 
 Scene SceneReader::read(const YAML::Node& root) {
@@ -112,7 +114,7 @@ Scene SceneReader::read(const YAML::Node& root) {
   if (!root.IsDefined() || root.IsNull())
     top.fail("the scene is empty: expected a mapping with the fields tube and robots");
   YamlMap m(top);
-  m.reject_unknown({"name", "description", "tube", "robots", "controller", "simulation", "output", "render"});
+  m.reject_unknown({"name", "description", "tube", "robots", "controller", "simulation", "safety", "output", "render"});
   Scene s;
   s.source = source_.file;
   s.name = std::filesystem::path(source_.file).stem().string();
@@ -130,6 +132,7 @@ Scene SceneReader::read(const YAML::Node& root) {
     YamlMap c(*v);
     read_output(c, s);
   }
+  std::optional<YamlValue> safety_v = m.get("safety");
   if (auto v = m.get("render")) {
     YamlMap c(*v);
     read_render(c, s);
@@ -138,6 +141,13 @@ Scene SceneReader::read(const YAML::Node& root) {
   const YamlValue robots_v = m.require("robots", "the swarm: radii and placement");
   YamlMap robots(robots_v);
   read_robot_params(robots, s);
+  // The safety block's defaults scale with the robots and their speed.
+  s.safety.margin = 0.1 * s.robots.safety_radius;
+  s.safety.stall_speed = 0.05 * s.controller.k1;
+  if (safety_v) {
+    YamlMap c(*safety_v);
+    read_safety(c, s);
+  }
   m.finish();
   s.tube = read_tube(tube_v, s.robots);
   s.walls = Walls(s.tube);
@@ -149,6 +159,7 @@ Scene SceneReader::read(const YAML::Node& root) {
                   std::to_string(n));
     s.initial_positions.resize(static_cast<size_t>(n));
     robot_origin_.erase(robot_origin_.begin() + n, robot_origin_.end());
+    robot_jitter_.resize(static_cast<size_t>(n));
   }
   robots.finish();
   check_initial_swarm(s);
@@ -178,8 +189,31 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
       v->fail("expected exact, or a cutoff of at least 2 bandwidths (what is left out then weighs at most "
               "exp(-c^2/2) of the kernel mass), got " + v->shown());
   }
-  if (auto v = m.get("u4_scaling"))
-    c.u4_scaling = v->choice({"exact", "steps"}) == "steps" ? U4Scaling::Steps : U4Scaling::Exact;
+  if (auto v = m.get("u4_scaling")) {
+    const std::string scaling = v->choice({"capped", "exact", "steps"});
+    c.u4_scaling = scaling == "capped" ? U4Scaling::Capped : scaling == "exact" ? U4Scaling::Exact : U4Scaling::Steps;
+  }
+  if (auto v = m.get("u4_cap")) {
+    c.u4_cap = v->positive();
+    if (c.u4_cap >= 1.0)
+      v->fail("expected c_max in (0, 1): at 1, u4 can cancel u123 and the barriers with it (docs/safety.md); "
+              "got " + v->shown());
+  }
+  if (auto v = m.get("tube_keeping"))
+    c.tube_keeping = v->choice({"section", "euclidean"}) == "section" ? TubeKeeping::Section : TubeKeeping::Euclidean;
+  m.finish();
+}
+
+void SceneReader::read_safety(YamlMap& m, Scene& s) {
+  SafetyParams& p = s.safety;
+  if (auto v = m.get("margin")) {
+    p.margin = v->at_least(0.0);
+    if (p.margin > s.robots.avoidance_radius - s.robots.safety_radius)
+      v->fail("expected a margin of at most r_a - r_s = " + fmt(s.robots.avoidance_radius - s.robots.safety_radius) +
+              " m (where the barriers begin), got " + v->shown());
+  }
+  p.stall_speed = m.positive("stall_speed", p.stall_speed);
+  p.stall_seconds = m.positive("stall_seconds", p.stall_seconds);
   m.finish();
 }
 
@@ -228,6 +262,7 @@ void SceneReader::read_render(YamlMap& m, Scene& s) {
   if (auto v = m.get("camera")) r.camera = v->choice({"fit", "follow"}) == "fit" ? CameraMode::Fit : CameraMode::Follow;
   if (auto v = m.get("velocity_arrows")) r.velocity_arrows = v->boolean();
   if (auto v = m.get("hud")) r.hud = v->boolean();
+  if (auto v = m.get("labels")) r.labels = v->choice({"none", "ids"}) == "ids" ? RobotLabels::Ids : RobotLabels::None;
   if (auto v = m.get("density_scale")) r.density_scale = v->positive();
   if (auto v = m.get("error_scale")) r.error_scale = v->positive();
   m.finish();
@@ -567,10 +602,20 @@ WidthProfile SceneReader::read_width(const YamlValue& v, const Curve& curve) {
 }
 
 void SceneReader::read_placement(const YamlValue& v, Scene& s) {
+  int block = -1;
   for (const YamlValue& item : v.items(1)) {
+    ++block;
     YamlMap outer(item);
     const std::string kind = outer.one_of({"grid", "positions", "random"}, "placement");
     const YamlValue body = *outer.get(kind);
+    double jitter = 0.0;  // [m] seeded offsets, applied below
+    std::optional<YamlValue> jitter_v = outer.get("jitter");
+    if (jitter_v) {
+      jitter = jitter_v->at_least(0.0);
+      if (jitter >= s.robots.safety_radius)
+        jitter_v->fail("expected a jitter below r_s = " + fmt(s.robots.safety_radius) +
+                       " m (an offset in metres of at most this much per robot), got " + jitter_v->shown());
+    }
     outer.finish();
     std::vector<Vec2> placed;
     if (kind == "positions") {
@@ -622,6 +667,10 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
                   " non-overlapping robots between l = " + fmt(r.l_from) + " and " + fmt(r.l_to) + " m");
       robot_origin_.insert(robot_origin_.end(), placed.size(), body);
     }
+    // Each block its own stream, from the scene's seed and the block's index: adding a block leaves the
+    // offsets of the others as they were.
+    if (jitter > 0.0) jitter_positions(placed, jitter, s.simulation.seed * 1000003u + static_cast<std::uint64_t>(block));
+    robot_jitter_.resize(robot_origin_.size(), jitter);
     s.initial_positions.insert(s.initial_positions.end(), placed.begin(), placed.end());
   }
 }
@@ -629,6 +678,11 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
 void SceneReader::check_initial_swarm(const Scene& s) const {
   // Assumption 3: every safety disc inside the tube, and no two of them meeting.
   const double rs = s.robots.safety_radius;
+  auto jittered = [&](int i) {
+    const double j = robot_jitter_[static_cast<size_t>(i)];
+    return j > 0.0 ? "; the placement's jitter of " + fmt(j) + " m moved it there: use a smaller jitter or another seed"
+                   : std::string();
+  };
   double guess = 0.0;  // each robot's l warm-starts the next one's: placement goes block by block
   for (int i = 0; i < s.robot_count(); ++i) {
     const Vec2 p = s.initial_positions[i];
@@ -636,18 +690,18 @@ void SceneReader::check_initial_swarm(const Scene& s) const {
     guess = q.l;
     const std::string who = "robot " + std::to_string(i) + " at " + fmt(p);
     if (!s.tube.contains(q) || (!s.tube.closed() && q.l >= s.tube.length()))
-      robot_origin_[i].fail(who + " is outside the tube (Assumption 3)");
+      robot_origin_[i].fail(who + " is outside the tube (Assumption 3)" + jittered(i));
     const double d = s.walls.distance(p);
     if (d <= rs)
       robot_origin_[i].fail(who + " is " + fmt(d) + " m from the wall: its safety disc of radius r_s = " +
-                            fmt(rs) + " m must be inside the tube (Assumption 3)");
+                            fmt(rs) + " m must be inside the tube (Assumption 3)" + jittered(i));
   }
   if (const auto pair = first_overlap(s.initial_positions, 2.0 * rs)) {
     const auto [i, j] = *pair;
     const Vec2 a = s.initial_positions[i], b = s.initial_positions[j];
     robot_origin_[j].fail("robots " + std::to_string(i) + " at " + fmt(a) + " and " + std::to_string(j) + " at " +
                           fmt(b) + " overlap: their centres are " + fmt((a - b).norm()) +
-                          " m apart, less than 2 r_s = " + fmt(2.0 * rs) + " m (Assumption 3)");
+                          " m apart, less than 2 r_s = " + fmt(2.0 * rs) + " m (Assumption 3)" + jittered(j));
   }
 }
 

@@ -80,7 +80,10 @@ State initial_state(const Scene& scene) {
   }
   s.projected_step = 0;
   s.physics = std::make_unique<PhysicsWorld>(scene);
+  s.stalls.reset(n);
+  s.breaching.assign(n, 0);
   record_metrics(scene, s);
+  watch_safety(scene, s);
   return s;
 }
 
@@ -126,7 +129,10 @@ void compute_control(const Scene& scene, State& state) {
     state.grid.for_each_within(i, reach, [&](int j, double d) {
       u_avoid += u_avoid_pair(c, r, state.pos.col(i) - state.pos.col(j), d);
     });
-    const Vec2 u123 = u_line(c, frame) + u_avoid + u_keep(c, r, scene.tube, frame, state.coord[i]);
+    const Vec2 u_tube = c.tube_keeping == TubeKeeping::Section
+                            ? u_keep(c, r, scene.tube, frame, state.coord[i])
+                            : u_keep_euclidean(c, r, scene.tube, scene.walls, frame, state.coord[i], state.pos.col(i));
+    const Vec2 u123 = u_line(c, frame) + u_avoid + u_tube;
     state.u123.col(i) = u123;
     if (c.type == ControllerType::FlowAdaptive) {
       const Vec2 u4 = u_density(c, state.rho_hat[i], state.grad_rho_hat.col(i), state.grad_rho_d.col(i), u123);
@@ -156,6 +162,7 @@ void remove_exits(const Scene& scene, State& state) {
   std::erase_if(state.active, [&](int i) {
     if (state.coord[i].l < scene.tube.length()) return false;
     state.exit_time[i] = state.time;
+    state.stalls.left(i, state.time);
     state.physics->remove(i);
     return true;
   });
@@ -164,10 +171,40 @@ void remove_exits(const Scene& scene, State& state) {
 void record_contacts(const Scene&, State& state) {
   for (ContactEvent e : state.physics->contacts()) {
     e.time = state.time;
-    (e.kind == ContactKind::RobotRobot ? state.contacts_robot_robot : state.contacts_robot_wall)++;
-    if (state.contact_events.size() < kMaxContactEvents) state.contact_events.push_back(e);
+    e.step = state.step;
+    if (e.phase == ContactPhase::Begin)
+      (e.kind == ContactKind::RobotRobot ? state.contacts_robot_robot : state.contacts_robot_wall)++;
+    state.contact_events.push_back(e);
   }
   state.physics->clear_contacts();
+}
+
+void watch_safety(const Scene& scene, State& state) {
+  // Uses record_metrics' neighbour grid (cells of r_s + r_a >= 2 r_s + margin) and nearest distances.
+  const double rs = scene.robots.safety_radius, margin = scene.safety.margin;
+  const double pair_bound = 2.0 * rs;
+  parallel_for(state.threads, state.active.size(), [&](size_t k) {
+    const int i = state.active[k];
+    state.scratch_wall[i] = scene.walls.distance(state.pos.col(i), rs + margin);  // exact below rs + margin
+  });
+  std::fill(state.breaching.begin(), state.breaching.end(), 0);
+  for (int i : state.active) {  // in index order: the same record on any number of threads
+    const Vec2 p = state.pos.col(i);
+    if (state.scratch_nearest[i] < pair_bound + margin)
+      state.grid.for_each_within(i, pair_bound + margin, [&](int j, double d) {
+        if (j <= i || d >= pair_bound + margin) return;
+        state.envelope.observe(EnvelopeKind::RobotRobot, i, j, d, pair_bound, 0.5 * (p + state.pos.col(j)), state.step,
+                               state.time);
+        if (d < pair_bound) state.breaching[i] = state.breaching[j] = 1;
+      });
+    const double d_t = scene.tube.wall_gap(state.coord[i]), d_w = state.scratch_wall[i];
+    if (d_t < rs + margin) state.envelope.observe(EnvelopeKind::SectionWall, i, -1, d_t, rs, p, state.step, state.time);
+    if (d_w < rs + margin) state.envelope.observe(EnvelopeKind::Wall, i, -1, d_w, rs, p, state.step, state.time);
+    if (d_t < rs || d_w < rs) state.breaching[i] = 1;
+    state.stalls.observe(i, p, state.coord[i].l, state.time, scene.safety.stall_speed * scene.safety.stall_seconds,
+                         scene.safety.stall_seconds);
+  }
+  state.envelope.end_step(state.step);
 }
 
 void record_metrics(const Scene& scene, State& state) {
@@ -230,6 +267,7 @@ void step(const Scene& scene, State& state) {
   timed(t.projection, [&] { remove_exits(scene, state); });
   timed(t.contacts, [&] { record_contacts(scene, state); });
   timed(t.metrics, [&] { record_metrics(scene, state); });
+  timed(t.safety, [&] { watch_safety(scene, state); });
 }
 
 RunOutcome run(const Scene& scene, State& state, const std::function<bool(const State&)>& keep_going) {

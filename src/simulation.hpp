@@ -20,6 +20,7 @@ void step_physics(const Scene& scene, State& state);      // Box2D integrates an
 void remove_exits(const Scene& scene, State& state);      // robots with l >= L leave (Assumption 4)
 void record_contacts(const Scene& scene, State& state);   // contacts Box2D saw begin
 void record_metrics(const Scene& scene, State& state);    // running minima; a row on output steps
+void watch_safety(const Scene& scene, State& state);      // the envelope's breaches and near misses, stalls
 
 // Advances the state by one step of scene.simulation.dt.
 void step(const Scene& scene, State& state);

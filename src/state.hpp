@@ -14,6 +14,7 @@
 #include "metrics.hpp"
 #include "neighbors.hpp"
 #include "physics.hpp"
+#include "safety.hpp"
 
 namespace tubeswarm {
 
@@ -40,10 +41,14 @@ struct State {
   NeighborGrid grid;                  // over `pos` of the active robots, cells of r_s + r_a
   NeighborGrid density_grid;          // the same robots, cells of half the KDE's cutoff radius
 
-  // Safety, counted independently by Box2D.
-  std::vector<ContactEvent> contact_events;  // the first kMaxContactEvents begun
-  long contacts_robot_robot = 0;
+  // Safety, counted independently by Box2D: every contact's begin and end, in Box2D's order.
+  std::vector<ContactEvent> contact_events;
+  long contacts_robot_robot = 0;  // contacts begun
   long contacts_robot_wall = 0;
+  // The controller's envelope and stalls, watched every step (safety.hpp).
+  SafetyWatch envelope;
+  StallWatch stalls;
+  std::vector<char> breaching;  // per robot: inside the envelope (not within the margin only) this step
 
   // Running minima over every step and every robot in the tube.
   double min_robot_distance = std::numeric_limits<double>::infinity();  // [m] centre to centre
@@ -65,7 +70,7 @@ struct State {
 
   // Wall time spent in each stage so far [s] (tubeswarm bench reports it).
   struct StageSeconds {
-    double projection = 0.0, density = 0.0, control = 0.0, physics = 0.0, contacts = 0.0, metrics = 0.0;
+    double projection = 0.0, density = 0.0, control = 0.0, physics = 0.0, contacts = 0.0, metrics = 0.0, safety = 0.0;
   } stage_seconds;
 
   // Scratch, kept between steps so that the hot path does not allocate.
@@ -73,11 +78,9 @@ struct State {
   std::vector<double> scratch_error;    // the L2 error's partial sums
   std::vector<double> scratch_density;  // the KDE's per-chunk pair sums
   std::vector<double> scratch_nearest;  // [m] per robot, distance to the nearest other robot
-  std::vector<double> scratch_wall;     // [m] per robot, Euclidean distance to the walls
+  std::vector<double> scratch_wall;     // [m] per robot, Euclidean distance to the walls (capped: see its users)
 
   int exited() const { return static_cast<int>(exit_time.size() - active.size()); }
 };
-
-inline constexpr size_t kMaxContactEvents = 10000;
 
 }  // namespace tubeswarm

@@ -53,6 +53,20 @@ std::vector<Vec2> grid_positions(const GridBlock& block) {
   return out;
 }
 
+void jitter_positions(std::vector<Vec2>& positions, double max_offset, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (Vec2& p : positions) {
+    Vec2 offset;
+    do {  // uniform in the disc: rejection from its square
+      // Two statements: the order in which a call's arguments are evaluated is the compiler's to choose.
+      const double x = 2.0 * uniform(rng) - 1.0;
+      const double y = 2.0 * uniform(rng) - 1.0;
+      offset = Vec2(x, y);
+    } while (offset.squaredNorm() > 1.0);
+    p += max_offset * offset;
+  }
+}
+
 std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const RandomBlock& block,
                                    double safety_radius, const std::vector<Vec2>& existing) {
   const double min_distance = 2.0 * safety_radius + kPlacementMargin;

@@ -30,6 +30,11 @@ std::vector<Vec2> grid_positions(const GridBlock& block);
 std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const RandomBlock& block,
                                    double safety_radius, const std::vector<Vec2>& existing);
 
+// Moves each position by its own uniform offset in the disc of radius `max_offset` [m], drawn from `seed`:
+// the same offsets for the same seed on every platform, so that seeds matter for grid and listed placements
+// and knife-edge symmetry can be broken on purpose.
+void jitter_positions(std::vector<Vec2>& positions, double max_offset, std::uint64_t seed);
+
 // The first pair (i < j) of centres closer than min_distance.
 std::optional<std::pair<int, int>> first_overlap(const std::vector<Vec2>& centres, double min_distance);
 

@@ -14,12 +14,14 @@ constexpr double kMinVertexSpacing = 0.01;    // [m] closer vertices are merged 
 constexpr double kMinCell = 0.05;             // [m] smallest grid cell
 constexpr double kSegmentsPerCell = 4.0;      // grid density target
 
-double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+Vec2 closest_on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
+  return a + t * ab;
 }
+
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) { return (p - closest_on_segment(p, a, b)).norm(); }
 
 double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return cross(b - a, c - a); }
 
@@ -71,8 +73,8 @@ Walls::Walls(const Tube& tube) : closed_(tube.closed()) {
   sample_wall(tube, true, upper_, lu);
   sample_wall(tube, false, lower_, ld);
   if (closed_) {
-    add_loop(upper_, lu, 0, std::vector<char>(upper_.size(), 1));
-    add_loop(lower_, ld, 1, std::vector<char>(lower_.size(), 1));
+    add_loop(upper_, lu, 0, std::vector<int>(upper_.size(), 0));
+    add_loop(lower_, ld, 1, std::vector<int>(lower_.size(), 1));
   } else {
     // One closed boundary: p_u forward, C(L), p_d backward, C(0).
     std::vector<Vec2> ring(upper_);
@@ -82,19 +84,24 @@ Walls::Walls(const Tube& tube) : closed_(tube.closed()) {
       l.push_back(ld[k]);
     }
     // Segment k runs from ring[k] to ring[k + 1]: the two that close the ring are C(L) and C(0).
-    std::vector<char> wall(ring.size(), 1);
-    wall[upper_.size() - 1] = 0;
-    wall.back() = 0;
-    add_loop(ring, l, 0, std::move(wall));
+    std::vector<int> side(ring.size(), 1);
+    std::fill(side.begin(), side.begin() + static_cast<long>(upper_.size()), 0);
+    side[upper_.size() - 1] = -1;
+    side.back() = -1;
+    add_loop(ring, l, 0, side);
   }
   build_grid();
 }
 
 void Walls::add_loop(const std::vector<Vec2>& points, const std::vector<double>& l, int loop,
-                     std::vector<char> wall) {
+                     const std::vector<int>& side) {
   const int n = static_cast<int>(points.size());
-  for (int k = 0; k < n; ++k)
-    segments_.push_back({points[k], points[(k + 1) % n], l[k], loop, k, wall[k] != 0});
+  for (int k = 0; k < n; ++k) {
+    // Edge index along the wall in increasing l; p_d runs backwards on the open tube's ring (after p_u's
+    // edges and C(L)), so its edge k of the ring is edge n - 2 - k of p_d.
+    const int edge = closed_ || side[k] == 0 ? k : side[k] == 1 ? n - 2 - k : -1;
+    segments_.push_back({points[k], points[(k + 1) % n], l[k], loop, k, side[k], edge});
+  }
   loop_size_.push_back(n);
 }
 
@@ -130,6 +137,36 @@ void Walls::build_grid() {
     for_cells(segments_[i], [&](size_t c) { cell_items_[fill[c]++] = i; });
 }
 
+template <class Visit>
+void Walls::for_segments_near(const Vec2& p, double limit, Visit&& visit) const {
+  const auto [x0, y0] = cell_of(p - Vec2(limit, limit));
+  const auto [x1, y1] = cell_of(p + Vec2(limit, limit));
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const size_t c = static_cast<size_t>(y) * nx_ + x;
+      for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) visit(segments_[cell_items_[k]]);
+    }
+}
+
+Walls::Nearest Walls::nearest(const Vec2& p, Side side, double limit) const {
+  Nearest best;
+  best.distance = limit;
+  const int want = side == Side::Upper ? 0 : 1;
+  bool found = false;
+  for_segments_near(p, limit, [&](const Segment& s) {
+    if (s.side != want) return;
+    const Vec2 q = closest_on_segment(p, s.a, s.b);
+    const double d = (p - q).norm();
+    // Ties (a vertex shared by two edges) go to the lower edge index: the same on every run.
+    if (d < best.distance || (d == best.distance && found && s.edge < best.segment)) {
+      best = {d, q, s.edge};
+      found = true;
+    }
+  });
+  if (!found) best.distance = INFINITY;
+  return best;
+}
+
 double Walls::distance(const Vec2& p, double limit) const {
   double best = limit;
   auto scan = [&](int x0, int x1, int y0, int y1, bool ring_only, int cx, int cy, int r) {
@@ -139,15 +176,15 @@ double Walls::distance(const Vec2& p, double limit) const {
         const size_t c = static_cast<size_t>(y) * nx_ + x;
         for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
           const Segment& s = segments_[cell_items_[k]];
-          if (s.wall) best = std::min(best, segment_distance(p, s.a, s.b));
+          if (s.side >= 0) best = std::min(best, segment_distance(p, s.a, s.b));
         }
       }
   };
   if (std::isfinite(limit)) {
     // Only cells that meet the square of half-side `limit` around p can hold anything nearer.
-    const auto [x0, y0] = cell_of(p - Vec2(limit, limit));
-    const auto [x1, y1] = cell_of(p + Vec2(limit, limit));
-    scan(x0, x1, y0, y1, false, 0, 0, 0);
+    for_segments_near(p, limit, [&](const Segment& s) {
+      if (s.side >= 0) best = std::min(best, segment_distance(p, s.a, s.b));
+    });
     return best;
   }
   // Ring search: cells at Chebyshev ring r + 1 are at least r cells away from p.

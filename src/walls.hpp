@@ -22,9 +22,18 @@ class Walls {
   const std::vector<double>& lower_l() const { return lower_l_; }
   bool closed() const { return closed_; }
 
+  enum class Side { Upper, Lower };
+  // The nearest point of one wall polyline to p, if it is nearer than `limit`.
+  struct Nearest {
+    double distance = INFINITY;  // [m]
+    Vec2 point = Vec2::Zero();   // [m] on the wall
+    int segment = -1;            // index of the polyline edge, from the wall's first vertex
+  };
   // Euclidean distance from p to the nearest point of either wall curve [m], or `limit` if that is
   // nearer (the search stops there).
   double distance(const Vec2& p, double limit = INFINITY) const;
+  // The nearest point of the given wall within `limit` (finite) of p; distance infinite if none is.
+  Nearest nearest(const Vec2& p, Side side, double limit) const;
   // The l of two non-adjacent pieces of the tube's boundary that cross, if any.
   std::optional<std::pair<double, double>> first_self_intersection() const;
 
@@ -34,10 +43,14 @@ class Walls {
     double l;    // [m] cross-section the segment starts at
     int loop;    // which closed boundary loop it belongs to
     int index;   // position along that loop
-    bool wall;   // part of p_u or p_d (not a terminal cross-section C(0) or C(L))
+    int side;    // 0: p_u, 1: p_d, -1: C(0) or C(L), which are not walls
+    int edge;    // index of the edge along its wall, from the wall's first vertex (increasing l)
   };
+  // Visits every segment in a grid cell that meets the square of half-side `limit` around p.
+  template <class Visit>
+  void for_segments_near(const Vec2& p, double limit, Visit&& visit) const;
   void add_loop(const std::vector<Vec2>& points, const std::vector<double>& l, int loop,
-                std::vector<char> wall);
+                const std::vector<int>& side);
   void build_grid();
   bool adjacent(const Segment& s, const Segment& t) const;
   std::pair<int, int> cell_of(const Vec2& p) const;

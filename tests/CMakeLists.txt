@@ -19,7 +19,10 @@ add_executable(tubeswarm_tests
   output_test.cpp
   physics_test.cpp
   recording_test.cpp
+  preflight_test.cpp
   render_cli_test.cpp
+  safety_scenario_test.cpp
+  safety_test.cpp
   scale_test.cpp
   scenario_test.cpp
   scene_loader_test.cpp

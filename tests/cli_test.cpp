@@ -133,6 +133,25 @@ TEST(Cli, ValidateDescribesTheTube) {
   EXPECT_NE(r.output.find("length 70.47 m"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("narrow sections (r_s < r_c <= 2 r_s): 2"), std::string::npos);
   EXPECT_NE(r.output.find("robots: 25"), std::string::npos);
+  EXPECT_NE(r.output.find("safety: tube keeping section, u4 scaling capped (|u4| <= 0.7 |u123|)"), std::string::npos);
+  EXPECT_NE(r.output.find("clearance at d_t = r_s: worst Euclidean / d_t = 0.84"), std::string::npos);
+  EXPECT_NE(r.output.find("warning: a robot held at d_t = r_s"), std::string::npos);
+}
+
+TEST(Cli, ValidateAndRunWarnOfKnifeEdgeSymmetryAndSuggestJitter) {
+  const std::string scene = test::source_path("scenes/cosine_neck.yaml");
+  const test::CommandResult v = test::run_tubeswarm("validate " + scene);
+  EXPECT_EQ(v.status, 0) << v.output;
+  EXPECT_NE(v.output.find("10 robot pairs are placed exactly symmetric"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("jitter"), std::string::npos);
+  const fs::path dir = test::temp_dir("preflight");
+  const test::CommandResult r = test::run_tubeswarm("run " + scene + " --duration 0.1 --out " + dir.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_LT(r.output.find("safety preflight"), r.output.find("exited by")) << "the preflight comes before the run";
+  EXPECT_NE(r.output.find("10 robot pairs are placed exactly symmetric"), std::string::npos) << r.output;
+  const test::CommandResult q = test::run_tubeswarm("run " + scene + " -q --duration 0.1 --out " + dir.string());
+  EXPECT_EQ(q.output, "");
+  fs::remove_all(dir);
 }
 
 TEST(Cli, RunWritesMetricsAndSummaryAndRefusesAFileAsOutputFolder) {
@@ -142,6 +161,9 @@ TEST(Cli, RunWritesMetricsAndSummaryAndRefusesAFileAsOutputFolder) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out" / "metrics.csv"));
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "contacts.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "violations.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "stalls.csv"));
   for (const auto& entry : fs::directory_iterator(dir / "out"))
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "left behind: " << entry.path();
   test::write_file(dir / "afile", "x");

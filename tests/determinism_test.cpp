@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <regex>
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "simulation.hpp"
@@ -73,6 +75,25 @@ TEST(Determinism, TwoRunsWriteByteIdenticalOutputsApartFromWallSeconds) {
 
 namespace tubeswarm {
 namespace {
+
+TEST(Determinism, EventFilesAreByteIdenticalAcrossRunsAndThreadCounts) {
+  // The cosine neck under the former defaults: hundreds of contacts and envelope intervals.
+  const fs::path dir = test::temp_dir("events");
+  for (const char* t : {"1", "2", "2b"}) {
+    const test::CommandResult r = test::run_tubeswarm(
+        "run " + test::source_path("scenes/cosine_neck.yaml") + " -q --threads " + std::string(t).substr(0, 1) +
+        " --duration 12 --set controller.u4_scaling=exact --set controller.tube_keeping=section"
+        " --set 'robots.placement.0.grid.origin=[1.5, -2.7]' --out " + (dir / t).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  for (const char* file : {"contacts.csv", "violations.csv"}) {
+    const std::string one = test::read_file(dir / "1" / file);
+    EXPECT_GT(std::count(one.begin(), one.end(), '\n'), 50) << file;
+    EXPECT_EQ(one, test::read_file(dir / "2" / file)) << file;
+    EXPECT_EQ(one, test::read_file(dir / "2b" / file)) << file;
+  }
+  fs::remove_all(dir);
+}
 
 TEST(Determinism, OutputsAreByteIdenticalOnOneAndTwoThreads) {
   // 2500 robots: the per-robot stages do split across threads.

@@ -64,6 +64,36 @@ TEST(FrameRenderer, TheErrorLayerIsRedWhereDenserThanDesiredBlueWhereSparserAndP
   EXPECT_LE(test::channel_distance(f.at({1.0, 1.5}), kTubeFillColour), 2);
 }
 
+TEST(FrameRenderer, WithoutADensityLayerTheWholeTubeHasItsPlainFill) {
+  const Scene scene = test::scene_from(test::small_render_yaml("layer: none, velocity_arrows: false"));
+  const State state = initial_state(scene);
+  const Frame f = test::draw_frame(scene, state);
+  // Inside R_O (l = 2 .. 15), between and beside the robots, and outside it.
+  for (const Vec2& p : {Vec2(2.6, -0.6), Vec2(10.0, 1.5), Vec2(6.0, 0.5), Vec2(18.0, 1.0)})
+    EXPECT_LE(test::channel_distance(f.at(p), kTubeFillColour), 2) << p.transpose();
+}
+
+TEST(FrameRenderer, ARobotInBreachOfTheEnvelopeIsOrangeAndIdsAreLabelled) {
+  const Scene scene = test::scene_from(test::small_render_yaml("layer: none, velocity_arrows: false, labels: ids"));
+  State state = initial_state(scene);
+  ASSERT_EQ(state.breaching.size(), 10u);
+  state.breaching[9] = 1;  // the lone robot, as watch_safety marks it inside the envelope
+  const Frame f = test::draw_frame(scene, state);
+  const Rgba orange = {255, 158, 0, 255};  // kBreaching
+  // Beside the label at the robot's centre, half a radius to the side.
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(9) + Vec2(0.0, 0.35)), orange), 3);
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(0) + Vec2(0.0, 0.35)), kRobotColour), 3);
+  // The id's ink at the robot's centre: some pixel of its disc is dark.
+  int dark = 0;
+  const Vec2 c = f.view.to_pixel(state.pos.col(9));
+  for (int dy = -4; dy <= 4; ++dy)
+    for (int dx = -4; dx <= 4; ++dx) {
+      const auto px = f.image.pixel(static_cast<int>(c.x()) + dx, static_cast<int>(c.y()) + dy);
+      dark += px[0] < 100 && px[1] < 100 && px[2] < 100;
+    }
+  EXPECT_GT(dark, 3) << "no label ink at the robot's centre";
+}
+
 TEST(FrameRenderer, ARobotTouchingAnotherIsDrawnInTheWarningColour) {
   // The controller keeps robots apart, so Box2D is driven directly: two robots pushed into each other.
   const Scene scene = test::scene_from(test::straight_tube_yaml(

@@ -29,16 +29,33 @@ TEST(Output, SummaryHasEveryDocumentedField) {
   State st = initial_state(s);
   run(s, st);
   const auto j = nlohmann::json::parse(summary_json(s, st, 0.25, true));
-  for (const char* key : {"scene", "controller", "duration", "steps", "robots", "exited", "exit_times",
-                          "min_robot_distance", "min_wall_distance", "contacts", "amd_mean",
-                          "density_l2_error_final", "wall_seconds", "completed"})
+  for (const char* key : {"scene", "controller", "tube_keeping", "u4_scaling", "u4_cap", "duration", "steps", "robots",
+                          "exited", "exit_times", "min_robot_distance", "min_wall_distance", "contacts", "envelope",
+                          "stalls", "amd_mean", "density_l2_error_final", "wall_seconds", "completed"})
     EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"robot_robot", "robot_wall", "ended", "deepest", "file"}) EXPECT_TRUE(j["contacts"].contains(key)) << key;
+  for (const char* key : {"margin", "breaches", "near_misses", "worst", "file"}) EXPECT_TRUE(j["envelope"].contains(key)) << key;
+  for (const char* key : {"count", "at_end", "longest", "file"}) EXPECT_TRUE(j["stalls"].contains(key)) << key;
+  EXPECT_FALSE(j["contacts"].contains("events")) << "every event is in contacts.csv, none capped in the summary";
   EXPECT_EQ(j["robots"], 2);
   EXPECT_EQ(j["exited"], 2);  // both reach l = 6 within 3 s at k1 = 2 m/s
   ASSERT_EQ(j["exit_times"].size(), 2u);
   EXPECT_LT(j["exit_times"][0].get<double>(), j["exit_times"][1].get<double>());
   EXPECT_EQ(j["contacts"]["robot_robot"], 0);
   EXPECT_EQ(j["completed"], true);
+}
+
+TEST(Output, RunOutputsAreTheMetricsTheEventFilesAndTheSummary) {
+  const Scene s = test::scene_from(test::straight_tube_yaml(6, 2, "    - positions: [[2, 0]]\n", "simulation: {duration: 0.5}\n"));
+  State st = initial_state(s);
+  run(s, st);
+  const fs::path dir = test::temp_dir("outputs");
+  write_run_outputs(dir.string(), s, st, 0.1, true);
+  EXPECT_EQ(test::read_file(dir / "contacts.csv"), "t,step,event,kind,robot,other,wall_side,wall_segment,x,y,depth,impulse\n");
+  EXPECT_EQ(test::read_file(dir / "violations.csv"), "kind,level,robot,other,start,end,start_step,end_step,worst,bound,worst_t,x,y\n");
+  EXPECT_EQ(test::read_file(dir / "stalls.csv"), "robot,since,until,x,y,l\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 5);
+  fs::remove_all(dir);
 }
 
 TEST(Output, PrepareOutputDirRefusesAFile) {

@@ -32,6 +32,60 @@ TEST(ChainWalls, StopARobotDrivenIntoEitherWallOfAStraightTubeFromInside) {
   }
 }
 
+TEST(ChainWalls, NameTheSideAndTheEdgeARobotTouchesAndTheEndOfTheContact) {
+  const Scene s = test::scene_from(test::straight_tube_yaml(10, 2, "    - positions: [[5.3, 0]]\n"));
+  auto edge_under = [](const std::vector<Vec2>& v, double x) {
+    for (size_t k = 0; k + 1 < v.size(); ++k)
+      if (v[k].x() <= x && x <= v[k + 1].x()) return static_cast<int>(k);
+    return -1;
+  };
+  for (double dir : {1.0, -1.0}) {
+    PhysicsWorld world(s);
+    std::vector<ContactEvent> events;
+    for (int k = 0; k < 200; ++k) {  // 1 s towards the wall at 2 m/s, then 1 s back
+      world.set_velocity(0, Vec2(0.0, (k < 100 ? 2.0 : -2.0) * dir));
+      world.step(0.01, 8, 3);
+      events.insert(events.end(), world.contacts().begin(), world.contacts().end());
+      world.clear_contacts();
+    }
+    ASSERT_EQ(events.size(), 2u);
+    EXPECT_EQ(events[0].phase, ContactPhase::Begin);
+    EXPECT_EQ(events[1].phase, ContactPhase::End);
+    for (const ContactEvent& e : events) {
+      EXPECT_EQ(e.kind, ContactKind::RobotWall);
+      EXPECT_EQ(e.wall_side, dir > 0 ? 0 : 1);
+      EXPECT_EQ(e.wall_segment, edge_under(dir > 0 ? s.walls.upper() : s.walls.lower(), 5.3));
+      // Box2D's point lies halfway into the overlap, which is at most one step's travel (2 cm) deep.
+      EXPECT_NEAR(e.where.y(), 2.0 * dir, 0.011);
+      EXPECT_NEAR(e.where.x(), 5.3, 1e-4);
+      EXPECT_LE(e.depth, 0.021);
+    }
+    EXPECT_GT(events[0].depth, 0.0);
+    EXPECT_GT(events[1].impulse, 0.0);
+  }
+}
+
+TEST(ContactsCsv, HasOneLinePerBeginOrEndWithItsColumns) {
+  ContactEvent begin;
+  begin.time = 1.5;
+  begin.step = 150;
+  begin.kind = ContactKind::RobotWall;
+  begin.a = 3;
+  begin.wall_side = 1;
+  begin.wall_segment = 12;
+  begin.where = Vec2(2.5, -1.0);
+  begin.depth = 0.001;
+  ContactEvent end = begin;
+  end.phase = ContactPhase::End;
+  end.time = 1.6;
+  end.step = 160;
+  end.impulse = 0.25;
+  EXPECT_EQ(contacts_csv({begin, end}),
+            "t,step,event,kind,robot,other,wall_side,wall_segment,x,y,depth,impulse\n"
+            "1.5,150,begin,robot_wall,3,,lower,12,2.5,-1,0.001,0\n"
+            "1.6,160,end,robot_wall,3,,lower,12,2.5,-1,0.001,0.25\n");
+}
+
 TEST(ChainWalls, StopARobotInABendOnTheInnerAndOuterSides) {
   const Scene s = test::scene_from(R"(
 tube:

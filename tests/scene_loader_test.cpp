@@ -31,6 +31,38 @@ TEST(SceneLoader, ThePaperScenarioLoadsAsModelMdSectionSixDescribesIt) {
   EXPECT_NEAR(s.initial_positions[24].y(), gy - 2.025 + 4 * 1.35, 1e-9);
 }
 
+TEST(SceneLoader, SafeDefaultsAndSafetyFieldsScaleWithTheRobots) {
+  const Scene d = test::scene_from(test::straight_tube_yaml(20, 2, "    - positions: [[2, 0]]\n"));
+  EXPECT_EQ(d.controller.tube_keeping, TubeKeeping::Euclidean);
+  EXPECT_EQ(d.controller.u4_scaling, U4Scaling::Capped);
+  EXPECT_DOUBLE_EQ(d.controller.u4_cap, 0.7);
+  EXPECT_DOUBLE_EQ(d.safety.margin, 0.05);       // r_s / 10
+  EXPECT_DOUBLE_EQ(d.safety.stall_speed, 0.1);   // k1 / 20
+  EXPECT_DOUBLE_EQ(d.safety.stall_seconds, 5.0);
+  const Scene s = test::scene_from(test::straight_tube_yaml(
+      20, 2, "    - positions: [[2, 0]]\n",
+      "  safety_radius: 0.1\n  avoidance_radius: 0.3\ncontroller: {k1: 0.4, tube_keeping: section, u4_cap: 0.85}\n"
+      "safety: {stall_seconds: 2}\nrender: {labels: ids}\n"));
+  EXPECT_EQ(s.controller.tube_keeping, TubeKeeping::Section);
+  EXPECT_DOUBLE_EQ(s.controller.u4_cap, 0.85);
+  EXPECT_DOUBLE_EQ(s.safety.margin, 0.01);
+  EXPECT_DOUBLE_EQ(s.safety.stall_speed, 0.02);
+  EXPECT_DOUBLE_EQ(s.safety.stall_seconds, 2.0);
+  EXPECT_EQ(s.render.labels, RobotLabels::Ids);
+}
+
+TEST(SceneLoader, JitterMovesEachBlockByItsOwnSeededOffsets) {
+  const std::string two = "    - positions: [[2, 0], [4, 0]]\n      jitter: 0.2\n    - positions: [[8, 0]]\n";
+  const Scene a = test::scene_from(test::straight_tube_yaml(20, 2, two));
+  const Scene b = test::scene_from(test::straight_tube_yaml(20, 2, two));
+  const Scene c = load_scene_text(test::straight_tube_yaml(20, 2, two), "inline.yaml", {"simulation.seed=2"});
+  EXPECT_EQ(a.initial_positions, b.initial_positions);
+  EXPECT_NE(a.initial_positions, c.initial_positions);
+  EXPECT_GT((a.initial_positions[0] - Vec2(2, 0)).norm(), 0.0);
+  EXPECT_LE((a.initial_positions[0] - Vec2(2, 0)).norm(), 0.2);
+  EXPECT_EQ(a.initial_positions[2], Vec2(8, 0)) << "the second block has no jitter";
+}
+
 TEST(SceneLoader, SetOverridesAnyFieldWithAYamlValue) {
   const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"),
                              {"controller.k4=2.5", "controller.type=baseline", "robots.placement.0.grid.rows=3"});

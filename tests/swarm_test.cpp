@@ -1,5 +1,8 @@
 #include "swarm.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace tubeswarm {
@@ -16,6 +19,35 @@ TEST(Swarm, GridFillsColumnsAlongXAndRowsAlongY) {
   EXPECT_EQ(p[0], Vec2(2.0, -2.0));
   EXPECT_EQ(p[1], Vec2(2.0, -0.8));
   EXPECT_EQ(p[5], Vec2(5.0, -0.8));
+}
+
+TEST(Swarm, JitterIsSeededBoundedAndTheSameForTheSameSeed) {
+  const std::vector<Vec2> grid = grid_positions({Vec2(0, 0), 4, 5, Vec2(1.5, 1.5)});
+  std::vector<Vec2> a = grid, b = grid, c = grid;
+  jitter_positions(a, 0.1, 7);
+  jitter_positions(b, 0.1, 7);
+  jitter_positions(c, 0.1, 8);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  double largest = 0.0, mean_x = 0.0;
+  for (size_t k = 0; k < grid.size(); ++k) {
+    largest = std::max(largest, (a[k] - grid[k]).norm());
+    mean_x += (a[k] - grid[k]).x() / static_cast<double>(grid.size());
+  }
+  EXPECT_LE(largest, 0.1);
+  EXPECT_GT(largest, 0.05);  // 20 draws in the disc: one beyond half the radius, but for 1 in 10^12
+  EXPECT_LT(std::abs(mean_x), 0.05);
+}
+
+TEST(Swarm, JitterIsPinnedAcrossCompilersAndPlatforms) {
+  // mt19937_64 is specified to the bit and the doubles are made by hand, one draw per statement: g++ and
+  // clang (the sanitizer build) must agree to the last bit. A change here changes every jittered scene.
+  std::vector<Vec2> p(2, Vec2::Zero());
+  jitter_positions(p, 0.1, 7);
+  EXPECT_EQ(p[0].x(), -0.048568386247200612);
+  EXPECT_EQ(p[0].y(), 0.04358113692980068);
+  EXPECT_EQ(p[1].x(), 0.05114900694801934);
+  EXPECT_EQ(p[1].y(), 0.019237756155686639);
 }
 
 TEST(Swarm, FirstOverlapFindsTheClosePair) {

@@ -29,6 +29,25 @@ TEST(Walls, DistanceInABendIsEuclidean) {
   EXPECT_NEAR(w.distance(Vec2(8.3, 0.0)), 0.3, 2e-4);   // inner wall radius 8
 }
 
+TEST(Walls, NearestFindsEachSidesClosestPointAndItsEdgeFromTheEntrance) {
+  const Tube t(Curve({CurvePiece::line({0, 0}, {20, 0})}, false), WidthProfile::constant(2.0), WidthProfile::constant(3.0));
+  const Walls w(t);
+  const Walls::Nearest up = w.nearest(Vec2(5.3, 1.5), Walls::Side::Upper, 1.0);
+  EXPECT_NEAR(up.distance, 0.5, 1e-12);
+  EXPECT_NEAR((up.point - Vec2(5.3, 2.0)).norm(), 0.0, 1e-12);
+  const Walls::Nearest down = w.nearest(Vec2(5.3, -2.5), Walls::Side::Lower, 1.0);
+  EXPECT_NEAR(down.distance, 0.5, 1e-12);
+  // Edge indices count from C(0) on both walls: the edge under x = 5.3 is the same on each.
+  auto edge_under = [](const std::vector<Vec2>& v, double x) {
+    for (size_t k = 0; k + 1 < v.size(); ++k)
+      if (v[k].x() <= x && x <= v[k + 1].x()) return static_cast<int>(k);
+    return -1;
+  };
+  EXPECT_EQ(up.segment, edge_under(w.upper(), 5.3));
+  EXPECT_EQ(down.segment, edge_under(w.lower(), 5.3));
+  EXPECT_TRUE(std::isinf(w.nearest(Vec2(5.3, 0.0), Walls::Side::Upper, 1.0).distance));  // 2 m away: beyond the limit
+}
+
 TEST(Walls, PolylinesRunAlongIncreasingL) {
   const Tube t(Curve({CurvePiece::line({0, 0}, {20, 0})}, false), WidthProfile::constant(2.0), WidthProfile::constant(2.0));
   const Walls w(t);

@@ -18,6 +18,7 @@
 #include "bench.hpp"
 #include "cli/commands.hpp"
 #include "output.hpp"
+#include "preflight.hpp"
 #include "render/recording.hpp"
 #include "render/video_encoder.hpp"
 #include "scene_error.hpp"
@@ -92,6 +93,7 @@ std::string describe(const Scene& s) {
       << " m, v_max = " << s.controller.v_max << " m/s\n";
   out << "  simulation: " << s.simulation.duration << " s at dt = " << s.simulation.dt << " s (" << s.total_steps()
       << " steps), metrics every " << s.output.every << " steps\n";
+  out << describe(safety_preflight(s), s);
   return out.str();
 }
 
@@ -107,6 +109,9 @@ void print_run(const Scene& scene, const State& state, double wall_seconds = -1.
               "min robot distance %.4f m, min wall distance %.4f m",
               scene.name.c_str(), to_string(scene.controller.type), scene.robot_count(), state.exited(), state.time,
               state.contacts_robot_robot, state.contacts_robot_wall, state.min_robot_distance, state.min_wall_distance);
+  long breaches = 0, near = 0;
+  for (const EnvelopeEvent& e : state.envelope.events()) (e.breach() ? breaches : near)++;
+  std::printf("; envelope breaches %ld, near misses %ld; stalls %zu", breaches, near, state.stalls.stalls().size());
   if (wall_seconds >= 0.0) std::printf("; %.3f s", wall_seconds);
   std::printf("\n");
 }
@@ -114,6 +119,8 @@ void print_run(const Scene& scene, const State& state, double wall_seconds = -1.
 int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   const Scene scene = load_scene(o.scene, o.all_overrides());
   prepare_output_dir(out_dir);
+  if (!quiet) std::printf("%s (%s): safety preflight\n%s", scene.name.c_str(), scene.source.c_str(),
+                          describe(safety_preflight(scene), scene).c_str());
   const auto start = std::chrono::steady_clock::now();
   const bool terminal = !quiet && ::isatty(STDERR_FILENO);
   auto last = start;
@@ -150,7 +157,7 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   }
   if (!quiet) {
     print_run(scene, state, wall);
-    std::printf("wrote %s/metrics.csv and %s/summary.json\n", out_dir.c_str(), out_dir.c_str());
+    std::printf("wrote %s/metrics.csv, contacts.csv, violations.csv, stalls.csv and summary.json\n", out_dir.c_str());
   }
   return 0;
 }
@@ -160,13 +167,14 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
 // loader checks them as it checks the file.
 struct RenderOptions {
   bool frames = false, no_video = false, no_plots = false;
-  std::string layer, camera;
+  std::string layer, camera, labels;
   int width = 0, height = 0, fps = 0, samples = 0;
   int progress_fd = -1;  // batch's children report "t duration" lines here
 
   void add_overrides(std::vector<std::string>& o) const {
     if (!layer.empty()) o.push_back("render.layer=" + layer);
     if (!camera.empty()) o.push_back("render.camera=" + camera);
+    if (!labels.empty()) o.push_back("render.labels=" + labels);
     if (width > 0) o.push_back("render.width=" + std::to_string(width));
     if (height > 0) o.push_back("render.height=" + std::to_string(height));
     if (fps > 0) o.push_back("render.fps=" + std::to_string(fps));
@@ -182,6 +190,8 @@ void add_render_options(CLI::App& cmd, RenderOptions& r) {
       ->check(CLI::IsMember({"density", "error", "none"}));
   cmd.add_option("--camera", r.camera, "fit: the whole tube; follow: the occupied region (render.camera)")
       ->check(CLI::IsMember({"fit", "follow"}));
+  cmd.add_option("--labels", r.labels, "ids: each robot's index at its centre (render.labels, default none)")
+      ->check(CLI::IsMember({"none", "ids"}));
   cmd.add_option("--width", r.width, "Frame width [px], even (render.width, default 1280)");
   cmd.add_option("--height", r.height, "Frame height [px], even (render.height, default 720)");
   cmd.add_option("--fps", r.fps, "Frames per simulated second (render.fps, default 30)");
@@ -301,7 +311,7 @@ int render_command(const SceneOptions& o, const RenderOptions& r, const std::str
   if (!quiet) {
     print_run(scene, state);
     print_recording(*report, out_dir, video, r.frames);
-    std::printf("wrote %s/metrics.csv and %s/summary.json\n", out_dir.c_str(), out_dir.c_str());
+    std::printf("wrote %s/metrics.csv, contacts.csv, violations.csv, stalls.csv and summary.json\n", out_dir.c_str());
   }
   if (!r.no_plots) make_plots(out_dir + "/plots", {out_dir}, quiet);
   return recording_status(*report, takes, out_dir);

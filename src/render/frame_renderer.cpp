@@ -19,7 +19,7 @@ struct Colour {
 };
 
 // The palette (sRGB): a white page, a pale tube, dark walls, green robots that stand out on both
-// colour maps, red for touching.
+// colour maps, red for touching, orange for inside the envelope (d_ij < 2 r_s, d_t or d_w < r_s).
 constexpr Colour kBackground{1.0f, 1.0f, 1.0f};
 constexpr Colour kTubeFill{0.925f, 0.94f, 0.96f};
 constexpr Colour kWall{0.13f, 0.15f, 0.18f};
@@ -32,6 +32,7 @@ constexpr Colour kExit{0.8f, 0.16f, 0.26f};
 constexpr Colour kRobot{0.21f, 0.83f, 0.56f};
 constexpr Colour kRobotOutline{0.03f, 0.22f, 0.16f};
 constexpr Colour kTouching{1.0f, 0.17f, 0.17f};
+constexpr Colour kBreaching{1.0f, 0.62f, 0.0f};  // inside the controller's envelope, not touching in Box2D
 constexpr Colour kArrowOnField{0.97f, 0.97f, 0.97f};
 constexpr Colour kArrowOnPlain{0.1f, 0.1f, 0.12f};
 constexpr Colour kInk{0.1f, 0.11f, 0.13f};
@@ -458,7 +459,8 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
   }
   g.draw_batch(under, world);
 
-  // The robots: discs of radius r_s, red while touching; arrows from the rim along v_i.
+  // The robots: discs of radius r_s, red while touching, orange in breach of the envelope; arrows from the
+  // rim along v_i.
   const double rs = scene_.robots.safety_radius;
   const double rs_px = rs * view.pixels_per_metre;
   g.instances.resize(state.active.size() * kInstanceStride);
@@ -471,7 +473,8 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
     const float xy[2] = {static_cast<float>(p.x()), static_cast<float>(p.y())};
     std::memcpy(&g.instances[k * kInstanceStride], xy, sizeof xy);
     const bool touching = state.physics && state.physics->touching(i);
-    const Rgba fill = to_rgba8(touching ? kTouching : kRobot);
+    const bool breaching = static_cast<size_t>(i) < state.breaching.size() && state.breaching[i];
+    const Rgba fill = to_rgba8(touching ? kTouching : breaching ? kBreaching : kRobot);
     std::memcpy(&g.instances[k * kInstanceStride + 2 * sizeof(float)], fill.data(), 4);
     if (!r.velocity_arrows) continue;
     // Length proportional to speed: 2 r_s at v_max.
@@ -543,12 +546,28 @@ void FrameRenderer::draw_hud(const State& state, const std::string& label, const
   texts.push_back({text, static_cast<float>(rect.x) + pad, baseline, kInk});
   const float left_end = static_cast<float>(rect.x) + pad + font_.measure(text);
   const long contacts = state.contacts_robot_robot + state.contacts_robot_wall;
-  std::snprintf(text, sizeof text, "in tube %zu    exited %d    contacts %ld", state.active.size(), state.exited(),
-                contacts);
+  const int stalled = state.stalls.stalled_now();
+  char stall_text[32] = "";
+  if (stalled > 0) std::snprintf(stall_text, sizeof stall_text, "    stalled %d", stalled);
+  std::snprintf(text, sizeof text, "in tube %zu    exited %d    contacts %ld%s", state.active.size(), state.exited(),
+                contacts, stall_text);
   const float right = static_cast<float>(rect.x + rect.width) - pad;
-  if (right - font_.measure(text) < left_end + 2.0f * pad)  // a narrow panel: the short form
-    std::snprintf(text, sizeof text, "%zu in, %d out, %ld contacts", state.active.size(), state.exited(), contacts);
-  right_aligned(text, right, baseline, contacts > 0 ? kWarningInk : kInk);
+  if (right - font_.measure(text) < left_end + 2.0f * pad) {  // a narrow panel: the short form
+    if (stalled > 0) std::snprintf(stall_text, sizeof stall_text, ", %d stalled", stalled);
+    std::snprintf(text, sizeof text, "%zu in, %d out, %ld contacts%s", state.active.size(), state.exited(), contacts,
+                  stall_text);
+  }
+  right_aligned(text, right, baseline, contacts > 0 || stalled > 0 ? kWarningInk : kInk);
+
+  // Robot ids at their centres (render.labels: ids), where they fall inside the view.
+  if (r.labels == RobotLabels::Ids) {
+    const PixelRect area = view_area(rect);
+    for (int i : state.active) {
+      const Vec2 p = view.to_pixel(state.pos.col(i));
+      if (p.x() < area.x || p.x() > area.x + area.width || p.y() < area.y || p.y() > area.y + area.height) continue;
+      centred(std::to_string(i), static_cast<float>(p.x()), static_cast<float>(p.y()) + 0.35f * font_.ascender(), kInk);
+    }
+  }
 
   // Bottom band: scale bar on the left, colour bar on the right.
   Batch& hud = g.hud;

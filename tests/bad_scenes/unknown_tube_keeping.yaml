@@ -1,0 +1,9 @@
+controller:
+  tube_keeping: nearest
+tube:
+  curve:
+    - line: {from: [0, 0], to: [20, 0]}
+  radius: 2
+robots:
+  placement:
+    - grid: {origin: [2, 0], rows: 1, columns: 2, spacing: 1.5}

@@ -1,0 +1,98 @@
+// Safety with the defaults, on the scenes that broke it (docs/safety.md): the cosine neck, whose exact
+// symmetry wedged robots against its steep walls, and the funnel of wide_10k, whose walls slope at 1.2.
+#include <map>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include "simulation.hpp"
+#include "test_support.hpp"
+
+namespace tubeswarm {
+namespace {
+
+State run_scene(const std::string& file, const std::vector<std::string>& overrides) {
+  const Scene scene = load_scene(test::source_path(file), overrides);
+  State state = initial_state(scene);
+  EXPECT_EQ(run(scene, state), RunOutcome::Completed);
+  return state;
+}
+
+long breaches(const State& s) {
+  long n = 0;
+  for (const EnvelopeEvent& e : s.envelope.events()) n += e.breach();
+  return n;
+}
+
+TEST(CosineNeck, UnderTheDefaultsHasNoContactAndNoBreachAndReportsTheSymmetricDeadlock) {
+  const State s = run_scene("scenes/cosine_neck.yaml", {});
+  EXPECT_EQ(s.contacts_robot_robot, 0);
+  EXPECT_EQ(s.contacts_robot_wall, 0);
+  EXPECT_EQ(breaches(s), 0);
+  EXPECT_GE(s.min_wall_distance, 0.5);
+  EXPECT_GE(s.min_robot_distance, 1.0);
+  // The mirrored pair in front of the neck (robots 21 and 23, y = -+1.35 in the last column) stalls.
+  bool pair[2] = {false, false};
+  for (const Stall& st : s.stalls.stalls())
+    if (st.robot == 21 || st.robot == 23) pair[st.robot == 23] = st.l < 20.0;
+  EXPECT_TRUE(pair[0] && pair[1]) << "the knife-edge pair should be reported as stalled before the neck";
+  EXPECT_LT(s.exited(), 12);
+}
+
+TEST(CosineNeck, UnderTheFormerDefaultsExactScalingAndSectionKeepingRobotsTouch) {
+  // What the defaults prevent: the same scene and grid moved to x = 1.5 m, as docs/safety.md shows.
+  const State s = run_scene("scenes/cosine_neck.yaml", {"controller.u4_scaling=exact", "controller.tube_keeping=section",
+                                                        "robots.placement.0.grid.origin=[1.5, -2.7]"});
+  EXPECT_GT(s.contacts_robot_wall, 100);
+  EXPECT_GT(breaches(s), 0);
+  EXPECT_LT(s.min_wall_distance, 0.5);
+  // The record is complete: every begin counted, each end after its begin, at most one open per pair.
+  long begins = 0;
+  std::map<std::tuple<int, int, int, int>, int> open;  // (kind, a, b, wall edge) -> begun and not ended
+  for (const ContactEvent& e : s.contact_events) {
+    const auto key = std::make_tuple(static_cast<int>(e.kind), e.a, e.b, e.wall_segment);
+    if (e.phase == ContactPhase::Begin) {
+      ++begins;
+      EXPECT_EQ(open[key]++, 0);
+    } else {
+      EXPECT_EQ(open[key]--, 1) << "an end without its begin";
+    }
+  }
+  EXPECT_EQ(begins, s.contacts_robot_robot + s.contacts_robot_wall);
+  int still_open = 0;
+  for (const auto& [key, n] : open) still_open += n;
+  EXPECT_LE(still_open, 4);
+}
+
+TEST(CosineNeck, JitterBreaksTheSymmetryAndTheSwarmPassesSafely) {
+  for (const char* seed : {"1", "2"}) {
+    const State s = run_scene("scenes/cosine_neck.yaml", {"robots.placement.0.jitter=0.05", std::string("simulation.seed=") + seed});
+    EXPECT_EQ(s.contacts_robot_robot + s.contacts_robot_wall, 0) << "seed " << seed;
+    EXPECT_EQ(breaches(s), 0);
+    EXPECT_GE(s.exited(), 16) << "seed " << seed;
+  }
+}
+
+// wide_10k's funnel (r from 70 m to 0.9 m over 60 m) with 110 robots that reach its walls within 40 s.
+std::vector<std::string> funnel(const std::string& keeping) {
+  return {"controller.tube_keeping=" + keeping, "simulation.duration=40",
+          "robots.placement.0.grid={origin: [150, -6.5], rows: 11, columns: 10, spacing: 1.3}"};
+}
+
+TEST(Funnel, TheSectionBarrierLetsRobotsTouchItsSteepWalls) {
+  const State s = run_scene("scenes/wide_10k.yaml", funnel("section"));
+  EXPECT_GT(s.contacts_robot_wall, 0);
+  EXPECT_LT(s.min_wall_distance, 0.5);
+  EXPECT_GE(s.min_section_wall_distance, 0.5) << "what the section barrier bounds, it keeps";
+}
+
+TEST(Funnel, TheEuclideanBarrierKeepsEveryRobotOffItsWalls) {
+  const State s = run_scene("scenes/wide_10k.yaml", funnel("euclidean"));
+  EXPECT_EQ(s.contacts_robot_wall, 0);
+  EXPECT_EQ(s.contacts_robot_robot, 0);
+  EXPECT_GE(s.min_wall_distance, 0.5);
+  EXPECT_EQ(breaches(s), 0);
+}
+
+}  // namespace
+}  // namespace tubeswarm
