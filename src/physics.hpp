@@ -23,6 +23,8 @@ class PhysicsWorld {
   Vec2 position(int robot) const;
   // The robot leaves the world (Assumption 4).
   void remove(int robot);
+  // Is the robot's body in the world (false once it has left)?
+  bool present(int robot) const { return bodies_[static_cast<size_t>(robot)] != nullptr; }
   // Is the robot touching another robot or a wall now (a contact of Box2D's, touching after the last step)?
   bool touching(int robot) const;
   // Contacts begun or ended since the last clear_contacts().

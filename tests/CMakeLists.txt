@@ -27,6 +27,7 @@ add_executable(tubeswarm_tests
   scenario_test.cpp
   scene_loader_test.cpp
   signal_test.cpp
+  simulation_test.cpp
   swarm_test.cpp
   tube_test.cpp
   walls_test.cpp

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "barrier.hpp"
+#include "density.hpp"
 
 #include <gtest/gtest.h>
 
@@ -119,6 +120,110 @@ TEST(LineTerm, IsTheTangentAtTheLineApproachingSpeed) {
   ControllerParams c;
   CurveFrame f{Vec2::Zero(), Vec2(0.6, 0.8), Vec2(-0.8, 0.6), 0.0};
   EXPECT_NEAR((u_line(c, f) - Vec2(1.2, 1.6)).norm(), 0.0, 1e-15);
+}
+
+// --- hand-worked magnitudes (model.md section 5) on a curved tube of varying width, gains other than 1 ---
+
+// The cubic step and the barriers written out again from model.md, independently of barrier.cpp, at points
+// where s(x) = 1 (d above 2 r_s x2 and r_s x2): V = sigma(d) / ((1 + eps) d - r).
+double step_slope(double x, double d1, double d2) {  // d/dx of 3 u^2 - 2 u^3 in u = (d2 - x) / (d2 - d1)
+  const double u = (d2 - x) / (d2 - d1);
+  return (6.0 * u - 6.0 * u * u) * (-1.0 / (d2 - d1));
+}
+double step_value(double x, double d1, double d2) {
+  const double u = (d2 - x) / (d2 - d1);
+  return 3.0 * u * u - 2.0 * u * u * u;
+}
+double barrier_slope(double d, double r, double d2, double eps) {
+  const double g = (1.0 + eps) * d - r;
+  return step_slope(d, r, d2) / g - step_value(d, r, d2) * (1.0 + eps) / (g * g);
+}
+
+// An arc of radius 10 about the origin from (0, -10), counter-clockwise: at a = l / 10 from the start,
+// t_c = (cos a, sin a) and n_c = (-sin a, cos a), towards the centre, so kappa = +0.1.
+// Upper width (the centre's side) 1 + 0.05 l, lower width 2.
+Tube arc_tube() {
+  std::vector<double> r, dr;
+  for (int k = 0; k <= 160; ++k) {
+    r.push_back(1.0 + 0.05 * 0.1 * k);
+    dr.push_back(0.05);
+  }
+  return Tube(Curve({CurvePiece::arc({0, 0}, 10.0, -M_PI / 2, M_PI / 2)}, false), WidthProfile::sampled(0.0, 0.1, r, dr),
+              WidthProfile::constant(2.0));
+}
+
+TEST(HandWorked, LineTermIsK1AlongTheArcsTangent) {
+  ControllerParams c;
+  c.k1 = 1.7;
+  const Tube t = arc_tube();
+  const Vec2 u = u_line(c, t.frame(5.0));
+  EXPECT_NEAR((u - 1.7 * Vec2(std::cos(0.5), std::sin(0.5))).norm(), 0.0, 1e-9);
+}
+
+TEST(HandWorked, AvoidanceTermHasTheBarriersMagnitudeAtMidRange) {
+  ControllerParams c;
+  c.k2 = 0.8;
+  RobotParams r;  // r_s = 0.5, r_a = 0.7: V_m acts on d in (1, 1.2)
+  const double d = 1.1;
+  const Vec2 offset = d * Vec2(std::cos(M_PI / 6), std::sin(M_PI / 6));
+  const double slope = barrier_slope(d, 1.0, 1.2, c.eps_m);  // -7.5 / 0.1 - 0.5 / 0.01, about -125
+  EXPECT_NEAR(slope, -125.0, 0.01);
+  const Vec2 expected = -0.8 * slope * offset / d;  // 100 m/s away from j
+  EXPECT_NEAR((u_avoid_pair(c, r, offset, d) - expected).norm(), 0.0, 1e-6 * expected.norm());
+}
+
+TEST(HandWorked, KeepingTermOnACurvedTubeOfVaryingWidth) {
+  ControllerParams c;
+  c.k3 = 1.3;
+  RobotParams r;
+  const Tube t = arc_tube();
+  const double l = 5.0, lambda = (1.0 + 0.05 * l) - 0.6;  // d_t = 0.6 from the upper wall
+  const CurveFrame f = t.frame(l);
+  const Vec2 n(-std::sin(0.5), std::cos(0.5));
+  EXPECT_NEAR((f.normal - n).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(t.wall_gap({l, lambda}), 0.6, 1e-9);
+  const double slope = barrier_slope(0.6, 0.5, 0.7, c.eps_t);
+  // u3 = -k3 V_t' grad d_t with grad d_t = -n_c on the upper side: away from the centre, 162.5 m/s.
+  const Vec2 expected = -1.3 * slope * (-n);
+  EXPECT_NEAR(expected.norm(), 1.3 * 125.0, 0.05);
+  EXPECT_NEAR((u_keep(c, r, t, f, {l, lambda}) - expected).norm(), 0.0, 1e-6 * expected.norm());
+}
+
+TEST(HandWorked, DensityTermWithTheDesiredDensitysGradientOnACurvedTubeOfVaryingWidth) {
+  ControllerParams c;
+  c.k4 = 2.5;
+  const Tube t = arc_tube();
+  const OccupiedRegion region = occupied_region(t, std::vector<double>{2.0, 8.0});
+  // A = integral over [2, 8] of 2 r_c^2, r_c = (1 + 0.05 l + 2) / 2 = 1.5 + 0.025 l: (2 / 0.075) (1.7^3 - 1.55^3).
+  const double A = 2.0 / 0.075 * (1.7 * 1.7 * 1.7 - 1.55 * 1.55 * 1.55);
+  EXPECT_NEAR(region.A, A, 1e-6 * A);
+  const double l = 5.0, lambda = 0.65;
+  const CurveFrame f = t.frame(l);
+  const DensitySample d = desired_density(t, region, {l, lambda}, f);
+  // rho_d = r_c / A; grad rho_d = (r_c' / A) t_c / (1 - kappa lambda), kappa = 0.1.
+  const Vec2 tangent(std::cos(0.5), std::sin(0.5));
+  const Vec2 grad_rho_d = (0.025 / A) * tangent / (1.0 - 0.1 * lambda);
+  EXPECT_NEAR(d.rho, 1.625 / A, 1e-9);
+  EXPECT_NEAR((d.grad - grad_rho_d).norm(), 0.0, 1e-6 * grad_rho_d.norm());
+  // u4 = -alpha (grad rho_hat - grad rho_d) / rho_hat, unscaled under a large u123.
+  const double rho_hat = 0.05;
+  const Vec2 grad_rho_hat(0.01, -0.02);
+  const Vec2 expected = -2.5 * (grad_rho_hat - grad_rho_d) / rho_hat;
+  const Vec2 u4 = u_density(c, rho_hat, grad_rho_hat, d.grad, Vec2(1000.0, 0.0));
+  EXPECT_NEAR((u4 - expected).norm(), 0.0, 1e-12);
+  EXPECT_GT((u4 - (-2.5 * grad_rho_hat / rho_hat)).norm(), 0.001) << "grad rho_d must count";
+}
+
+TEST(HandWorked, SaturationAndScalingAtTheirEdges) {
+  EXPECT_EQ(saturate(Vec2(1.8, 2.4), 3.0), Vec2(1.8, 2.4));  // |u| = 3 exactly: kept
+  const Vec2 over = saturate(Vec2(1.8, 2.4) * (1.0 + 1e-12), 3.0);
+  EXPECT_NEAR(over.norm(), 3.0, 1e-12);
+  EXPECT_EQ(u_density_scale(U4Scaling::Exact, 0.7, 2.0, 2.0), 1.0);     // |u4| = |u123|: within (1)
+  EXPECT_EQ(u_density_scale(U4Scaling::Steps, 0.7, 2.0, 2.0), 1.0);
+  EXPECT_EQ(u_density_scale(U4Scaling::Capped, 0.7, 2.0, 1.4), 1.0);   // |u4| = c_max |u123|: kept
+  EXPECT_LT(u_density_scale(U4Scaling::Capped, 0.7, 2.0, 1.4 * (1.0 + 1e-12)), 1.0);
+  EXPECT_EQ(u_density_scale(U4Scaling::Steps, 0.7, 1.0, 1.0 / 0.05), 0.05);  // the scan's last non-zero step
+  EXPECT_EQ(u_density_scale(U4Scaling::Steps, 0.7, 1.0, 1.0 / 0.049), 0.0);
 }
 
 }  // namespace

@@ -157,7 +157,11 @@ TEST(FrameRenderer, MatchesTheGoldenFrame) {
   for (int k = 0; k < 150; ++k) step(scene, state);  // 1.5 s: robots moving, arrows drawn
   const Frame f = test::draw_frame(scene, state, 0.05);
   const std::string golden = test::source_path("tests/golden/small_density.png");
-  if (std::getenv("TUBESWARM_UPDATE_GOLDEN") != nullptr) write_png(golden, f.image, 9);
+  if (std::getenv("TUBESWARM_UPDATE_GOLDEN") != nullptr) {
+    // Never a pass: a frame compared with itself proves nothing. Look at the new file, then rerun.
+    write_png(golden, f.image, 9);
+    FAIL() << "wrote " << golden << "; look at it, then run again without TUBESWARM_UPDATE_GOLDEN";
+  }
   const Image expected = read_png(golden);
   ASSERT_EQ(expected.width, f.image.width);
   ASSERT_EQ(expected.height, f.image.height);

@@ -1,6 +1,11 @@
 #include "output.hpp"
 
+#include <csignal>
 #include <filesystem>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,6 +25,34 @@ TEST(Output, AtomicWriteReplacesTheFileAndLeavesNoTemporary) {
   EXPECT_EQ(test::read_file(dir / "a.txt"), "second");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
   EXPECT_THROW(write_atomically((dir / "missing" / "a.txt").string(), "x"), std::runtime_error);
+  fs::remove_all(dir);
+}
+
+// A write that fails midway: the file size limit (RLIMIT_FSIZE) stops the temporary file at 4 KiB, in a child
+// process so that the limit stays there. A plain fopen/fwrite of the file would leave it truncated.
+TEST(Output, AWriteThatFailsMidwayLeavesThePreviousFileIntactAndNoTemporary) {
+  const fs::path dir = test::temp_dir("midway");
+  const std::string path = (dir / "summary.json").string();
+  write_atomically(path, "previous");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);  // a write beyond the limit then fails with EFBIG instead of killing us
+    const rlimit limit{4096, 4096};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    try {
+      write_atomically(path, std::string(1 << 20, 'x'));
+    } catch (const std::runtime_error&) {
+      std::_Exit(0);  // refused, as it should be
+    }
+    std::_Exit(1);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "the failed write was not reported";
+  EXPECT_EQ(test::read_file(path), "previous");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "a temporary was left";
   fs::remove_all(dir);
 }
 

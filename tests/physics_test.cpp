@@ -1,5 +1,7 @@
 #include "physics.hpp"
 
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -62,6 +64,35 @@ TEST(ChainWalls, NameTheSideAndTheEdgeARobotTouchesAndTheEndOfTheContact) {
     }
     EXPECT_GT(events[0].depth, 0.0);
     EXPECT_GT(events[1].impulse, 0.0);
+  }
+}
+
+// Zero skin: discs whose centres pass 1.001 x 2 r_s apart never touch, at 0.999 x 2 r_s they do; a disc
+// sliding along a wall 1.001 r_s from it never touches (Box2D's default skin of 0.01 m would report both).
+TEST(ZeroSkin, DiscsPassingJustApartDoNotTouchAndJustOverlappingDo) {
+  for (const double factor : {1.001, 0.999}) {
+    const double half = 0.5 * factor;  // half the lateral offset of the centres: the offset is factor x 2 r_s
+    std::ostringstream placement;
+    placement.precision(17);
+    placement << "    - positions: [[2, " << half << "], [8, " << -half << "], [5, " << (3.0 - 0.5 * 1.001) << "]]\n";
+    const Scene s = test::scene_from(test::straight_tube_yaml(20, 3, placement.str()));
+    PhysicsWorld world(s);
+    std::vector<ContactEvent> events;
+    for (int k = 0; k < 600; ++k) {  // they pass each other at t = 3 s; robot 2 slides along the upper wall
+      world.set_velocity(0, Vec2(1.0, 0.0));
+      world.set_velocity(1, Vec2(-1.0, 0.0));
+      world.set_velocity(2, Vec2(1.0, 0.0));
+      world.step(0.01, 8, 3);
+      events.insert(events.end(), world.contacts().begin(), world.contacts().end());
+      world.clear_contacts();
+    }
+    int pair = 0, wall = 0;
+    for (const ContactEvent& e : events) {
+      if (e.phase != ContactPhase::Begin) continue;
+      (e.kind == ContactKind::RobotRobot ? pair : wall)++;
+    }
+    EXPECT_EQ(pair, factor > 1.0 ? 0 : 1) << factor << " x 2 r_s apart";
+    EXPECT_EQ(wall, 0) << "1.001 r_s from the wall";
   }
 }
 

@@ -1,9 +1,12 @@
 // Safety with the defaults, on the scenes that broke it (docs/safety.md): the cosine neck, whose exact
 // symmetry wedged robots against its steep walls, and the funnel of wide_10k, whose walls slope at 1.2.
+#include <filesystem>
 #include <map>
+#include <sstream>
 #include <tuple>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "simulation.hpp"
 #include "test_support.hpp"
@@ -62,6 +65,43 @@ TEST(CosineNeck, UnderTheFormerDefaultsExactScalingAndSectionKeepingRobotsTouch)
   int still_open = 0;
   for (const auto& [key, n] : open) still_open += n;
   EXPECT_LE(still_open, 4);
+}
+
+// End to end: a run that must touch, through the command line, counted alike in every output.
+TEST(CosineNeck, ContactsOfARunThatTouchesAreCountedAlikeInEveryOutput) {
+  namespace fs = std::filesystem;
+  const fs::path dir = test::temp_dir("touching");
+  const test::CommandResult r = test::run_tubeswarm(
+      "run " + test::source_path("scenes/cosine_neck.yaml") + " -q --set controller.u4_scaling=exact"
+      " --set controller.tube_keeping=section --set 'robots.placement.0.grid.origin=[1.5, -2.7]' --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto summary = nlohmann::json::parse(test::read_file(dir / "summary.json"));
+  const long rr = summary["contacts"]["robot_robot"], rw = summary["contacts"]["robot_wall"];
+  EXPECT_GT(rr, 0);
+  EXPECT_GT(rw, 0);
+  // metrics.csv's last row: the cumulative counts.
+  const std::string metrics = test::read_file(dir / "metrics.csv");
+  const std::string last = metrics.substr(metrics.rfind('\n', metrics.size() - 2) + 1);
+  EXPECT_NE(last.find("," + std::to_string(rr) + "," + std::to_string(rw) + "\n"), std::string::npos) << last;
+  // contacts.csv: one begin line per contact counted.
+  std::istringstream contacts(test::read_file(dir / "contacts.csv"));
+  std::string line;
+  long begins_rr = 0, begins_rw = 0;
+  while (std::getline(contacts, line)) {
+    begins_rr += line.find(",begin,robot_robot,") != std::string::npos;
+    begins_rw += line.find(",begin,robot_wall,") != std::string::npos;
+  }
+  EXPECT_EQ(begins_rr, rr);
+  EXPECT_EQ(begins_rw, rw);
+  // violations.csv: the breaches summary.json counts.
+  std::istringstream violations(test::read_file(dir / "violations.csv"));
+  long breaches = 0;
+  while (std::getline(violations, line)) breaches += line.find(",breach,") != std::string::npos;
+  long counted = 0;
+  for (const auto& [kind, n] : summary["envelope"]["breaches"].items()) counted += n.get<long>();
+  EXPECT_GT(breaches, 0);
+  EXPECT_EQ(breaches, counted);
+  fs::remove_all(dir);
 }
 
 TEST(CosineNeck, JitterBreaksTheSymmetryAndTheSwarmPassesSafely) {

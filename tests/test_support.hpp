@@ -11,6 +11,8 @@
 
 #include <sys/wait.h>
 
+#include <gtest/gtest.h>
+
 #include "scene_loader.hpp"
 
 namespace tubeswarm::test {
@@ -41,8 +43,10 @@ inline std::string write_file(const std::filesystem::path& path, const std::stri
   return path.string();
 }
 
+// The file's bytes; a file that cannot be read fails the test (a missing output is not an empty one).
 inline std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
+  if (!in) ADD_FAILURE() << "cannot read " << path;
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
