@@ -36,11 +36,6 @@ TEST(ChainWalls, StopARobotDrivenIntoEitherWallOfAStraightTubeFromInside) {
 
 TEST(ChainWalls, NameTheSideAndTheEdgeARobotTouchesAndTheEndOfTheContact) {
   const Scene s = test::scene_from(test::straight_tube_yaml(10, 2, "    - positions: [[5.3, 0]]\n"));
-  auto edge_under = [](const std::vector<Vec2>& v, double x) {
-    for (size_t k = 0; k + 1 < v.size(); ++k)
-      if (v[k].x() <= x && x <= v[k + 1].x()) return static_cast<int>(k);
-    return -1;
-  };
   for (double dir : {1.0, -1.0}) {
     PhysicsWorld world(s);
     std::vector<ContactEvent> events;
@@ -56,7 +51,7 @@ TEST(ChainWalls, NameTheSideAndTheEdgeARobotTouchesAndTheEndOfTheContact) {
     for (const ContactEvent& e : events) {
       EXPECT_EQ(e.kind, ContactKind::RobotWall);
       EXPECT_EQ(e.wall_side, dir > 0 ? 0 : 1);
-      EXPECT_EQ(e.wall_segment, edge_under(dir > 0 ? s.walls.upper() : s.walls.lower(), 5.3));
+      EXPECT_EQ(e.wall_segment, test::edge_under(dir > 0 ? s.walls.upper() : s.walls.lower(), 5.3));
       // Box2D's point lies halfway into the overlap, which is at most one step's travel (2 cm) deep.
       EXPECT_NEAR(e.where.y(), 2.0 * dir, 0.011);
       EXPECT_NEAR(e.where.x(), 5.3, 1e-4);

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "simulation.hpp"
+#include "scripted.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {
@@ -90,17 +90,11 @@ TEST(WatchSafety, SeesTheBreachBox2DSeesWithTheNearMissesAroundItAndEveryStepsMi
   const Scene scene = test::scene_from(test::straight_tube_yaml(30, 3, "    - positions: [[3, 0], [6, 0]]\n",
                                                                 "safety: {margin: 0.1}\nsimulation: {duration: 4}\n"));
   State state = initial_state(scene);
-  while (state.step < scene.total_steps()) {
-    project_robots(scene, state);
-    state.vel.col(0) = Vec2(state.time < 2.5 ? 1.0 : -1.0, 0.0);
-    state.vel.col(1).setZero();
-    apply_control(scene, state);
-    step_physics(scene, state);
-    remove_exits(scene, state);
-    record_contacts(scene, state);
-    record_metrics(scene, state);
-    watch_safety(scene, state);
-  }
+  while (state.step < scene.total_steps())
+    test::scripted_step(scene, state, [](State& st) {
+      st.vel.col(0) = Vec2(st.time < 2.5 ? 1.0 : -1.0, 0.0);
+      st.vel.col(1).setZero();
+    });
   ASSERT_EQ(state.contact_events.size(), 2u) << "one contact: its begin and its end";
   const ContactEvent& begin = state.contact_events[0];
   const ContactEvent& end = state.contact_events[1];

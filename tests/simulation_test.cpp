@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scripted.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {
@@ -78,14 +79,10 @@ TEST(Minima, AMinimumBetweenOutputStepsIsTheOneReported) {
   State st = initial_state(s);
   double true_min = INFINITY;
   while (st.step < s.total_steps()) {
-    project_robots(s, st);
-    st.vel.col(0) = Vec2(st.time < 1.37 ? 1.0 : -1.0, 0.0);  // turns at step 137
-    st.vel.col(1).setZero();
-    apply_control(s, st);
-    step_physics(s, st);
-    remove_exits(s, st);
-    record_contacts(s, st);
-    record_metrics(s, st);
+    test::scripted_step(s, st, [](State& state) {
+      state.vel.col(0) = Vec2(state.time < 1.37 ? 1.0 : -1.0, 0.0);  // turns at step 137
+      state.vel.col(1).setZero();
+    });
     true_min = std::min(true_min, (st.pos.col(0) - st.pos.col(1)).norm());
   }
   EXPECT_NEAR(true_min, 2.5 - 1.37, 0.011);

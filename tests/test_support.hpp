@@ -29,6 +29,13 @@ inline std::string straight_tube_yaml(double length, double radius, const std::s
 
 inline Scene scene_from(const std::string& yaml) { return load_scene_text(yaml, "inline.yaml"); }
 
+// The index of the edge of a polyline running along +x that spans x (-1 if none does).
+inline int edge_under(const std::vector<Vec2>& polyline, double x) {
+  for (size_t k = 0; k + 1 < polyline.size(); ++k)
+    if (polyline[k].x() <= x && x <= polyline[k + 1].x()) return static_cast<int>(k);
+  return -1;
+}
+
 // A fresh, empty folder under the system's temp folder.
 inline std::filesystem::path temp_dir(const std::string& tag) {
   std::random_device rd;

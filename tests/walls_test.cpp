@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 namespace tubeswarm {
 namespace {
 
@@ -38,13 +40,8 @@ TEST(Walls, NearestFindsEachSidesClosestPointAndItsEdgeFromTheEntrance) {
   const Walls::Nearest down = w.nearest(Vec2(5.3, -2.5), Walls::Side::Lower, 1.0);
   EXPECT_NEAR(down.distance, 0.5, 1e-12);
   // Edge indices count from C(0) on both walls: the edge under x = 5.3 is the same on each.
-  auto edge_under = [](const std::vector<Vec2>& v, double x) {
-    for (size_t k = 0; k + 1 < v.size(); ++k)
-      if (v[k].x() <= x && x <= v[k + 1].x()) return static_cast<int>(k);
-    return -1;
-  };
-  EXPECT_EQ(up.segment, edge_under(w.upper(), 5.3));
-  EXPECT_EQ(down.segment, edge_under(w.lower(), 5.3));
+  EXPECT_EQ(up.segment, test::edge_under(w.upper(), 5.3));
+  EXPECT_EQ(down.segment, test::edge_under(w.lower(), 5.3));
   EXPECT_TRUE(std::isinf(w.nearest(Vec2(5.3, 0.0), Walls::Side::Upper, 1.0).distance));  // 2 m away: beyond the limit
 }
 

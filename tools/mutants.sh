@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Mutation check of the test suite: applies each small source mutation of tools/mutants.tsv, one at a time,
+# to a scratch copy of the checkout, rebuilds it incrementally, runs the whole suite (ctest, stopping at the
+# first failure) and prints whether the mutant was killed (some test failed) or survived (every test passed).
+# A mutation whose text is not found once, exactly, in its file is reported as "stale" (the source moved on).
+# Not part of CI: about a minute per mutant on 2 cores. docs/testing.md records the last run.
+# Usage: tools/mutants.sh [NAME ...]    (default: every mutation in the list)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+scratch=${TUBESWARM_MUTANTS_DIR:-/tmp/tubeswarm-mutants}
+mkdir -p "$scratch"
+echo "== scratch copy in $scratch (build in $scratch/build)"
+rm -rf "$scratch/src"
+mkdir -p "$scratch/src"
+# The checkout as it is (committed or not), without builds, outputs or history. Every file gets a new mtime:
+# a run stopped midway may have left objects of a mutant newer than the sources they came from.
+tar -C "$root" --exclude='./build*' --exclude=./out --exclude=./.git -cf - . | tar -C "$scratch/src" --touch -xf -
+cmake -S "$scratch/src" -B "$scratch/build" -DCMAKE_BUILD_TYPE=Release -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build "$scratch/build" -j "$(nproc)" >/dev/null
+ctest --test-dir "$scratch/build" -j "$(nproc)" >/dev/null || { echo "the unmutated suite fails: fix that first"; exit 1; }
+
+wanted=" $* "
+killed=0 survived=0 stale=0
+results=()
+# The list on its own descriptor: cmake and ctest inside the loop must not eat it from stdin.
+while IFS=$'\t' read -r name file from to why <&3; do
+  [ -z "$name" ] || [ "${name:0:1}" = "#" ] && continue
+  [ $# -gt 0 ] && [[ "$wanted" != *" $name "* ]] && continue
+  target="$scratch/src/$file"
+  cp "$target" "$target.orig"
+  if ! python3 - "$target" "$from" "$to" <<'PY'
+import sys
+path, old, new = sys.argv[1], sys.argv[2].encode().decode("unicode_escape"), sys.argv[3].encode().decode("unicode_escape")
+new = "" if new == "-" else new  # a tab-separated field cannot be empty: read would merge the tabs
+text = open(path).read()
+if text.count(old) != 1:
+    sys.exit(1)
+open(path, "w").write(text.replace(old, new))
+PY
+  then
+    verdict=stale
+    stale=$((stale + 1))
+  elif ! cmake --build "$scratch/build" -j "$(nproc)" >/dev/null 2>&1; then
+    verdict="killed (does not compile)"
+    killed=$((killed + 1))
+  elif ctest --test-dir "$scratch/build" -j "$(nproc)" --stop-on-failure >"$scratch/$name.log" 2>&1; then
+    verdict=SURVIVED
+    survived=$((survived + 1))
+  else
+    first=$(grep -m1 -E '\*\*\*Failed|\(Failed\)|\*\*\*Exception|\*\*\*Timeout' "$scratch/$name.log" | sed -E 's/^ *[0-9]+\/[0-9]+ Test +#[0-9]+: //; s/ \.+.*//' || true)
+    verdict="killed by $first"
+    killed=$((killed + 1))
+  fi
+  mv "$target.orig" "$target"
+  touch "$target"
+  printf '%-28s %-34s %s\n' "$name" "$file" "$verdict"
+  results+=("$name"$'\x1f'"$file"$'\x1f'"${why//|/\\|}"$'\x1f'"$verdict")
+done 3< tools/mutants.tsv
+cmake --build "$scratch/build" -j "$(nproc)" >/dev/null  # leave the scratch build unmutated
+
+echo
+echo "| mutant | file | what it changes | result |"
+echo "|---|---|---|---|"
+for r in "${results[@]}"; do
+  IFS=$'\x1f' read -r name file why verdict <<<"$r"
+  echo "| $name | $file | $why | $verdict |"
+done
+echo
+echo "$killed killed, $survived survived, $stale stale"
+[ "$survived" -eq 0 ] && [ "$stale" -eq 0 ]
