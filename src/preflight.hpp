@@ -21,7 +21,8 @@ struct Preflight {
   std::vector<std::string> warnings;
 };
 
-// Samples the tube every min(r_s / 4, L / 20000) at most (bounded work), and the swarm's placement.
+// Samples the tube every r_s / 4, or every L / 20000 where that is coarser (at most 20,000 cross-sections:
+// bounded work), and checks the swarm's placement.
 Preflight safety_preflight(const Scene& scene);
 
 // The preflight as lines of text, each starting with two spaces.
