@@ -180,13 +180,10 @@ void record_contacts(const Scene&, State& state) {
 }
 
 void watch_safety(const Scene& scene, State& state) {
-  // Uses record_metrics' neighbour grid (cells of r_s + r_a >= 2 r_s + margin) and nearest distances.
+  // Uses record_metrics' neighbour grid (cells of r_s + r_a >= 2 r_s + margin), nearest distances and wall
+  // distances (exact below r_s + margin).
   const double rs = scene.robots.safety_radius, margin = scene.safety.margin;
   const double pair_bound = 2.0 * rs;
-  parallel_for(state.threads, state.active.size(), [&](size_t k) {
-    const int i = state.active[k];
-    state.scratch_wall[i] = scene.walls.distance(state.pos.col(i), rs + margin);  // exact below rs + margin
-  });
   std::fill(state.breaching.begin(), state.breaching.end(), 0);
   for (int i : state.active) {  // in index order: the same record on any number of threads
     const Vec2 p = state.pos.col(i);
@@ -209,14 +206,16 @@ void watch_safety(const Scene& scene, State& state) {
 
 void record_metrics(const Scene& scene, State& state) {
   // Nearest neighbours and wall distances every step, so the minima miss no step. d_t bounds the
-  // Euclidean wall distance from above, so the smallest d_t caps every robot's wall search.
+  // Euclidean wall distance from above, so the smallest d_t caps every robot's wall search; so does
+  // r_s + margin, below which watch_safety needs each robot's exact distance: the larger of the two.
   state.grid.build(state.pos, state.active, scene.robots.safety_radius + scene.robots.avoidance_radius);
   double section_min = INFINITY;
   for (int i : state.active) section_min = std::min(section_min, scene.tube.wall_gap(state.coord[i]));
+  const double wall_limit = std::max(section_min, scene.robots.safety_radius + scene.safety.margin);
   parallel_for(state.threads, state.active.size(), [&](size_t k) {
     const int i = state.active[k];
     state.scratch_nearest[i] = state.grid.nearest_distance(i);
-    state.scratch_wall[i] = scene.walls.distance(state.pos.col(i), section_min);
+    state.scratch_wall[i] = scene.walls.distance(state.pos.col(i), wall_limit);
   });
   double nearest_sum = 0.0, nearest_min = INFINITY, wall_min = section_min;
   for (int i : state.active) {  // reductions in index order: the same on any number of threads

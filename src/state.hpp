@@ -78,7 +78,7 @@ struct State {
   std::vector<double> scratch_error;    // the L2 error's partial sums
   std::vector<double> scratch_density;  // the KDE's per-chunk pair sums
   std::vector<double> scratch_nearest;  // [m] per robot, distance to the nearest other robot
-  std::vector<double> scratch_wall;     // [m] per robot, Euclidean distance to the walls (capped: see its users)
+  std::vector<double> scratch_wall;     // [m] per robot, Euclidean distance to the walls, capped (record_metrics)
 
   int exited() const { return static_cast<int>(exit_time.size() - active.size()); }
 };
