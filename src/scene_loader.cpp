@@ -208,7 +208,8 @@ void SceneReader::read_safety(YamlMap& m, Scene& s) {
   SafetyParams& p = s.safety;
   if (auto v = m.get("margin")) {
     p.margin = v->at_least(0.0);
-    if (p.margin > s.robots.avoidance_radius - s.robots.safety_radius)
+    // r_a - r_s itself is allowed: 0.7 - 0.5 is 0.19999999999999996 in doubles, and 0.2 must pass.
+    if (p.margin > (s.robots.avoidance_radius - s.robots.safety_radius) * (1.0 + 1e-12))
       v->fail("expected a margin of at most r_a - r_s = " + fmt(s.robots.avoidance_radius - s.robots.safety_radius) +
               " m (where the barriers begin), got " + v->shown());
   }

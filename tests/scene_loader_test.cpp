@@ -49,6 +49,10 @@ TEST(SceneLoader, SafeDefaultsAndSafetyFieldsScaleWithTheRobots) {
   EXPECT_DOUBLE_EQ(s.safety.stall_speed, 0.02);
   EXPECT_DOUBLE_EQ(s.safety.stall_seconds, 2.0);
   EXPECT_EQ(s.render.labels, RobotLabels::Ids);
+  // The largest margin, r_a - r_s, as the message states it.
+  const Scene edge = load_scene_text(test::straight_tube_yaml(20, 2, "    - positions: [[2, 0]]\n"), "inline.yaml",
+                                     {"safety.margin=0.2"});
+  EXPECT_DOUBLE_EQ(edge.safety.margin, 0.2);
 }
 
 TEST(SceneLoader, JitterMovesEachBlockByItsOwnSeededOffsets) {
