@@ -35,6 +35,8 @@ find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# libyaml's event parser checks a scene's text (UTF-8, documents, nesting, size) before yaml-cpp builds its tree.
+pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 # Threads for the per-robot stages (g++'s libgomp, or clang's libomp); without OpenMP they run serially.
 find_package(OpenMP)
 
@@ -65,7 +67,7 @@ add_library(tubeswarm_core
 target_include_directories(tubeswarm_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tubeswarm_core
   PUBLIC Eigen3::Eigen box2d::box2d $<$<TARGET_EXISTS:OpenMP::OpenMP_CXX>:OpenMP::OpenMP_CXX>
-  PRIVATE yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)
+  PRIVATE yaml-cpp PkgConfig::LIBYAML muparser::muparser nlohmann_json::nlohmann_json)
 target_compile_options(tubeswarm_core PRIVATE -Wall -Wextra -Wpedantic $<$<NOT:$<TARGET_EXISTS:OpenMP::OpenMP_CXX>>:-Wno-unknown-pragmas>)
 
 # The renderer: OSMesa frames, PNG files, ffmpeg videos. Its shaders are embedded from shaders/ at build time.

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <utility>
 
+#include "swarm.hpp"
+
 namespace tubeswarm {
 
 namespace {
@@ -44,14 +46,12 @@ Preflight safety_preflight(const Scene& scene) {
   auto key = [](double l, double lambda) {
     return std::make_pair(std::llround(l / kMirrorTolerance), std::llround(lambda / kMirrorTolerance));
   };
-  double guess = 0.0;
-  for (int i = 0; i < scene.robot_count(); ++i) {
-    const Curvilinear q = i == 0 ? tube.project(scene.initial_positions[i]) : tube.project(scene.initial_positions[i], guess);
-    guess = q.l;
-    if (std::abs(q.lambda) <= kMirrorTolerance) continue;
+  locate_swarm(tube, scene.initial_positions, scene.placement_l, [&](int, const TubeLocation& loc) {
+    const Curvilinear q = loc.q;
+    if (std::abs(q.lambda) <= kMirrorTolerance) return;
     if (seen.count(key(q.l, -q.lambda))) ++p.mirrored_pairs;
     seen.insert(key(q.l, q.lambda));
-  }
+  });
 
   std::ostringstream w;
   w.precision(4);

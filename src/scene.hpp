@@ -111,6 +111,7 @@ struct Scene {
   Walls walls;  // p_u and p_d sampled: Box2D chains and wall distances
   RobotParams robots;
   std::vector<Vec2> initial_positions;  // [m] robot centres at t = 0
+  std::vector<double> placement_l;      // [m] each robot's l where its placement knows it, else NaN (locate_swarm)
   ControllerParams controller;
   SimulationParams simulation;
   SafetyParams safety;

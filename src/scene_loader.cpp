@@ -7,7 +7,11 @@
 #include <numbers>
 #include <sstream>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "expression.hpp"
+#include "interrupt.hpp"
 #include "swarm.hpp"
 #include "yaml_reader.hpp"
 
@@ -23,6 +27,7 @@ constexpr long kDefaultParametricSegments = 256;
 constexpr double kDerivativeStep = 1e-6;       // central differences, relative to the parameter range
 constexpr double kBytesPerRobot = 1024.0;      // rough memory per robot, for refusing huge swarms
 constexpr long kMaxSteps = 1'000'000'000;
+constexpr double kRandomCoverage = 0.5;        // share of a stretch's area random placement may cover
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -40,6 +45,13 @@ Vec2 bounded_point(const YamlValue& v) {
   if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
     v.fail("coordinates must be within " + fmt(kMaxCoordinate) + " m of the origin, got " + fmt(p));
   return p;
+}
+
+// A direction given in degrees from +x, within one turn either way (cos and sin of 1e100 degrees are noise).
+Vec2 heading(const YamlValue& v) {
+  const double deg = v.number();
+  if (std::abs(deg) > 360.0) v.fail("expected a heading in degrees from +x, from -360 to 360, got " + v.shown());
+  return Vec2(std::cos(radians(deg)), std::sin(radians(deg)));
 }
 
 // A positive length within kMaxCoordinate.
@@ -158,6 +170,7 @@ Scene SceneReader::read(const YAML::Node& root) {
       limit->fail("the placement has only " + std::to_string(s.robot_count()) + " robots, fewer than the limit " +
                   std::to_string(n));
     s.initial_positions.resize(static_cast<size_t>(n));
+    s.placement_l.resize(static_cast<size_t>(n));
     robot_origin_.erase(robot_origin_.begin() + n, robot_origin_.end());
     robot_jitter_.resize(static_cast<size_t>(n));
   }
@@ -391,7 +404,7 @@ std::vector<CurvePiece> SceneReader::read_line(YamlMap& m, CurveEnd& end) {
   }
   const YamlValue length = m.require("length", "'to' [x, y] or 'length' in metres");
   Vec2 t = end.tangent;
-  if (auto h = m.get("heading")) t = Vec2(std::cos(radians(h->number())), std::sin(radians(h->number())));
+  if (auto h = m.get("heading")) t = heading(*h);
   else if (!end.defined) m.value().fail("a first line given by 'length' needs 'heading' (degrees from +x)");
   return {CurvePiece::line(from, from + bounded_length(length) * t)};
 }
@@ -399,7 +412,7 @@ std::vector<CurvePiece> SceneReader::read_line(YamlMap& m, CurveEnd& end) {
 std::vector<CurvePiece> SceneReader::read_arc(YamlMap& m, CurveEnd& end) {
   const Vec2 from = start_point(m, end, "arc");
   Vec2 t = end.tangent;
-  if (auto h = m.get("heading")) t = Vec2(std::cos(radians(h->number())), std::sin(radians(h->number())));
+  if (auto h = m.get("heading")) t = heading(*h);
   else if (!end.defined) m.value().fail("a first arc needs 'heading': its start direction in degrees from +x");
   const double radius = bounded_length(m.require("radius", "the arc's radius in metres"));
   const YamlValue angle_v = m.require("angle", "the turn in degrees, positive to the left (counter-clockwise)");
@@ -619,6 +632,7 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
     }
     outer.finish();
     std::vector<Vec2> placed;
+    std::vector<double> placed_l;  // [m] their l where the placement knows it (random)
     if (kind == "positions") {
       if (body.is_sequence())
         check_robot_budget(body, static_cast<double>(body.node().size() + s.robot_count()), limits_.max_robots);
@@ -650,19 +664,22 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
       r.l_from = m.get("from") ? read_position(*m.get("from"), s.tube.curve()) : 0.0;
       r.l_to = m.get("to") ? read_position(*m.get("to"), s.tube.curve()) : s.tube.length();
       if (!(r.l_to > r.l_from)) body.fail("expected from < to along the tube");
-      // Discs pack at most pi / sqrt(12) = 0.907 of a plane's area.
+      // Random sequential placement jams at 54.7 % of the area covered (Feder 1980) and slows down long
+      // before; kRandomCoverage bounds the attempts it takes.
       double area = 0.0;  // of the stretch, by Gauss-Legendre over cells of at most a metre
       const int cells = static_cast<int>(std::ceil(r.l_to - r.l_from));
       for (int k = 0; k < cells; ++k)
         area += gauss5([&](double l) { return s.tube.r_u(l).value + s.tube.r_d(l).value; },
                        r.l_from + (r.l_to - r.l_from) * k / cells, r.l_from + (r.l_to - r.l_from) * (k + 1) / cells);
-      const double fits = 0.907 * area / (std::numbers::pi * s.robots.safety_radius * s.robots.safety_radius);
+      const double fits = kRandomCoverage * area / (std::numbers::pi * s.robots.safety_radius * s.robots.safety_radius);
       if (static_cast<double>(r.count) > fits)
         count.fail(std::to_string(r.count) + " discs of radius r_s cannot fit between l = " + fmt(r.l_from) + " and " +
-                   fmt(r.l_to) + " m: its area of about " + fmt(area) + " m^2 holds at most " + fmt(std::floor(fits)));
+                   fmt(r.l_to) + " m at random: its area of about " + fmt(area) + " m^2 holds at most " +
+                   std::to_string(static_cast<long>(fits)) + " (random placement covers at most " + fmt(100 * kRandomCoverage) +
+                   " % of it; a grid packs denser)");
       r.seed = m.get("seed") ? static_cast<std::uint64_t>(m.get("seed")->integer(0, 1L << 53)) : s.simulation.seed;
       m.finish();
-      placed = random_positions(s.tube, s.walls, r, s.robots.safety_radius, s.initial_positions);
+      placed = random_positions(s.tube, s.walls, r, s.robots.safety_radius, s.initial_positions, &placed_l);
       if (static_cast<long>(placed.size()) < r.count)
         body.fail("could place only " + std::to_string(placed.size()) + " of " + std::to_string(r.count) +
                   " non-overlapping robots between l = " + fmt(r.l_from) + " and " + fmt(r.l_to) + " m");
@@ -673,6 +690,8 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
     if (jitter > 0.0) jitter_positions(placed, jitter, s.simulation.seed * 1000003u + static_cast<std::uint64_t>(block));
     robot_jitter_.resize(robot_origin_.size(), jitter);
     s.initial_positions.insert(s.initial_positions.end(), placed.begin(), placed.end());
+    placed_l.resize(placed.size(), NAN);  // grids and lists: their robots' l is found at the check
+    s.placement_l.insert(s.placement_l.end(), placed_l.begin(), placed_l.end());
   }
 }
 
@@ -684,11 +703,9 @@ void SceneReader::check_initial_swarm(const Scene& s) const {
     return j > 0.0 ? "; the placement's jitter of " + fmt(j) + " m moved it there: use a smaller jitter or another seed"
                    : std::string();
   };
-  double guess = 0.0;  // each robot's l warm-starts the next one's: placement goes block by block
-  for (int i = 0; i < s.robot_count(); ++i) {
+  locate_swarm(s.tube, s.initial_positions, s.placement_l, [&](int i, const TubeLocation& loc) {
     const Vec2 p = s.initial_positions[i];
-    const Curvilinear q = i == 0 ? s.tube.project(p) : s.tube.project(p, guess);
-    guess = q.l;
+    const Curvilinear q = loc.q;
     const std::string who = "robot " + std::to_string(i) + " at " + fmt(p);
     if (!s.tube.contains(q) || (!s.tube.closed() && q.l >= s.tube.length()))
       robot_origin_[i].fail(who + " is outside the tube (Assumption 3)" + jittered(i));
@@ -696,7 +713,7 @@ void SceneReader::check_initial_swarm(const Scene& s) const {
     if (d <= rs)
       robot_origin_[i].fail(who + " is " + fmt(d) + " m from the wall: its safety disc of radius r_s = " +
                             fmt(rs) + " m must be inside the tube (Assumption 3)" + jittered(i));
-  }
+  });
   if (const auto pair = first_overlap(s.initial_positions, 2.0 * rs)) {
     const auto [i, j] = *pair;
     const Vec2 a = s.initial_positions[i], b = s.initial_positions[j];
@@ -706,18 +723,41 @@ void SceneReader::check_initial_swarm(const Scene& s) const {
   }
 }
 
+// Reads at most kMaxSceneBytes + 1 bytes from any kind of file (a device, a FIFO or standard input grow
+// without end), so the cap holds whatever the file is; a stop signal ends a read that waits.
 std::string read_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw SceneError(path, "", "is a folder, not a scene file");
+  const std::string cap = std::to_string(kMaxSceneBytes >> 20) + " MB a scene may be";
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > static_cast<std::uintmax_t>(kMaxSceneBytes))
-    throw SceneError(path, "", "the scene file is " + std::to_string(size >> 20) + " MB, more than the " +
-                                   std::to_string(kMaxSceneBytes >> 20) + " MB a scene may be");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path, "", std::string("cannot read the scene file: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+    throw SceneError(path, "", "the scene file is " + std::to_string(size >> 20) + " MB, more than the " + cap);
+  int fd;
+  while ((fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC)) < 0 && errno == EINTR) throw_if_interrupted("opening the scene file");
+  if (fd < 0) throw SceneError(path, "", std::string("cannot read the scene file: ") + std::strerror(errno));
+  std::string text;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) {
+      if (stop_signal != 0) ::close(fd);
+      throw_if_interrupted("reading the scene file");
+      continue;
+    }
+    if (n < 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      throw SceneError(path, "", "cannot read the scene file: " + why);
+    }
+    if (n == 0) break;
+    text.append(buffer, static_cast<size_t>(n));
+    if (text.size() > static_cast<size_t>(kMaxSceneBytes)) {
+      ::close(fd);
+      throw SceneError(path, "", "the scene file holds more than the " + cap + " (reading stopped there)");
+    }
+  }
+  ::close(fd);
+  return text;
 }
 
 }  // namespace
@@ -727,6 +767,10 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   if (const size_t nul = text.find('\0'); nul != std::string::npos)
     throw SceneError(file + ":1:1", "", "not a text file (a NUL byte at offset " + std::to_string(nul) +
                                             "): expected a YAML scene");
+  if (!is_utf8(file))
+    throw SceneError("command line (scene file " + printable(file) + ")", "",
+                     "the file name is not valid UTF-8 text; outputs name their scene file, so rename it");
+  check_yaml_text(text, file);
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "controller.hpp"
+#include "swarm.hpp"
 #include "parallel.hpp"
 
 namespace tubeswarm {
@@ -69,15 +70,11 @@ State initial_state(const Scene& scene) {
   s.scratch_wall.assign(n, 0.0);
   s.scratch_density.reserve(12 * static_cast<size_t>(n));  // kDensityChunks x (rho, grad) per robot
   s.rows.reserve(static_cast<size_t>(scene.total_steps() / scene.output.every + 2));
-  // Robots are placed in blocks, so each is usually near the one before: its l is the warm start.
-  double guess = 0.0;
-  for (int i = 0; i < n; ++i) {
+  locate_swarm(scene.tube, scene.initial_positions, scene.placement_l, [&](int i, const TubeLocation& loc) {
     s.active[i] = i;
-    const TubeLocation loc = i == 0 ? scene.tube.locate(s.pos.col(i)) : scene.tube.locate(s.pos.col(i), guess);
     s.coord[i] = loc.q;
     s.frame[i] = loc.frame;
-    guess = loc.q.l;
-  }
+  });
   s.projected_step = 0;
   s.physics = std::make_unique<PhysicsWorld>(scene);
   s.stalls.reset(n);

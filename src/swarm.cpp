@@ -5,6 +5,8 @@
 #include <random>
 #include <unordered_map>
 
+#include "interrupt.hpp"
+
 namespace tubeswarm {
 
 namespace {
@@ -68,7 +70,8 @@ void jitter_positions(std::vector<Vec2>& positions, double max_offset, std::uint
 }
 
 std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const RandomBlock& block,
-                                   double safety_radius, const std::vector<Vec2>& existing) {
+                                   double safety_radius, const std::vector<Vec2>& existing,
+                                   std::vector<double>* l_out) {
   const double min_distance = 2.0 * safety_radius + kPlacementMargin;
   CellIndex index(min_distance);
   for (size_t k = 0; k < existing.size(); ++k) index.add(existing[k], static_cast<int>(k));
@@ -77,6 +80,7 @@ std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const R
   const long attempts = block.count * kAttemptsPerRobot;
   long misses = 0;
   for (long a = 0; a < attempts && misses < kMaxMisses && static_cast<long>(out.size()) < block.count; ++a, ++misses) {
+    if (a % 4096 == 0) poll_long_work("placing robots at random", static_cast<long>(out.size()), block.count);
     const double l = block.l_from + (block.l_to - block.l_from) * uniform(rng);
     const double ru = tube.r_u(l).value, rd = tube.r_d(l).value;
     const double lambda = -rd + (ru + rd) * uniform(rng);
@@ -90,9 +94,22 @@ std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const R
     if (index.near(p, min_distance)) continue;
     index.add(p, static_cast<int>(existing.size() + out.size()));
     out.push_back(p);
+    if (l_out) l_out->push_back(l);
     misses = -1;  // the loop's ++ makes it 0
   }
   return out;
+}
+
+void locate_swarm(const Tube& tube, const std::vector<Vec2>& positions, const std::vector<double>& hint,
+                  const std::function<void(int, const TubeLocation&)>& visit) {
+  double previous = NAN;
+  for (size_t i = 0; i < positions.size(); ++i) {
+    if (i % 4096 == 0) poll_long_work("locating the robots in the tube", static_cast<long>(i), static_cast<long>(positions.size()));
+    const double guess = i < hint.size() && std::isfinite(hint[i]) ? hint[i] : previous;
+    const TubeLocation loc = std::isfinite(guess) ? tube.locate(positions[i], guess) : tube.locate(positions[i]);
+    previous = loc.q.l;
+    visit(static_cast<int>(i), loc);
+  }
 }
 
 std::optional<std::pair<int, int>> first_overlap(const std::vector<Vec2>& centres, double min_distance) {

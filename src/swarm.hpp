@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -27,8 +28,17 @@ std::vector<Vec2> grid_positions(const GridBlock& block);
 
 // Uniform in area over the stretch, each disc inside the tube and apart from `existing` and each other.
 // Returns fewer than `count` positions when it cannot fit them in a bounded number of attempts.
+// If `l_out` is given, each position's l is appended to it (the warm start of its projections).
 std::vector<Vec2> random_positions(const Tube& tube, const Walls& walls, const RandomBlock& block,
-                                   double safety_radius, const std::vector<Vec2>& existing);
+                                   double safety_radius, const std::vector<Vec2>& existing,
+                                   std::vector<double>* l_out = nullptr);
+
+// Locates every robot at t = 0 in order: robot i's projection starts at hint[i] where it is finite (random
+// placement knows each l) and at robot i - 1's l otherwise (blocks are laid robot after robot), so that no
+// robot needs the global search, whose cost grows with the tube's length. Calls visit(i, location); polls
+// for a stop signal.
+void locate_swarm(const Tube& tube, const std::vector<Vec2>& positions, const std::vector<double>& hint,
+                  const std::function<void(int, const TubeLocation&)>& visit);
 
 // Moves each position by its own uniform offset in the disc of radius `max_offset` [m], drawn from `seed`:
 // the same offsets for the same seed on every platform, so that seeds matter for grid and listed placements

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
+#include <unordered_map>
+
+#include <yaml.h>
 
 namespace tubeswarm {
 
@@ -34,12 +38,17 @@ std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 YamlValue::YamlValue(YAML::Node node, std::string path, const YamlSource* source, YAML::Mark mark)
     : node_(std::move(node)), path_(std::move(path)), source_(source), mark_(mark) {
-  if (node_.IsDefined() && node_.Mark().line >= 0) mark_ = node_.Mark();
+  marked_ = node_.IsDefined() && node_.Mark().line >= 0;
+  if (marked_) mark_ = node_.Mark();
 }
 
 std::string YamlValue::location(int column_offset) const {
   for (const auto& [prefix, text] : source_->overrides)
     if (within(path_, prefix)) return "command line (--set " + text + ")";
+  // A node the file never had (a key --set added on the way to its field) is the command line's too.
+  if (!marked_)
+    for (const auto& [prefix, text] : source_->overrides)
+      if (within(prefix, path_)) return "command line (--set " + text + ")";
   return source_->file + ":" + std::to_string(mark_.line + 1) + ":" +
          std::to_string(mark_.column + 1 + column_offset);
 }
@@ -151,23 +160,25 @@ YamlMap::YamlMap(const YamlValue& value) : value_(value) {
     const YAML::Node key = it->first;  // a copy: the iterator yields temporaries
     if (!key.IsScalar()) value_.child(key, "").fail("expected a field name, got " + value_.child(key, "").shown());
     const std::string name = key.Scalar();
-    for (const auto& [seen, node] : keys_)
-      if (seen == name)
-        value_.child(key, name).fail("duplicate field " + quoted(name) + " (first given on line " +
-                                     std::to_string(node.Mark().line + 1) + ")");
+    // A hash index: the check stays linear in the number of keys (a file may hold millions).
+    const auto [seen, fresh] = index_.emplace(name, keys_.size());
+    if (!fresh)
+      value_.child(key, name).fail("duplicate field " + quoted(name) + " (first given on line " +
+                                   std::to_string(keys_[seen->second].second.Mark().line + 1) + ")");
     keys_.emplace_back(name, key);
+    values_.push_back(it->second);
   }
 }
 
 bool YamlMap::has(const std::string& key) const {
   queried_.insert(key);
-  return std::any_of(keys_.begin(), keys_.end(), [&](const auto& k) { return k.first == key; });
+  return index_.count(key) != 0;
 }
 
 std::optional<YamlValue> YamlMap::get(const std::string& key) {
   if (!has(key)) return std::nullopt;
   used_.insert(key);
-  return value_.child(value_.node()[key], key);
+  return value_.child(values_[index_.at(key)], key);
 }
 
 YamlValue YamlMap::require(const std::string& key, const std::string& expected) {
@@ -246,7 +257,160 @@ std::optional<std::string> did_you_mean(const std::string& word, const std::vect
   return best;
 }
 
+namespace {
+
+// The length of the UTF-8 sequence at text[k], or 0 if none starts there (RFC 3629: no overlongs, no
+// surrogates, nothing above U+10FFFF).
+size_t utf8_sequence(const std::string& text, size_t k) {
+  const auto byte = [&](size_t i) { return i < text.size() ? static_cast<unsigned char>(text[i]) : 0u; };
+  const unsigned c = byte(k);
+  const auto tail = [&](size_t i) { return (byte(i) & 0xC0u) == 0x80u; };
+  if (c < 0x80) return 1;
+  if (c >= 0xC2 && c <= 0xDF) return tail(k + 1) ? 2 : 0;
+  if (c >= 0xE0 && c <= 0xEF) {
+    const unsigned lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+    return byte(k + 1) >= lo && byte(k + 1) <= hi && tail(k + 2) ? 3 : 0;
+  }
+  if (c >= 0xF0 && c <= 0xF4) {
+    const unsigned lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+    return byte(k + 1) >= lo && byte(k + 1) <= hi && tail(k + 2) && tail(k + 3) ? 4 : 0;
+  }
+  return 0;
+}
+
+// The offset of the first byte of `text` that is not valid UTF-8, or npos.
+size_t first_invalid_utf8(const std::string& text) {
+  for (size_t k = 0; k < text.size();) {
+    const size_t n = utf8_sequence(text, k);
+    if (n == 0) return k;
+    k += n;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+bool is_utf8(const std::string& text) { return first_invalid_utf8(text) == std::string::npos; }
+
+std::string printable(const std::string& text) {
+  std::string out;
+  for (size_t k = 0; k < text.size();) {
+    const size_t n = utf8_sequence(text, k);
+    if (n > 0) {
+      out.append(text, k, n);
+      k += n;
+      continue;
+    }
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned char>(text[k++]));
+    out += hex;
+  }
+  return out;
+}
+
+void check_yaml_text(const std::string& text, const std::string& file) {
+  yaml_parser_t parser;
+  if (!yaml_parser_initialize(&parser)) throw std::bad_alloc();
+  yaml_parser_set_input_string(&parser, reinterpret_cast<const unsigned char*>(text.data()), text.size());
+  yaml_parser_set_encoding(&parser, YAML_UTF8_ENCODING);
+  auto at = [&](const yaml_mark_t& m) {
+    return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+  };
+  auto mark_of = [&](size_t offset) {  // line and column (in characters) of a byte offset
+    yaml_mark_t m{};
+    for (size_t k = 0; k < offset && k < text.size(); ++k)
+      if (text[k] == '\n') ++m.line, m.column = 0;
+      else if ((static_cast<unsigned char>(text[k]) & 0xC0u) != 0x80u) ++m.column;
+    return m;
+  };
+  if (const size_t bad = first_invalid_utf8(text); bad != std::string::npos) {
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
+    yaml_parser_delete(&parser);
+    throw SceneError(at(mark_of(bad)), "", std::string("not valid UTF-8 text (the byte ") + byte +
+                                               " begins no UTF-8 character): a scene is a UTF-8 YAML file");
+  }
+  std::string where, problem;
+  long nodes = 0;
+  int documents = 0;
+  bool ended = false;  // the first document has ended
+  std::vector<std::pair<std::string, long>> open;  // the anchor of each open collection, nodes before it
+  std::unordered_map<std::string, long> anchored;  // anchor -> nodes of what it names
+  auto node = [&](const yaml_mark_t& m, long count) {
+    nodes += count;
+    if (nodes > kMaxYamlNodes && problem.empty()) {
+      where = at(m);
+      problem = "more than " + std::to_string(kMaxYamlNodes) +
+                " YAML values by here (aliases counted as what they repeat): a scene is far smaller";
+    }
+  };
+  auto name = [](const yaml_char_t* anchor) { return anchor ? std::string(reinterpret_cast<const char*>(anchor)) : ""; };
+  while (problem.empty()) {
+    yaml_event_t event;
+    if (!yaml_parser_parse(&parser, &event)) {
+      const std::string why = parser.problem ? parser.problem : "unreadable";
+      if (parser.error == YAML_READER_ERROR) {  // characters YAML forbids: libyaml gives an offset, not a mark
+        where = at(mark_of(parser.problem_offset));
+        problem = "not YAML text (" + why + "): a scene is a UTF-8 YAML file";
+      } else if (ended) {
+        where = at(parser.problem_mark);
+        problem = "text after the end of the YAML document: a scene file holds one document";
+      }
+      break;  // other syntax errors: yaml-cpp's parse words them with their position
+    }
+    const yaml_mark_t mark = event.start_mark;
+    switch (event.type) {
+      case YAML_DOCUMENT_START_EVENT:
+        if (++documents > 1) {
+          where = at(mark);
+          problem = "a second YAML document starts here: a scene file holds one (remove the text after '---' or '...')";
+        }
+        break;
+      case YAML_DOCUMENT_END_EVENT:
+        ended = true;
+        break;
+      case YAML_SCALAR_EVENT:
+        node(mark, 1);
+        if (event.data.scalar.anchor) anchored[name(event.data.scalar.anchor)] = 1;
+        break;
+      case YAML_ALIAS_EVENT: {
+        const auto it = anchored.find(name(event.data.alias.anchor));
+        node(mark, it == anchored.end() ? 1 : it->second);
+        break;
+      }
+      case YAML_SEQUENCE_START_EVENT:
+      case YAML_MAPPING_START_EVENT: {
+        const yaml_char_t* anchor = event.type == YAML_SEQUENCE_START_EVENT ? event.data.sequence_start.anchor
+                                                                            : event.data.mapping_start.anchor;
+        open.emplace_back(name(anchor), nodes);
+        node(mark, 1);
+        if (static_cast<int>(open.size()) > kMaxYamlDepth && problem.empty()) {
+          where = at(mark);
+          problem = "lists and mappings nest deeper than " + std::to_string(kMaxYamlDepth) + " levels here";
+        }
+        break;
+      }
+      case YAML_SEQUENCE_END_EVENT:
+      case YAML_MAPPING_END_EVENT:
+        if (!open.empty()) {
+          if (!open.back().first.empty()) anchored[open.back().first] = nodes - open.back().second;
+          open.pop_back();
+        }
+        break;
+      default:
+        break;
+    }
+    const bool end = event.type == YAML_STREAM_END_EVENT;
+    yaml_event_delete(&event);
+    if (end) break;
+  }
+  yaml_parser_delete(&parser);
+  if (!problem.empty()) throw SceneError(where, "", problem);
+}
+
 void apply_override(YAML::Node root, const std::string& assignment, YamlSource& source) {
+  if (!is_utf8(assignment))
+    throw SceneError("command line (--set " + printable(assignment) + ")", "", "not valid UTF-8 text");
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw SceneError("command line (--set " + assignment + ")", "",
@@ -257,6 +421,12 @@ void apply_override(YAML::Node root, const std::string& assignment, YamlSource& 
   for (std::string part; std::getline(in, part, '.');) parts.push_back(part);
   const std::string where = "command line (--set " + assignment + ")";
   YAML::Node value;
+  try {
+    check_yaml_text(text, "value");
+  } catch (const SceneError& e) {  // "value:1:COL: what": the column within the value, then what
+    throw SceneError(where, field_path_of(dotted), "the value, at " + e.location().substr(6) + ": " +
+                                                       std::string(e.what()).substr(e.location().size() + 2));
+  }
   try {
     value = YAML::Load(text);
   } catch (const YAML::Exception& e) {

@@ -5,6 +5,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -53,7 +54,8 @@ class YamlValue {
   YAML::Node node_;
   std::string path_;
   const YamlSource* source_;
-  YAML::Mark mark_;
+  YAML::Mark mark_;      // its own position, or its parent's
+  bool marked_ = false;  // the node is in the file (a node --set made has no position)
 };
 
 // A mapping whose keys are taken one by one; finish() rejects the rest as unknown (with did-you-mean).
@@ -79,9 +81,26 @@ class YamlMap {
 
   YamlValue value_;
   std::vector<std::pair<std::string, YAML::Node>> keys_;  // as written, with their key nodes
+  std::vector<YAML::Node> values_;                        // the value of each of keys_
+  std::unordered_map<std::string, size_t> index_;         // name -> its entry in keys_
   std::set<std::string> used_;                            // keys read
   mutable std::set<std::string> queried_;                 // keys asked for: the known fields
 };
+
+// Limits of the YAML text itself, checked by one streaming pass (libyaml's event parser) before any tree is
+// built: yaml-cpp takes about 6 us and 0.5 KB per node, and its recursion follows the nesting.
+inline constexpr long kMaxYamlNodes = 500'000;  // values, lists and mappings, aliases counted as what they repeat
+inline constexpr int kMaxYamlDepth = 64;        // lists and mappings inside each other
+
+// Refuses, with file:line:col, text that is not valid UTF-8, holds more than one YAML document, nests
+// deeper than kMaxYamlDepth or has more than kMaxYamlNodes nodes (with aliases expanded); a syntax error
+// is left to the full parse, which words it. `file` names the text in messages.
+void check_yaml_text(const std::string& text, const std::string& file);
+
+// Whether `text` is valid UTF-8 (file names and command-line text are checked before they reach outputs).
+bool is_utf8(const std::string& text);
+// `text` with each byte that is not valid UTF-8 shown as \xNN, for messages.
+std::string printable(const std::string& text);
 
 // Replaces the field at `path` (dot-separated, list indices as numbers) with the YAML `value`.
 void apply_override(YAML::Node root, const std::string& assignment, YamlSource& source);

@@ -33,6 +33,7 @@ add_executable(tubeswarm_tests
   walls_test.cpp
   video_encoder_test.cpp
   width_test.cpp
+  yaml_reader_test.cpp
 )
 # allocation_test replaces the global operator new, so it is an executable of its own.
 add_executable(allocation_test allocation_test.cpp)
@@ -45,7 +46,7 @@ if(TUBESWARM_SANITIZE)
   set(test_environment "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
 endif()
 foreach(target tubeswarm_tests allocation_test)
-  target_link_libraries(${target} PRIVATE tubeswarm_core GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(${target} PRIVATE tubeswarm_core GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
   target_compile_definitions(${target} PRIVATE
     TUBESWARM_EXE="$<TARGET_FILE:tubeswarm>"
     TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -191,5 +191,29 @@ TEST(Cli, BenchPrintsOneJsonObjectWithStageTimesBox2DAloneAndMemory) {
   EXPECT_EQ(test::run_tubeswarm("bench " + test::source_path("scenes/paper_narrow.yaml") + " --robots 26").status, 2);
 }
 
+// The 64 MB cap holds for files that never end: devices, and a pipe that keeps on giving.
+TEST(Cli, EndlessFilesAreCutAtTheCap) {
+  for (const std::string input : {"/dev/zero", "/dev/urandom"}) {
+    const test::CommandResult r = test::run_tubeswarm("validate " + input);
+    EXPECT_EQ(r.status, 2) << input;
+    EXPECT_NE(r.output.find(input + ": the scene file holds more than the 64 MB a scene may be"), std::string::npos) << r.output;
+  }
+  const test::CommandResult r = test::run_shell("yes | " + std::string(TUBESWARM_EXE) + " validate /dev/stdin 2>&1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("/dev/stdin: the scene file holds more than the 64 MB"), std::string::npos) << r.output;
+}
+
+// A file name that is not UTF-8 cannot reach summary.json's "source": refused before anything is written.
+TEST(Cli, AFileNameThatIsNotUtf8IsRefusedBeforeTheRun) {
+  const fs::path dir = test::temp_dir("utf8name");
+  test::write_file(dir / "n\xFF" "ame.yaml", kGood);
+  const test::CommandResult r = test::run_tubeswarm_in(dir.string(), "run $(printf 'n\\377ame.yaml') --out out");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("command line (scene file n\\xFFame.yaml): the file name is not valid UTF-8"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace tubeswarm

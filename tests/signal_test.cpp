@@ -5,6 +5,7 @@
 #include <thread>
 
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <gtest/gtest.h>
@@ -95,6 +96,39 @@ TEST(RuntimeFault, ANonFiniteVelocityStopsTheRunNamingRobotStepAndStage) {
   EXPECT_EQ(summary["fault"]["robot"], 0);
   EXPECT_EQ(summary["fault"]["step"], 0);
   expect_whole_rows(dir / "out" / "metrics.csv", 0.0);
+  fs::remove_all(dir);
+}
+
+// A FIFO that never delivers blocks in open(); SIGINT and SIGTERM still end it (the handler has no
+// SA_RESTART), with the usual 128 + signal and nothing written.
+TEST(Interrupt, AFifoThatNeverDeliversDoesNotBlockTheSignal) {
+  const fs::path dir = test::temp_dir("fifo");
+  const std::string fifo = (dir / "scene.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const int signo : {SIGINT, SIGTERM}) {
+    const std::string exe = TUBESWARM_EXE;
+    std::vector<std::string> args{exe, "run", fifo, "--out", (dir / "out").string()};
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    kill(pid, signo);
+    int status = 0;
+    bool ended = false;
+    for (int k = 0; k < 500 && !(ended = waitpid(pid, &status, WNOHANG) == pid); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!ended) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      ADD_FAILURE() << "still blocked 5 s after the signal";
+      continue;
+    }
+    EXPECT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + signo);
+    EXPECT_FALSE(fs::exists(dir / "out"));
+  }
   fs::remove_all(dir);
 }
 

@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
-  libbox2d-dev libeigen3-dev libyaml-cpp-dev libmuparser-dev
+  libbox2d-dev libeigen3-dev libyaml-cpp-dev libyaml-dev libmuparser-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev libomp-14-dev

@@ -6,14 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "interrupt.hpp"
+
 namespace tubeswarm::cli {
 
 constexpr int kBadInput = 2;       // exit status for any bad input
 constexpr int kRuntimeFault = 3;   // exit status when a robot's state became non-finite
 constexpr int kBatchFailed = 1;    // exit status of a batch in which a scene failed
 
-// The signal that asked the process to stop (SIGINT, SIGTERM), or 0. Signals are process-wide by nature.
-extern volatile std::sig_atomic_t stop_signal;
+using tubeswarm::stop_signal;  // interrupt.hpp
 
 // This executable's own path (for batch's children) and the folder it is in.
 std::string self_path();

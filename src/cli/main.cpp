@@ -25,16 +25,34 @@
 #include "scene_loader.hpp"
 #include "simulation.hpp"
 
-namespace tubeswarm::cli {
-volatile std::sig_atomic_t stop_signal = 0;
-}
-
 namespace {
 
 using namespace tubeswarm;
 using namespace tubeswarm::cli;
 
 void on_stop_signal(int signo) { stop_signal = signo; }
+
+// Progress of long loading on a terminal: "placing robots at random: 12345 / 1000000", twice a second.
+bool load_progress_shown = false;
+void print_load_progress(const char* doing, long done, long total) {
+  static auto last = std::chrono::steady_clock::now();
+  const auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - last).count() < 0.5) return;
+  last = now;
+  load_progress_shown = true;
+  std::fprintf(stderr, "\r  %s: %ld / %ld   ", doing, done, total);
+}
+
+// load_scene, then the progress line cleared if one was shown.
+Scene load_scene_shown(const std::string& path, const std::vector<std::string>& overrides) {
+  struct Clear {
+    ~Clear() {
+      if (load_progress_shown) std::fprintf(stderr, "\r%70s\r", "");
+      load_progress_shown = false;
+    }
+  } clear;
+  return load_scene(path, overrides);
+}
 
 void install_stop_handlers() {
   struct sigaction action {};
@@ -117,7 +135,7 @@ void print_run(const Scene& scene, const State& state, double wall_seconds = -1.
 }
 
 int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
-  const Scene scene = load_scene(o.scene, o.all_overrides());
+  const Scene scene = load_scene_shown(o.scene, o.all_overrides());
   prepare_output_dir(out_dir);
   if (!quiet) std::printf("%s (%s): safety preflight\n%s", scene.name.c_str(), scene.source.c_str(),
                           describe(safety_preflight(scene), scene).c_str());
@@ -298,7 +316,7 @@ void print_recording(const RecordingReport& report, const std::string& out_dir, 
 int render_command(const SceneOptions& o, const RenderOptions& r, const std::string& out_dir, bool quiet) {
   std::vector<std::string> overrides = o.all_overrides();
   r.add_overrides(overrides);
-  const Scene scene = load_scene(o.scene, overrides);
+  const Scene scene = load_scene_shown(o.scene, overrides);
   const bool video = want_video(r);
   prepare_output_dir(out_dir);
   std::vector<Take> takes;
@@ -323,8 +341,8 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
   std::vector<std::string> flow = overrides, base = overrides;
   flow.push_back("controller.type=flow_adaptive");
   base.push_back("controller.type=baseline");
-  const Scene flow_scene = load_scene(o.scene, flow);
-  const Scene base_scene = load_scene(o.scene, base);
+  const Scene flow_scene = load_scene_shown(o.scene, flow);
+  const Scene base_scene = load_scene_shown(o.scene, base);
   const bool video = want_video(r);
   prepare_output_dir(out_dir);
   const std::vector<std::pair<const Scene*, std::string>> runs = {{&flow_scene, "flow_adaptive"}, {&base_scene, "baseline"}};
@@ -352,6 +370,7 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
 
 int main(int argc, char** argv) {
   install_stop_handlers();
+  if (::isatty(STDERR_FILENO)) progress_hook = print_load_progress;
   CLI::App app{
       "tubeswarm: robot swarms through virtual tubes under the flow-adaptive distribution controller\n"
       "(Zhang et al. 2025), on Box2D disc robots whose contacts check the controller's safety.",
@@ -485,18 +504,21 @@ int main(int argc, char** argv) {
       return run_batch(batch);
     }
     if (*bench_cmd) {
-      const Scene scene = load_scene(bench_opts.scene, bench_opts.all_overrides());
+      const Scene scene = load_scene_shown(bench_opts.scene, bench_opts.all_overrides());
       std::cout << to_json(scene, bench_scene(scene, bench_steps)) << "\n";
       return 0;
     }
     if (*validate_cmd) {
-      const Scene scene = load_scene(validate_opts.scene, validate_opts.all_overrides());
+      const Scene scene = load_scene_shown(validate_opts.scene, validate_opts.all_overrides());
       std::cout << describe(scene);
       return 0;
     }
   } catch (const SceneError& e) {
     std::cerr << "tubeswarm: " << e.what() << "\n";
     return kBadInput;
+  } catch (const Interrupted& e) {
+    std::cerr << "tubeswarm: " << e.what() << "; nothing was written\n";
+    return 128 + stop_signal;
   } catch (const std::exception& e) {
     std::cerr << "tubeswarm: " << e.what() << "\n";
     return kBadInput;
