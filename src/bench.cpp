@@ -51,7 +51,12 @@ double CommandLog::replay(const Scene& scene) const {
   return seconds_since(start);
 }
 
-BenchResult bench_scene(const Scene& scene, long steps) {
+double bench_memory_bytes(const Scene& scene, long steps) {
+  if (steps <= 0) steps = scene.total_steps();
+  return static_cast<double>(steps) * (static_cast<double>(scene.robot_count()) * sizeof(std::pair<int, b2Vec2>) + 64.0);
+}
+
+BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool()>& keep_going) {
   if (steps <= 0) steps = scene.total_steps();
   BenchResult r;
   r.robots = scene.robot_count();
@@ -62,15 +67,19 @@ BenchResult bench_scene(const Scene& scene, long steps) {
 
   CommandLog log;
   double stepping = 0.0;
-  for (long k = 0; k < steps; ++k) {
+  long k = 0;
+  for (; k < steps && !(keep_going && !keep_going()); ++k) {
     r.robot_steps += static_cast<double>(state.active.size());
     start = std::chrono::steady_clock::now();
     step(scene, state);
     stepping += seconds_since(start);
+    if ((r.fault = state.fault.raised)) break;
     log.record(scene, state);
+    state.rows.clear();  // nothing is written: only the timings matter
+    state.contact_events.clear();
   }
   r.wall_seconds = stepping;
-  r.steps = steps;
+  r.steps = k;
   r.peak_rss_bytes = peak_rss_bytes();
   r.exited = state.exited();
   r.contacts_robot_robot = state.contacts_robot_robot;

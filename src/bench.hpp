@@ -2,6 +2,7 @@
 // bodies alone with the same velocities.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,7 +16,8 @@ namespace tubeswarm {
 
 struct BenchResult {
   long robots = 0;
-  long steps = 0;
+  long steps = 0;                   // taken: fewer than asked if a stop or a fault ended the bench
+  bool fault = false;
   int threads = 1;
   double setup_seconds = 0.0;       // building the state: Box2D world, projection, first metrics
   double wall_seconds = 0.0;        // the steps
@@ -43,8 +45,13 @@ class CommandLog {
   std::vector<Step> steps_;
 };
 
-// Runs `steps` steps of the scene (its whole duration if steps <= 0).
-BenchResult bench_scene(const Scene& scene, long steps);
+// Runs `steps` steps of the scene (its whole duration if steps <= 0), while keep_going says so; a fault
+// ends it too (r.steps says how far it got). Rows and contact events are dropped as they come: memory is
+// the state and the command log, bounded by bench_memory_bytes.
+BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool()>& keep_going = {});
+
+// The command log's bytes at most for `steps` steps of the scene, which the command line bounds.
+double bench_memory_bytes(const Scene& scene, long steps);
 
 // The result as one JSON object.
 std::string to_json(const Scene& scene, const BenchResult& r);

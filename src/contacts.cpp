@@ -26,8 +26,21 @@ std::pair<Vec2, double> deepest(b2Contact* contact) {
 
 }  // namespace
 
+const char* const kContactColumns = "t,step,event,kind,robot,other,wall_side,wall_segment,x,y,depth,impulse";
+
 std::string contacts_csv(const std::vector<ContactEvent>& events) {
-  std::string out = "t,step,event,kind,robot,other,wall_side,wall_segment,x,y,depth,impulse\n";
+  return std::string(kContactColumns) + '\n' + contacts_csv_rows(events);
+}
+
+void ContactTotals::add(const ContactEvent& e) {
+  ended += e.phase == ContactPhase::End;
+  const int k = e.kind == ContactKind::RobotRobot ? 0 : 1;
+  if (!any[k] || e.depth >= deepest[k].depth) deepest[k] = e;
+  any[k] = true;
+}
+
+std::string contacts_csv_rows(const std::vector<ContactEvent>& events) {
+  std::string out;
   for (const ContactEvent& e : events) {
     append_number(out, e.time);
     out += ',' + std::to_string(e.step) + (e.phase == ContactPhase::Begin ? ",begin," : ",end,");

@@ -32,6 +32,17 @@ struct ContactEvent {
 
 // contacts.csv as text: a header, then one line per begin or end, in the order they happened.
 std::string contacts_csv(const std::vector<ContactEvent>& events);
+extern const char* const kContactColumns;  // its header
+std::string contacts_csv_rows(const std::vector<ContactEvent>& events);  // its lines after the header
+
+// What summary.json needs of every contact event, kept while the events stream to disk.
+struct ContactTotals {
+  long ended = 0;
+  ContactEvent deepest[2];   // per kind (robot-robot, robot-wall): a contact's end, with its impulse, over its begin
+  bool any[2] = {false, false};
+
+  void add(const ContactEvent& e);
+};
 
 // A body's user data: robot index + 1, or 0 for the walls; a wall fixture's user data: its side + 1.
 constexpr uintptr_t kWallTag = 0;

@@ -57,10 +57,23 @@ double u_density_scale(U4Scaling scaling, double u4_cap, double u123_norm, doubl
   return 0.0;
 }
 
+namespace {
+
+// |v| without overflow: Eigen's norm() squares first, so |(1e154, 1e154)| would be inf and scale u4 to 0.
+// The rescaled form only where the plain one overflows, so that ordinary results keep their bits.
+double norm(const Vec2& v) {
+  const double n = v.norm();
+  if (std::isfinite(n) || !v.allFinite()) return n;
+  const double m = v.cwiseAbs().maxCoeff();
+  return m * (v / m).norm();
+}
+
+}  // namespace
+
 Vec2 u_density(const ControllerParams& c, double rho_hat, const Vec2& grad_rho_hat,
                const Vec2& grad_rho_d, const Vec2& u123) {
   const Vec2 u4 = -c.k4 * (grad_rho_hat - grad_rho_d) / rho_hat;
-  return u_density_scale(c.u4_scaling, c.u4_cap, u123.norm(), u4.norm()) * u4;
+  return u_density_scale(c.u4_scaling, c.u4_cap, norm(u123), norm(u4)) * u4;  // a non-finite u4 stays so
 }
 
 }  // namespace tubeswarm

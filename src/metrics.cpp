@@ -24,8 +24,11 @@ void put(std::string& out, double v) { append_number(out, v); }
 }  // namespace
 
 std::string metrics_csv(const std::vector<MetricsRow>& rows) {
-  std::string out = kMetricsColumns;
-  out += '\n';
+  return std::string(kMetricsColumns) + '\n' + metrics_csv_rows(rows);
+}
+
+std::string metrics_csv_rows(const std::vector<MetricsRow>& rows) {
+  std::string out;
   for (const MetricsRow& r : rows) {
     put(out, r.t);
     out += ',' + std::to_string(r.in_tube) + ',' + std::to_string(r.exited) + ',';
@@ -51,5 +54,16 @@ double amd_mean(const std::vector<MetricsRow>& rows, double from) {
     }
   return n > 0 ? sum / n : NAN;
 }
+
+void MetricsTotals::add(const MetricsRow& row, double amd_from) {
+  ++rows;
+  last = row;
+  if (row.t >= amd_from && std::isfinite(row.amd)) {
+    amd_sum += row.amd;
+    ++amd_rows;
+  }
+}
+
+double MetricsTotals::amd_mean() const { return amd_rows > 0 ? amd_sum / static_cast<double>(amd_rows) : NAN; }
 
 }  // namespace tubeswarm

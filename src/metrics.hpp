@@ -27,7 +27,21 @@ extern const char* const kMetricsColumns;
 // metrics.csv as text: the header, then one line per row; undefined values (no pair of robots) as nan.
 std::string metrics_csv(const std::vector<MetricsRow>& rows);
 
+// The lines of metrics.csv after its header, one per row.
+std::string metrics_csv_rows(const std::vector<MetricsRow>& rows);
+
 // Mean AMD over rows with t >= from (NaN when there are none).
 double amd_mean(const std::vector<MetricsRow>& rows, double from);
+
+// What summary.json needs of every row, kept while the rows themselves stream to disk.
+struct MetricsTotals {
+  long rows = 0;
+  double amd_sum = 0.0;  // [m] over the rows with t >= the AMD window's start and a defined AMD,
+  long amd_rows = 0;     //     in row order: the same sum amd_mean makes
+  MetricsRow last;       // the latest row (valid when rows > 0)
+
+  void add(const MetricsRow& row, double amd_from);
+  double amd_mean() const;
+};
 
 }  // namespace tubeswarm

@@ -40,11 +40,13 @@ void NeighborGrid::build(const Eigen::Matrix2Xd& pos, const std::vector<int>& ro
   }
   const Vec2 size = hi - lo;
   const double max_cells = kCellsPerRobot * robots.size() + 1.0;
-  cell_ = std::max(cell, std::sqrt(size.x() * size.y() / max_cells));
+  // Cells no smaller than the area or either extent over max_cells allows: nx ny <= 3 max_cells + 1 even
+  // when the robots stand in a line (a tiny `cell` could otherwise ask for billions).
+  cell_ = std::max({cell, std::sqrt(size.x() * size.y() / max_cells), std::max(size.x(), size.y()) / max_cells});
   origin_ = lo;
   nx_ = static_cast<int>(size.x() / cell_) + 1;
   ny_ = static_cast<int>(size.y() / cell_) + 1;
-  // nx ny <= max_cells + nx + ny + 1 by the choice of the cell size.
+  // nx ny <= max_cells + nx + ny + 1 by the choice of the cell size, and nx, ny <= max_cells + 1.
   const size_t cells = static_cast<size_t>(nx_) * ny_;
   assign_reserved(cell_start_, cells + 1, static_cast<size_t>(max_cells) + nx_ + ny_ + 2, 0);
   cell_of_.resize(robots.size());

@@ -6,8 +6,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
+#include <tuple>
 #include <stdexcept>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -25,18 +30,11 @@ nlohmann::ordered_json contacts_json(const State& state) {
   nlohmann::ordered_json c;
   c["robot_robot"] = state.contacts_robot_robot;
   c["robot_wall"] = state.contacts_robot_wall;
-  long ended = 0;
-  const ContactEvent* worst[2] = {nullptr, nullptr};
-  for (const ContactEvent& e : state.contact_events) {
-    ended += e.phase == ContactPhase::End;
-    const ContactEvent*& w = worst[e.kind == ContactKind::RobotRobot ? 0 : 1];
-    if (w == nullptr || e.depth >= w->depth) w = &e;  // a contact's end, with its impulse, over its begin
-  }
-  c["ended"] = ended;
+  c["ended"] = state.contact_totals.ended;
   nlohmann::ordered_json deepest = nlohmann::ordered_json::object();
   for (int k = 0; k < 2; ++k) {
-    if (worst[k] == nullptr) continue;
-    const ContactEvent& e = *worst[k];
+    if (!state.contact_totals.any[k]) continue;
+    const ContactEvent& e = state.contact_totals.deepest[k];
     nlohmann::ordered_json ev;
     ev["t"] = e.time;
     ev["step"] = e.step;
@@ -162,9 +160,10 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["contacts"] = contacts_json(state);
   j["envelope"] = envelope_json(scene, state);
   j["stalls"] = stalls_json(state);
-  j["amd_mean"] = finite_or_null(amd_mean(state.rows, scene.output.amd_window_start));
+  j["amd_mean"] = finite_or_null(state.metrics_totals.amd_mean());
   j["amd_window_start"] = scene.output.amd_window_start;
-  j["density_l2_error_final"] = state.rows.empty() ? nlohmann::json() : finite_or_null(state.rows.back().density_l2_error);
+  j["density_l2_error_final"] =
+      state.metrics_totals.rows == 0 ? nlohmann::json() : finite_or_null(state.metrics_totals.last.density_l2_error);
   j["tube"] = {{"length", scene.tube.length()}, {"area", scene.tube.area()}, {"closed", scene.tube.closed()}};
   j["wall_seconds"] = wall_seconds;
   j["completed"] = completed;
@@ -176,13 +175,177 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   return j.dump(2) + "\n";
 }
 
-void write_run_outputs(const std::string& dir, const Scene& scene, const State& state, double wall_seconds,
+namespace {
+
+// What a command writes into its folder; a kill -9 may leave NAME.tmp.PID, video.mp4.partial and its log.
+constexpr const char* kOwnedFiles[] = {"metrics.csv", "contacts.csv", "violations.csv", "stalls.csv",
+                                       "summary.json", "video.mp4", "video.mp4.partial", "video.mp4.ffmpeg.log"};
+constexpr const char* kOwnedFolders[] = {"frames", "plots", "flow_adaptive", "baseline"};
+constexpr const char* kMarker = ".tubeswarm";
+constexpr double kBytesPerMetricsRow = 200.0;  // a row of 9 numbers at their shortest round-trip form is below
+
+bool is_one_of(const std::string& name, const auto& names) {
+  return std::any_of(std::begin(names), std::end(names), [&](const char* n) { return name == n; });
+}
+
+// NAME.tmp.PID of an owned file: a temporary of an earlier command that did not finish.
+bool owned_temporary(const std::string& name) {
+  const size_t k = name.find(".tmp.");
+  return k != std::string::npos && is_one_of(name.substr(0, k), kOwnedFiles) &&
+         name.find_first_not_of("0123456789", k + 5) == std::string::npos && name.size() > k + 5;
+}
+
+}  // namespace
+
+bool owned_output_name(const std::string& name) {
+  return is_one_of(name, kOwnedFiles) || is_one_of(name, kOwnedFolders) || owned_temporary(name);
+}
+
+OutputFolder::OutputFolder(const std::string& dir, double bytes_needed) {
+  prepare_output_dir(dir);
+  const fs::path marker = fs::path(dir) / kMarker;
+  const bool ours = fs::exists(marker);
+  // Check every entry before touching any: a refusal leaves the folder as it was.
+  std::vector<fs::path> stale;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!owned_output_name(name)) continue;
+    const bool folder = is_one_of(name, kOwnedFolders);
+    const auto status = entry.symlink_status();
+    if (folder ? !fs::is_directory(status) : !fs::is_regular_file(status))
+      throw std::runtime_error("the output folder " + dir + " holds " + name + " as " +
+                               (fs::is_directory(status) ? "a folder" : fs::is_symlink(status) ? "a symbolic link"
+                                : fs::is_regular_file(status) ? "a file" : "something else") +
+                               ", where tubeswarm writes " + (folder ? "a folder" : "a file") +
+                               ": move it away or choose another --out");
+    if (!ours)
+      throw std::runtime_error("the output folder " + dir + " holds " + name + ", which tubeswarm did not write there (no " +
+                               (fs::path(dir) / kMarker).string() + "): choose another --out, or move it away");
+    stale.push_back(entry.path());
+  }
+  lock_fd_ = ::open(marker.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw std::runtime_error("cannot write into the output folder " + dir + ": " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {0};
+    const ssize_t n = ::pread(lock_fd_, pid, sizeof pid - 1, 0);
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw std::runtime_error("the output folder " + dir + " is in use by another tubeswarm" +
+                             (n > 0 ? " (pid " + std::string(pid, static_cast<size_t>(n)) + ")" : std::string()) +
+                             ": wait for it, or choose another --out");
+  }
+  const std::string me = std::to_string(::getpid());
+  if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) < 0) { /* the pid is a courtesy */ }
+  for (const fs::path& p : stale) fs::remove_all(p, ec);  // under the lock: no other tubeswarm is writing them
+  struct statvfs fsinfo {};
+  if (::statvfs(dir.c_str(), &fsinfo) == 0) {
+    const double free_bytes = static_cast<double>(fsinfo.f_bavail) * static_cast<double>(fsinfo.f_frsize);
+    if (bytes_needed > free_bytes) {
+      ::close(lock_fd_);
+      lock_fd_ = -1;
+      std::ostringstream why;
+      why.precision(3);
+      why << "the output folder " << dir << " has " << free_bytes / 1e6 << " MB free, and this run's metrics.csv needs up to "
+          << bytes_needed / 1e6 << " MB: free some space, raise output.every, or choose another --out";
+      throw std::runtime_error(why.str());
+    }
+  }
+}
+
+OutputFolder::~OutputFolder() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // the marker stays: the folder is tubeswarm's
+}
+
+double expected_output_bytes(const Scene& scene) {
+  return kBytesPerMetricsRow * (static_cast<double>(scene.total_steps() / scene.output.every) + 2.0);
+}
+
+RunFiles::RunFiles(const std::string& dir) : dir_(dir) {
+  const std::string pid = std::to_string(::getpid());
+  for (auto [stream, name, header] : {std::tuple{&metrics_, "metrics.csv", kMetricsColumns},
+                                      std::tuple{&contacts_, "contacts.csv", kContactColumns}}) {
+    stream->path = (fs::path(dir) / name).string();
+    stream->tmp = stream->path + ".tmp." + pid;
+    stream->file = std::fopen(stream->tmp.c_str(), "wb");
+    if (!stream->file) {
+      const std::string why = std::strerror(errno);
+      discard();
+      throw std::runtime_error("cannot write " + stream->path + ": " + why);
+    }
+    append(*stream, std::string(header) + "\n");
+  }
+}
+
+RunFiles::~RunFiles() {
+  if (!published_) discard();
+}
+
+void RunFiles::discard() {
+  for (Stream* s : {&metrics_, &contacts_}) {
+    if (s->file) std::fclose(s->file);
+    s->file = nullptr;
+    if (!s->tmp.empty()) std::remove(s->tmp.c_str());
+  }
+}
+
+void RunFiles::append(Stream& s, const std::string& text) {
+  if (text.empty()) return;
+  if (std::fwrite(text.data(), 1, text.size(), s.file) != text.size()) {
+    const std::string why = std::strerror(errno);
+    discard();
+    throw OutputWriteError("writing " + s.path + " failed: " + why);
+  }
+}
+
+void RunFiles::drain(State& state) {
+  if (!state.rows.empty()) append(metrics_, metrics_csv_rows(state.rows));
+  if (!state.contact_events.empty()) append(contacts_, contacts_csv_rows(state.contact_events));
+  state.rows.clear();
+  state.contact_events.clear();
+}
+
+void RunFiles::publish(const Scene& scene, State& state, double wall_seconds, bool completed,
+                       const std::string& stopped_by, const std::string& render) {
+  drain(state);
+  for (Stream* s : {&metrics_, &contacts_}) {
+    const bool ok = std::fflush(s->file) == 0 && ::fsync(::fileno(s->file)) == 0;
+    const std::string why = std::strerror(errno);
+    if (!ok) {
+      discard();
+      throw OutputWriteError("writing " + s->path + " failed: " + why);
+    }
+  }
+  try {  // the small files beside them, each atomically; a failure takes the streams back too
+    write_atomically((fs::path(dir_) / "violations.csv").string(), violations_csv(state.envelope.events()));
+    write_atomically((fs::path(dir_) / "stalls.csv").string(), stalls_csv(state.stalls.stalls()));
+  } catch (const std::runtime_error& e) {
+    discard();
+    throw OutputWriteError(e.what());
+  }
+  const std::string summary = summary_json(scene, state, wall_seconds, completed, stopped_by, render);
+  for (Stream* s : {&metrics_, &contacts_}) {
+    const bool closed = std::fclose(s->file) == 0;
+    s->file = nullptr;
+    if (!closed || std::rename(s->tmp.c_str(), s->path.c_str()) != 0) {
+      const std::string why = std::strerror(errno);
+      discard();
+      throw OutputWriteError("writing " + s->path + " failed: " + why);
+    }
+    s->tmp.clear();
+  }
+  published_ = true;
+  try {  // last: a summary.json says the files beside it are whole
+    write_atomically((fs::path(dir_) / "summary.json").string(), summary);
+  } catch (const std::runtime_error& e) {
+    throw OutputWriteError(e.what());
+  }
+}
+
+void write_run_outputs(const std::string& dir, const Scene& scene, State& state, double wall_seconds,
                        bool completed, const std::string& stopped_by, const std::string& render) {
-  write_atomically((fs::path(dir) / "metrics.csv").string(), metrics_csv(state.rows));
-  write_atomically((fs::path(dir) / "contacts.csv").string(), contacts_csv(state.contact_events));
-  write_atomically((fs::path(dir) / "violations.csv").string(), violations_csv(state.envelope.events()));
-  write_atomically((fs::path(dir) / "stalls.csv").string(), stalls_csv(state.stalls.stalls()));
-  write_atomically((fs::path(dir) / "summary.json").string(), summary_json(scene, state, wall_seconds, completed, stopped_by, render));
+  RunFiles files(dir);
+  files.publish(scene, state, wall_seconds, completed, stopped_by, render);
 }
 
 }  // namespace tubeswarm

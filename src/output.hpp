@@ -18,11 +18,71 @@ void write_atomically(const std::string& path, const std::string& content);
 std::string summary_json(const Scene& scene, const State& state, double wall_seconds, bool completed,
                          const std::string& stopped_by = "", const std::string& render = "");
 
-// Creates `dir` (and parents) for outputs; throws std::runtime_error saying why it cannot.
+// A write that failed after the work began (a full disk, say): what the run wrote is taken back, nothing
+// is published, and the command exits with its own status (4).
+class OutputWriteError : public std::runtime_error {
+ public:
+  explicit OutputWriteError(const std::string& what) : std::runtime_error(what) {}
+};
+
+// Creates `dir` (and parents) for outputs and probes it by writing; throws std::runtime_error saying why it
+// cannot. For a folder of a command's own, use OutputFolder.
 void prepare_output_dir(const std::string& dir);
 
-// Writes DIR/metrics.csv and DIR/summary.json.
-void write_run_outputs(const std::string& dir, const Scene& scene, const State& state, double wall_seconds,
+// The names a command owns in its output folder: its files, folders and their temporaries.
+bool owned_output_name(const std::string& name);
+
+// An output folder held by one command, from before its work until it exits: created if missing; locked
+// against a second tubeswarm writing there at once (flock on DIR/.tubeswarm, whose presence also marks the
+// folder as tubeswarm's); cleared of what an earlier command wrote (owned_output_name: results, frames,
+// plots, videos and temporaries a kill -9 left), so that no stale file sits beside new results; refused if
+// its file system has less free space than `bytes_needed`. Throws std::runtime_error (a bad --out: exit 2).
+class OutputFolder {
+ public:
+  OutputFolder(const std::string& dir, double bytes_needed);
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+ private:
+  int lock_fd_ = -1;
+};
+
+// The bytes metrics.csv will take at most, for OutputFolder's free-space check.
+double expected_output_bytes(const Scene& scene);
+
+// The CSV files of one run, streamed as it goes: metrics.csv and contacts.csv grow in temporaries beside
+// their names (NAME.tmp.PID), so memory stays bounded however long the run; publish() renames them into
+// place with violations.csv, stalls.csv and summary.json. An unpublished run leaves no temporaries.
+// Write failures throw OutputWriteError.
+class RunFiles {
+ public:
+  explicit RunFiles(const std::string& dir);
+  ~RunFiles();
+  RunFiles(const RunFiles&) = delete;
+  RunFiles& operator=(const RunFiles&) = delete;
+
+  // Appends the state's rows and contact events to their files and drops them from the state.
+  void drain(State& state);
+  // Drains the rest, writes the other files and renames every file into place.
+  void publish(const Scene& scene, State& state, double wall_seconds, bool completed,
+               const std::string& stopped_by = "", const std::string& render = "");
+
+ private:
+  struct Stream {
+    std::string path, tmp;
+    FILE* file = nullptr;
+  };
+  void append(Stream& s, const std::string& text);
+  void discard();
+
+  std::string dir_;
+  Stream metrics_, contacts_;
+  bool published_ = false;
+};
+
+// Writes every output of a finished state into `dir` at once (RunFiles, drained and published).
+void write_run_outputs(const std::string& dir, const Scene& scene, State& state, double wall_seconds,
                        bool completed, const std::string& stopped_by = "", const std::string& render = "");
 
 }  // namespace tubeswarm

@@ -10,6 +10,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "density.hpp"
 #include "expression.hpp"
 #include "interrupt.hpp"
 #include "swarm.hpp"
@@ -114,11 +115,13 @@ class SceneReader {
   void read_placement(const YamlValue& v, Scene& s);
   void read_safety(YamlMap& m, Scene& s);
   void check_initial_swarm(const Scene& s) const;
+  void check_work_per_step(const Scene& s, const YamlValue& placement) const;
 
   YamlSource& source_;
   SceneLimits limits_;
   std::vector<YamlValue> robot_origin_;  // the placement entry each robot came from
   std::vector<double> robot_jitter_;     // [m] the jitter of that entry
+  std::optional<YamlValue> bandwidth_;   // controller.h or kde_cutoff as given, where the work is blamed
 };
 
 Scene SceneReader::read(const YAML::Node& root) {
@@ -176,6 +179,7 @@ Scene SceneReader::read(const YAML::Node& root) {
   }
   robots.finish();
   check_initial_swarm(s);
+  check_work_per_step(s, robots.require("placement", ""));
   return s;
 }
 
@@ -188,7 +192,10 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
   c.k2 = m.positive("k2", c.k2);
   c.k3 = m.positive("k3", c.k3);
   if (auto v = m.get("k4")) c.k4 = v->at_least(0.0);
-  c.h = m.positive("h", c.h);
+  if (auto v = m.get("h")) {
+    c.h = v->positive();
+    bandwidth_ = *v;
+  }
   for (auto [key, field] : {std::pair{"eps_m", &c.eps_m}, {"eps_s", &c.eps_s}, {"eps_t", &c.eps_t}}) {
     if (auto v = m.get(key)) {
       *field = v->positive();
@@ -197,6 +204,7 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
   }
   c.v_max = m.positive("v_max", c.v_max);
   if (auto v = m.get("kde_cutoff")) {
+    if (!bandwidth_) bandwidth_ = *v;
     if (v->is_scalar() && v->node().Scalar() == "exact") c.kde_cutoff = 0.0;
     else if ((c.kde_cutoff = v->at_least(0.0)) > 0.0 && c.kde_cutoff < 2.0)
       v->fail("expected exact, or a cutoff of at least 2 bandwidths (what is left out then weighs at most "
@@ -693,6 +701,33 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
     placed_l.resize(placed.size(), NAN);  // grids and lists: their robots' l is found at the check
     s.placement_l.insert(s.placement_l.end(), placed_l.begin(), placed_l.end());
   }
+}
+
+void SceneReader::check_work_per_step(const Scene& s, const YamlValue& placement) const {
+  // Kernel evaluations a step may take, from above: each robot's KDE sums over the robots within
+  // kde_cutoff h (all of them when exact), and the L2 error's quadrature, 16 points per cell of 2h over
+  // the whole tube, sums over those within 6h. No more robots fit in a disc of radius R than discs of
+  // radius r_s pack into it (0.907 of its area).
+  const double n = s.robot_count(), h = s.controller.h, rs = s.robots.safety_radius;
+  auto within = [&](double radius) { return std::min(n, 0.907 * (radius / rs) * (radius / rs) + 1.0); };
+  const double kde = s.controller.type == ControllerType::Baseline ? 0.0
+                     : n * (s.controller.kde_cutoff > 0.0 ? within(s.controller.kde_cutoff * h) : n);
+  double widest = 0.0;
+  for (double l : s.tube.samples(s.tube.length() / 1000.0))
+    widest = std::max(widest, s.tube.r_u(l).value + s.tube.r_d(l).value);
+  const double cells = std::ceil(s.tube.length() / (2.0 * h)) * std::ceil(widest / (2.0 * h));
+  const double quadrature = 16.0 * cells * within(kErrorCutoff * h);
+  if (kde + quadrature <= kMaxKernelEvaluations) return;
+  std::ostringstream why;
+  why.precision(3);
+  why << "h = " << h << " m with " << s.robot_count() << " robots makes a step take up to " << kde + quadrature
+      << " kernel evaluations (the density error's quadrature " << quadrature << ", the KDE at the robots " << kde
+      << "), more than the " << kMaxKernelEvaluations << " a step may take: ";
+  if (quadrature >= kde)  // its cells shrink as h^2
+    why << "expected h of at least about " << h * std::sqrt(quadrature / kMaxKernelEvaluations) << " m here";
+  else
+    why << "expected fewer robots, a kde_cutoff (the KDE sums over every robot when exact) or a smaller h";
+  (bandwidth_ ? *bandwidth_ : placement).fail(why.str());
 }
 
 void SceneReader::check_initial_swarm(const Scene& s) const {

@@ -20,6 +20,7 @@ inline constexpr long kMinFrameSize = 32;              // [px] a rendered frame'
 inline constexpr long kMaxFrameWidth = 7680;           // [px] 8K
 inline constexpr long kMaxFrameHeight = 4320;
 inline constexpr long kMaxFps = 240;
+inline constexpr double kMaxKernelEvaluations = 1e9;  // per step, KDE and density error: about 5 s on one core
 
 // Limits of one load, the defaults above unless a caller (such as the fuzzer) asks for tighter ones.
 struct SceneLimits {
@@ -27,7 +28,8 @@ struct SceneLimits {
   double max_tube_length = kMaxTubeLength;  // [m]
 };
 
-// Loads the scene file at `path`; `overrides` are --set texts "path.to.field=value".
+// Loads the scene file at `path`; `overrides` are --set texts "path.to.field=value", or "FLAG\tpath=value"
+// for a command-line flag that sets a field (messages then name FLAG, such as "--duration 0").
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // Loads a scene from YAML text; `file` names it in messages.

@@ -69,7 +69,6 @@ State initial_state(const Scene& scene) {
   s.scratch_nearest.assign(n, 0.0);
   s.scratch_wall.assign(n, 0.0);
   s.scratch_density.reserve(12 * static_cast<size_t>(n));  // kDensityChunks x (rho, grad) per robot
-  s.rows.reserve(static_cast<size_t>(scene.total_steps() / scene.output.every + 2));
   locate_swarm(scene.tube, scene.initial_positions, scene.placement_l, [&](int i, const TubeLocation& loc) {
     s.active[i] = i;
     s.coord[i] = loc.q;
@@ -171,6 +170,7 @@ void record_contacts(const Scene&, State& state) {
     e.step = state.step;
     if (e.phase == ContactPhase::Begin)
       (e.kind == ContactKind::RobotRobot ? state.contacts_robot_robot : state.contacts_robot_wall)++;
+    state.contact_totals.add(e);
     state.contact_events.push_back(e);
   }
   state.physics->clear_contacts();
@@ -241,6 +241,7 @@ void record_metrics(const Scene& scene, State& state) {
       density_l2_error(scene.tube, region, state.active, h, state.density_grid, state.threads, state.scratch_error);
   row.contacts_robot_robot = state.contacts_robot_robot;
   row.contacts_robot_wall = state.contacts_robot_wall;
+  state.metrics_totals.add(row, scene.output.amd_window_start);
   state.rows.push_back(row);
 }
 
@@ -254,7 +255,12 @@ void step(const Scene& scene, State& state) {
                   [&](int i) { return state.rho_hat[i] + state.grad_rho_hat.col(i).sum() + state.grad_rho_d.col(i).sum(); }))
     return;
   timed(t.control, [&] { compute_control(scene, state); });
-  if (!all_finite(state, "control", "its commanded velocity is not finite", [&](int i) { return state.vel.col(i).sum(); }))
+  // Each term, not only their saturated sum: an overflowing u4 scaled to 0 would vanish unseen.
+  if (!all_finite(state, "control", "its safe-navigation term u1 + u2 + u3 is not finite (a gain too large?)",
+                  [&](int i) { return state.u123.col(i).sum(); }) ||
+      !all_finite(state, "control", "its density term u4 is not finite (k4 too large?)",
+                  [&](int i) { return state.u4.col(i).sum(); }) ||
+      !all_finite(state, "control", "its commanded velocity is not finite", [&](int i) { return state.vel.col(i).sum(); }))
     return;  // before Box2D sees it
   timed(t.control, [&] { apply_control(scene, state); });
   timed(t.physics, [&] { step_physics(scene, state); });
@@ -266,7 +272,7 @@ void step(const Scene& scene, State& state) {
   timed(t.safety, [&] { watch_safety(scene, state); });
 }
 
-RunOutcome run(const Scene& scene, State& state, const std::function<bool(const State&)>& keep_going) {
+RunOutcome run(const Scene& scene, State& state, const std::function<bool(State&)>& keep_going) {
   const long steps = scene.total_steps();
   while (state.step < steps) {
     if (keep_going && !keep_going(state)) return RunOutcome::Stopped;

@@ -32,6 +32,7 @@ enum class RunOutcome {
 };
 
 // Steps until the duration is reached, keep_going returns false, or a fault is raised.
-RunOutcome run(const Scene& scene, State& state, const std::function<bool(const State&)>& keep_going = {});
+// keep_going may take what it needs of the state (RunFiles::drain) before each step.
+RunOutcome run(const Scene& scene, State& state, const std::function<bool(State&)>& keep_going = {});
 
 }  // namespace tubeswarm

@@ -41,8 +41,10 @@ struct State {
   NeighborGrid grid;                  // over `pos` of the active robots, cells of r_s + r_a
   NeighborGrid density_grid;          // the same robots, cells of half the KDE's cutoff radius
 
-  // Safety, counted independently by Box2D: every contact's begin and end, in Box2D's order.
+  // Safety, counted independently by Box2D: every contact's begin and end, in Box2D's order, as far as
+  // they have not yet streamed to contacts.csv (RunFiles::drain), and what the summary needs of them all.
   std::vector<ContactEvent> contact_events;
+  ContactTotals contact_totals;
   long contacts_robot_robot = 0;  // contacts begun
   long contacts_robot_wall = 0;
   // The controller's envelope and stalls, watched every step (safety.hpp).
@@ -64,7 +66,8 @@ struct State {
     std::string what;
   } fault;
 
-  std::vector<MetricsRow> rows;  // one per output step
+  std::vector<MetricsRow> rows;   // one per output step, as far as not yet streamed to metrics.csv
+  MetricsTotals metrics_totals;  // over every row
   std::unique_ptr<PhysicsWorld> physics;
   int threads = 1;               // resolved from scene.simulation.threads
 

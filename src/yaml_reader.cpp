@@ -44,11 +44,11 @@ YamlValue::YamlValue(YAML::Node node, std::string path, const YamlSource* source
 
 std::string YamlValue::location(int column_offset) const {
   for (const auto& [prefix, text] : source_->overrides)
-    if (within(path_, prefix)) return "command line (--set " + text + ")";
+    if (within(path_, prefix)) return "command line (" + text + ")";
   // A node the file never had (a key --set added on the way to its field) is the command line's too.
   if (!marked_)
     for (const auto& [prefix, text] : source_->overrides)
-      if (within(prefix, path_)) return "command line (--set " + text + ")";
+      if (within(prefix, path_)) return "command line (" + text + ")";
   return source_->file + ":" + std::to_string(mark_.line + 1) + ":" +
          std::to_string(mark_.column + 1 + column_offset);
 }
@@ -408,18 +408,20 @@ void check_yaml_text(const std::string& text, const std::string& file) {
   if (!problem.empty()) throw SceneError(where, "", problem);
 }
 
-void apply_override(YAML::Node root, const std::string& assignment, YamlSource& source) {
-  if (!is_utf8(assignment))
-    throw SceneError("command line (--set " + printable(assignment) + ")", "", "not valid UTF-8 text");
+void apply_override(YAML::Node root, const std::string& given, YamlSource& source) {
+  const size_t tab = given.find('\t');  // "FLAG\tpath=value": a flag that sets a field
+  const std::string assignment = tab == std::string::npos ? given : given.substr(tab + 1);
+  const std::string shown = tab == std::string::npos ? "--set " + given : given.substr(0, tab);
+  if (!is_utf8(given)) throw SceneError("command line (" + printable(shown) + ")", "", "not valid UTF-8 text");
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw SceneError("command line (--set " + assignment + ")", "",
+    throw SceneError("command line (" + shown + ")", "",
                      "expected --set path.to.field=value, such as --set controller.k1=2");
   const std::string dotted = assignment.substr(0, eq), text = assignment.substr(eq + 1);
   std::vector<std::string> parts;
   std::stringstream in(dotted);
   for (std::string part; std::getline(in, part, '.');) parts.push_back(part);
-  const std::string where = "command line (--set " + assignment + ")";
+  const std::string where = "command line (" + shown + ")";
   YAML::Node value;
   try {
     check_yaml_text(text, "value");
@@ -463,7 +465,7 @@ void apply_override(YAML::Node root, const std::string& assignment, YamlSource& 
     }
     node.reset(next);
   }
-  source.overrides.emplace_back(field_path_of(dotted), assignment);
+  source.overrides.emplace_back(field_path_of(dotted), shown);
 }
 
 }  // namespace tubeswarm

@@ -19,7 +19,7 @@ namespace tubeswarm {
 // Where values come from: the file, and the --set overrides that replaced parts of it.
 struct YamlSource {
   std::string file;
-  std::vector<std::pair<std::string, std::string>> overrides;  // field path, the --set text
+  std::vector<std::pair<std::string, std::string>> overrides;  // field path, what the command line said
 };
 
 class YamlValue {

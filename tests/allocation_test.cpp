@@ -33,9 +33,15 @@ TEST(Allocation, StepsAfterAWarmUpAllocateNothing) {
         "robots:\n  placement:\n    - grid: {origin: [2, -32], rows: 50, columns: 50, spacing: 1.3}\n"
         "controller: {h: 1}\nsimulation: {duration: 2, threads: " + std::to_string(threads) + "}\n");
     State state = initial_state(scene);
-    for (int k = 0; k < 60; ++k) step(scene, state);  // warm-up: grids and scratch reach their size
+    // As a run does: rows and contact events leave the state each step (RunFiles::drain), keeping capacity.
+    auto step_and_drain = [&] {
+      step(scene, state);
+      state.rows.clear();
+      state.contact_events.clear();
+    };
+    for (int k = 0; k < 60; ++k) step_and_drain();  // warm-up: grids and scratch reach their size
     const long before = allocations.load();
-    for (int k = 0; k < 100; ++k) step(scene, state);
+    for (int k = 0; k < 100; ++k) step_and_drain();
     EXPECT_EQ(allocations.load() - before, 0) << "threads " << threads;
   }
 }

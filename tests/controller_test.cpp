@@ -41,6 +41,20 @@ TEST(DensityTerm, PointsDownTheDensityExcessAndNeverOutgrowsSafeNavigation) {
   EXPECT_LT(c.u4_cap, 1.0);
 }
 
+// |u4| of about 1.4e155 squares past the largest double: the scaling must still see its true size, not inf
+// (which scaled u4 to 0, the output of k4 = 0); beyond what a double holds, u4 is not finite and a fault.
+TEST(DensityTerm, AHugeGainIsCappedNotLost) {
+  ControllerParams c;
+  c.k4 = 1e155;
+  const Vec2 u123(2.0, 0.0);
+  const Vec2 u4 = u_density(c, 0.05, Vec2(0.01, 0.01), Vec2::Zero(), u123);
+  EXPECT_NEAR(u4.norm(), c.u4_cap * 2.0, 1e-12);
+  EXPECT_NEAR(u4.x(), u4.y(), 1e-12);
+  EXPECT_LT(u4.x(), 0.0);
+  c.k4 = 1e308;
+  EXPECT_FALSE(u_density(c, 1e-3, Vec2(1.0, 1.0), Vec2::Zero(), u123).allFinite());
+}
+
 TEST(KeepTerm, PushesBackFromTheNearWallOnly) {
   ControllerParams c;
   RobotParams r;

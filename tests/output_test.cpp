@@ -1,7 +1,10 @@
 #include "output.hpp"
 
 #include <csignal>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -87,7 +90,7 @@ TEST(Output, RunOutputsAreTheMetricsTheEventFilesAndTheSummary) {
   EXPECT_EQ(test::read_file(dir / "contacts.csv"), "t,step,event,kind,robot,other,wall_side,wall_segment,x,y,depth,impulse\n");
   EXPECT_EQ(test::read_file(dir / "violations.csv"), "kind,level,robot,other,start,end,start_step,end_step,worst,bound,worst_t,x,y\n");
   EXPECT_EQ(test::read_file(dir / "stalls.csv"), "robot,since,until,x,y,l\n");
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 5);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 5);  // no .tubeswarm: not a command's folder
   fs::remove_all(dir);
 }
 
@@ -96,6 +99,135 @@ TEST(Output, PrepareOutputDirRefusesAFile) {
   test::write_file(dir / "f", "x");
   EXPECT_THROW(prepare_output_dir((dir / "f").string()), std::runtime_error);
   EXPECT_NO_THROW(prepare_output_dir((dir / "new" / "deeper").string()));
+  fs::remove_all(dir);
+}
+
+// Rows stream out as the run goes: what drain() wrote plus what publish() adds is the whole table, and
+// the state holds none of it afterwards.
+TEST(RunFiles, StreamedRowsAreTheWholeTableAndLeaveTheState) {
+  const Scene s = test::scene_from(test::straight_tube_yaml(20, 2, "    - positions: [[2, 0], [3.2, 0]]\n",
+                                                            "simulation: {duration: 6}\noutput: {every: 1}\n"));
+  State whole = initial_state(s);
+  run(s, whole);
+  const fs::path dir = test::temp_dir("stream");
+  State streamed = initial_state(s);
+  {
+    RunFiles files(dir.string());
+    size_t most = 0;
+    run(s, streamed, [&](State& st) {
+      files.drain(st);
+      most = std::max(most, st.rows.size());
+      EXPECT_TRUE(fs::exists(dir / ("metrics.csv.tmp." + std::to_string(::getpid()))));
+      return true;
+    });
+    EXPECT_EQ(most, 0u) << "drained each step";
+    files.publish(s, streamed, 0.1, true);
+  }
+  EXPECT_TRUE(streamed.rows.empty());
+  EXPECT_EQ(test::read_file(dir / "metrics.csv"), metrics_csv(whole.rows));
+  EXPECT_EQ(streamed.metrics_totals.rows, static_cast<long>(whole.rows.size()));
+  EXPECT_EQ(streamed.metrics_totals.amd_mean(), amd_mean(whole.rows, s.output.amd_window_start)) << "the same sum, bit for bit";
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  fs::remove_all(dir);
+}
+
+TEST(RunFiles, AnUnpublishedRunLeavesNoTemporaries) {
+  const fs::path dir = test::temp_dir("unpublished");
+  { RunFiles files(dir.string()); }
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+// A long run's memory does not grow with its length: 100,000 rows of metrics stay on disk, not in memory.
+TEST(RunFiles, MemoryDoesNotGrowWithTheRunsLength) {
+  const fs::path dir = test::temp_dir("long_run");
+  const std::string scene = test::write_file(dir / "s.yaml", test::straight_tube_yaml(
+      2000, 2, "    - positions: [[2, 0], [3.2, 0]]\n", "controller: {k1: 0.01}\noutput: {every: 1}\n"));
+  auto peak_kb = [&](const std::string& duration) {
+    const test::CommandResult r = test::run_shell("/usr/bin/time -f 'peak %M' '" + std::string(TUBESWARM_EXE) + "' run '" +
+                                                  scene + "' --out '" + (dir / "out").string() + "' --duration " +
+                                                  duration + " -q 2>&1");
+    EXPECT_EQ(r.status, 0) << r.output;
+    return std::stol(r.output.substr(r.output.rfind("peak ") + 5));
+  };
+  const long short_run = peak_kb("10"), long_run = peak_kb("1000");  // 1,000 rows, then 100,000
+  EXPECT_EQ(std::count(std::istreambuf_iterator<char>(*std::make_unique<std::ifstream>(dir / "out" / "metrics.csv")),
+                       std::istreambuf_iterator<char>(), '\n'), 100002);
+  EXPECT_LT(long_run - short_run, 3000) << "kB more at 100,000 rows than at 1,000 (they took 7 MB in memory before)";
+  fs::remove_all(dir);
+}
+
+// One command at a time in a folder, and only into a folder that is tubeswarm's.
+TEST(OutputFolder, LocksRefusesForeignResultsAndClearsItsOwn) {
+  const fs::path dir = test::temp_dir("folder");
+  const std::string out = (dir / "out").string();
+  {
+    const OutputFolder held(out, 0.0);
+    try {
+      const OutputFolder second(out, 0.0);
+      ADD_FAILURE() << "a second holder was let in";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("is in use by another tubeswarm (pid " + std::to_string(::getpid()) + ")"),
+                std::string::npos) << e.what();
+    }
+  }
+  for (const char* name : {"video.mp4", "summary.json", "metrics.csv.tmp.4242", "video.mp4.partial", "notes.txt"})
+    test::write_file(dir / "out" / name, "old");
+  fs::create_directories(dir / "out" / "frames");
+  test::write_file(dir / "out" / "frames" / "frame_00000.png", "old");
+  { const OutputFolder again(out, 0.0); }
+  std::vector<std::string> left;
+  for (const auto& entry : fs::directory_iterator(dir / "out")) left.push_back(entry.path().filename().string());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{".tubeswarm", "notes.txt"})) << "what is not tubeswarm's stays";
+
+  const std::string foreign = (dir / "foreign").string();
+  fs::create_directories(dir / "foreign");
+  test::write_file(dir / "foreign" / "summary.json", "{}");
+  EXPECT_THROW(OutputFolder(foreign, 0.0), std::runtime_error);
+  EXPECT_EQ(test::read_file(dir / "foreign" / "summary.json"), "{}");
+  EXPECT_FALSE(fs::exists(dir / "foreign" / ".tubeswarm"));
+  EXPECT_THROW(OutputFolder(out, 1e30), std::runtime_error) << "more than any disk has free";
+  fs::remove_all(dir);
+}
+
+// Two runs started at once into one folder: one runs, the other is refused, never a mix of the two.
+TEST(OutputFolder, TwoRunsAtOnceNeverMixTheirFiles) {
+  const fs::path dir = test::temp_dir("race");
+  const std::string scene = test::write_file(dir / "s.yaml", test::straight_tube_yaml(20, 2, "    - positions: [[2, 0]]\n",
+                                                                                        "simulation: {duration: 3}\n"));
+  const std::string cmd = "'" + std::string(TUBESWARM_EXE) + "' run '" + scene + "' --out '" + (dir / "out").string() + "' -q";
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const test::CommandResult r = test::run_shell("(" + cmd + " --duration 3 2>&1; echo \"first $?\") & (" + cmd +
+                                                  " --duration 2 2>&1; echo \"second $?\") & wait");
+    const bool first = r.output.find("first 0") != std::string::npos, second = r.output.find("second 0") != std::string::npos;
+    EXPECT_TRUE(first || second) << r.output;
+    if (!(first && second)) EXPECT_NE(r.output.find("is in use by another tubeswarm"), std::string::npos) << r.output;
+    // Whichever ran last, its summary and its metrics are of one run.
+    const auto summary = nlohmann::json::parse(test::read_file(dir / "out" / "summary.json"));
+    const std::string csv = test::read_file(dir / "out" / "metrics.csv");
+    const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+    EXPECT_DOUBLE_EQ(std::stod(last.substr(0, last.find(','))), summary.at("t_reached").get<double>());
+  }
+  fs::remove_all(dir);
+}
+
+// A write that fails after the work began (here a file size limit, as a full disk does): exit status 4,
+// nothing published, no temporaries.
+TEST(RunFiles, AWriteFailureAfterTheWorkExitsFourAndPublishesNothing) {
+  const fs::path dir = test::temp_dir("full");
+  const std::string scene = test::write_file(dir / "s.yaml", test::straight_tube_yaml(20, 2, "    - positions: [[2, 0]]\n",
+                                                                                        "output: {every: 1}\n"));
+  const test::CommandResult r = test::run_shell("bash -c \"trap '' XFSZ; ulimit -f 8; exec '" + std::string(TUBESWARM_EXE) +
+                                                "' run '" + scene + "' --out '" + (dir / "out").string() +
+                                                "' --duration 30 -q\" 2>&1");
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_NE(r.output.find("metrics.csv failed: File too large; the run's files were taken back, nothing was published"),
+            std::string::npos) << r.output;
+  std::vector<std::string> left;
+  for (const auto& entry : fs::directory_iterator(dir / "out")) left.push_back(entry.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{".tubeswarm"});
   fs::remove_all(dir);
 }
 

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <gtest/gtest.h>
@@ -254,6 +255,156 @@ TEST(BatchCommand, CtrlCStopsEveryRenderPrintsTheTableAndExits130) {
     EXPECT_EQ(test::probe_video(out / name / "video.mp4").at("nb_read_frames"), std::to_string(summary.at("render").at("frames").get<long>()));
   }
   EXPECT_FALSE(fs::exists(out / "c")) << "c was never started";
+  fs::remove_all(dir);
+}
+
+// The simulation reaches its duration when duration x fps is not whole: frames are a view of the run.
+TEST(RenderCommand, TheRunReachesItsDurationWhateverTheFrameRate) {
+  const fs::path dir = test::temp_dir("render_duration");
+  const std::string scene = short_scene(dir);
+  for (const auto& [flags, duration] : {std::pair{"--duration 0.05 --width 64 --height 64", 0.05},
+                                        std::pair{"--fps 7 --duration 2.9", 2.9}}) {
+    const auto r = test::run_tubeswarm("render '" + scene + "' --out '" + (dir / "out").string() + "' --no-plots " + flags);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto summary = read_json(dir / "out" / "summary.json");
+    EXPECT_TRUE(summary.at("completed").get<bool>()) << flags;
+    EXPECT_DOUBLE_EQ(summary.at("t_reached").get<double>(), duration) << flags;
+    const std::string csv = test::read_file(dir / "out" / "metrics.csv");
+    const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+    EXPECT_DOUBLE_EQ(std::stod(last.substr(0, last.find(','))), duration) << flags << ": the final row";
+  }
+  fs::remove_all(dir);
+}
+
+// --out is a folder name, never an ffmpeg URL or option: the video lands in the folder of that name.
+TEST(RenderCommand, AnOutputPathReachesFfmpegAsAFileOnly) {
+  const fs::path dir = test::temp_dir("render_url");
+  const std::string scene = short_scene(dir);
+  for (const std::string out : {"http://127.0.0.1:9", "pipe:", "-y"}) {
+    const auto r = test::run_tubeswarm_in(dir.string(), "render '" + scene + "' --out '" + out + "' --no-plots --duration 0.2 -q");
+    EXPECT_EQ(r.status, 0) << out << ": " << r.output;
+    EXPECT_TRUE(fs::is_regular_file(dir / fs::path(out) / "video.mp4")) << out;
+    EXPECT_EQ(test::probe_video(dir / fs::path(out) / "video.mp4").at("codec_name"), "h264") << out;
+  }
+  fs::remove_all(dir);
+}
+
+// An ffmpeg that never reads its input: a clear error within the stall limit, and no ffmpeg left behind.
+TEST(RenderCommand, AnFfmpegThatTakesNoFramesTimesOut) {
+  const fs::path dir = test::temp_dir("render_stall");
+  fs::create_directories(dir / "bin");
+  test::write_file(dir / "bin" / "ffmpeg", "#!/bin/sh\necho $$ > " + (dir / "ffmpeg.pid").string() + "\nexec sleep 600\n");
+  fs::permissions(dir / "bin" / "ffmpeg", fs::perms::owner_all);
+  const auto r = test::run_shell("PATH='" + (dir / "bin").string() + ":/usr/bin:/bin' TUBESWARM_FFMPEG_STALL_SECONDS=1 '" +
+                                 std::string(TUBESWARM_EXE) + "' render '" + short_scene(dir) + "' --out '" +
+                                 (dir / "out").string() + "' --no-plots --width 320 --height 320 2>&1");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("ffmpeg took no frame data for 1 s: it has hung"), std::string::npos) << r.output;
+  const pid_t ffmpeg = static_cast<pid_t>(std::stol(test::read_file(dir / "ffmpeg.pid")));
+  EXPECT_FALSE(test::process_alive(ffmpeg)) << "the stalled ffmpeg is still running";
+  EXPECT_FALSE(fs::exists(dir / "out" / "video.mp4.partial"));
+  fs::remove_all(dir);
+}
+
+// kill -9 of tubeswarm takes ffmpeg with it (PR_SET_PDEATHSIG); the next command into the folder clears
+// what the killed one left.
+TEST(RenderCommand, AKilledRenderTakesFfmpegAlongAndTheNextRunClearsItsLeftovers) {
+  const fs::path dir = test::temp_dir("render_kill9");
+  const fs::path out = dir / "out";
+  const std::string scene = test::write_file(dir / "long.yaml", test::straight_tube_yaml(
+      40, 2, "    - grid: {origin: [2, -1], rows: 2, columns: 3, spacing: [1.2, 1.2]}\n",
+      "simulation: {duration: 600}\nrender: {width: 320, height: 180, fps: 60}\n"));
+  const std::string exe = TUBESWARM_EXE, o = out.string();
+  std::vector<std::string> args{exe, "render", scene, "--out", o, "--no-plots", "-q"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  for (int k = 0; k < 6000 && !fs::exists(out / "video.mp4.partial"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // ffmpeg is the child of tubeswarm.
+  std::ifstream kids("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  const std::string children((std::istreambuf_iterator<char>(kids)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(children.empty());
+  const pid_t ffmpeg = static_cast<pid_t>(std::stol(children));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  bool gone = false;
+  for (int k = 0; k < 300 && !(gone = !test::process_alive(ffmpeg)); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_TRUE(gone) << "ffmpeg outlived tubeswarm's kill -9 by 3 s";
+  EXPECT_TRUE(fs::exists(out / "video.mp4.partial"));
+  const auto r = test::run_tubeswarm("run '" + short_scene(dir) + "' --out '" + o + "' -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == ".tubeswarm" || name == "metrics.csv" || name == "contacts.csv" || name == "violations.csv" ||
+                name == "stalls.csv" || name == "summary.json") << "left behind: " << name;
+  }
+  fs::remove_all(dir);
+}
+
+// Folders decided before anything runs: unique, and apart from batch.csv; each robot count from its own scene.
+TEST(BatchCommand, SceneFoldersNeverClash) {
+  const fs::path dir = test::temp_dir("batch_names");
+  fs::create_directories(dir / "a");
+  fs::create_directories(dir / "b");
+  auto scene = [&](const fs::path& path, int columns) {
+    return test::write_file(path, test::straight_tube_yaml(20, 2, "    - grid: {origin: [2, 0], rows: 1, columns: " +
+                                                                     std::to_string(columns) + ", spacing: 1.2}\n",
+                                                           "simulation: {duration: 0.1}\n"));
+  };
+  const std::vector<std::pair<std::string, int>> scenes = {
+      {scene(dir / "a" / "good.yaml", 1), 1}, {scene(dir / "b" / "good.yaml", 2), 2}, {scene(dir / "good_2.yaml", 3), 3},
+      {scene(dir / "x.yaml", 4), 4},          {scene(dir / "x.log.yaml", 5), 5},      {scene(dir / "batch.csv.yaml", 6), 6},
+      {scene(dir / "..yaml", 7), 7},          {scene(dir / "plots.yaml", 8), 8}};
+  std::string list;
+  for (const auto& [path, n] : scenes) list += " '" + path + "'";
+  const auto r = test::run_tubeswarm("batch" + list + " --out '" + (dir / "out").string() + "' --no-video --frames --no-plots -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<std::string> folders = {"good", "good_2", "good_2_2", "x", "x.log", "batch.csv_2", "scene", "scene_plots"};
+  for (size_t k = 0; k < scenes.size(); ++k)
+    EXPECT_EQ(read_json(dir / "out" / folders[k] / "summary.json").at("robots").get<int>(), scenes[k].second) << folders[k];
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "batch.csv"));
+  fs::remove_all(dir);
+}
+
+// SIGTERM to batch alone (a scheduler's stop) reaches every render; a render blocked reading its scene
+// stops too.
+TEST(BatchCommand, SigtermReachesEveryRenderEvenOneBlockedOnItsScene) {
+  const fs::path dir = test::temp_dir("batch_sigterm");
+  const std::string body = test::straight_tube_yaml(40, 2, "    - grid: {origin: [2, -1], rows: 2, columns: 3, spacing: [1.2, 1.2]}\n",
+                                                    "simulation: {duration: 600}\nrender: {width: 320, height: 180, fps: 60}\n");
+  const std::string a = test::write_file(dir / "a.yaml", body);
+  const std::string fifo = (dir / "blocked.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path out = dir / "out";
+  const std::string exe = TUBESWARM_EXE, o = out.string();
+  std::vector<std::string> args{exe, "batch", a, fifo, "--out", o, "--jobs", "2", "--no-plots", "-q"};
+  std::vector<char*> argv;
+  for (std::string& x : args) argv.push_back(x.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  for (int k = 0; k < 6000 && !fs::exists(out / "a" / "video.mp4.partial"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  bool ended = false;
+  for (int k = 0; k < 3000 && !(ended = waitpid(pid, &status, WNOHANG) == pid); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (!ended) {
+    ::kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
+  ASSERT_TRUE(ended) << "batch still running 30 s after SIGTERM";
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  const std::string csv = test::read_file(out / "batch.csv");
+  EXPECT_NE(csv.find("a.yaml,6,"), std::string::npos) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
+  EXPECT_EQ(csv.find(",ok,"), std::string::npos) << "no render may be marked ok: " << csv;
+  EXPECT_NE(csv.find("stopped by SIGTERM while opening the scene file"), std::string::npos) << csv;
+  EXPECT_FALSE(read_json(out / "a" / "summary.json").at("completed").get<bool>());
   fs::remove_all(dir);
 }
 

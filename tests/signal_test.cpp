@@ -88,7 +88,7 @@ TEST(RuntimeFault, ANonFiniteVelocityStopsTheRunNamingRobotStepAndStage) {
       20, 2, "    - positions: [[2, 0], [3.1, 0]]\n", "controller: {k2: 1e308}\n"));
   const test::CommandResult r = test::run_tubeswarm("run " + scene + " --out " + (dir / "out").string());
   EXPECT_EQ(r.status, 3) << r.output;
-  EXPECT_NE(r.output.find("the run stopped at step 0 (t = 0 s) in the control stage: robot 0: its commanded velocity is not finite"),
+  EXPECT_NE(r.output.find("the run stopped at step 0 (t = 0 s) in the control stage: robot 0: its safe-navigation term u1 + u2 + u3 is not finite"),
             std::string::npos) << r.output;
   const auto summary = nlohmann::json::parse(test::read_file(dir / "out" / "summary.json"));
   EXPECT_EQ(summary["completed"], false);
@@ -130,6 +130,32 @@ TEST(Interrupt, AFifoThatNeverDeliversDoesNotBlockTheSignal) {
     EXPECT_FALSE(fs::exists(dir / "out"));
   }
   fs::remove_all(dir);
+}
+
+// bench stops on SIGINT and SIGTERM like every other command: 128 + signal, no figures.
+TEST(Interrupt, BenchStopsOnTheSignal) {
+  for (const int signo : {SIGINT, SIGTERM}) {
+    const std::string exe = TUBESWARM_EXE, scene = test::source_path("scenes/wide_10k.yaml");
+    std::vector<std::string> args{exe, "bench", scene, "--steps", "2000"};
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    kill(pid, signo);
+    int status = 0;
+    bool ended = false;
+    for (int k = 0; k < 1000 && !(ended = waitpid(pid, &status, WNOHANG) == pid); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!ended) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+    }
+    EXPECT_TRUE(ended) << "bench still running 10 s after the signal";
+    EXPECT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + signo);
+  }
 }
 
 }  // namespace

@@ -83,6 +83,13 @@ inline CommandResult run_tubeswarm_in(const std::string& dir, const std::string&
 
 inline CommandResult run_tubeswarm(const std::string& args) { return run_tubeswarm_in("", args); }
 
+// Whether process `pid` is still running (a zombie waiting for its parent to reap it is not).
+inline bool process_alive(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return !stat.empty() && stat.find(") Z") == std::string::npos;
+}
+
 inline std::string source_path(const std::string& relative) {
   return std::string(TUBESWARM_SOURCE_DIR) + "/" + relative;
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -36,6 +37,7 @@ using Clock = std::chrono::steady_clock;
 constexpr int kChildProgressFd = 3;     // the descriptor a child writes its progress to
 constexpr int kPollMilliseconds = 200;
 constexpr int kBarWidth = 30;           // [characters] of the progress bar
+constexpr double kStopGraceSeconds = 10.0;  // after a stop signal, before a render that has not stopped is killed
 
 struct Job {
   std::string scene, name, dir, log;
@@ -74,6 +76,7 @@ std::vector<std::string> child_environment(int threads) {
 }
 
 void launch(Job& job, const BatchOptions& o, int threads) {
+  prepare_output_dir(job.dir);  // for its log; the render takes the folder over
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
   std::vector<std::string> args = {self_path(), "render", job.scene, "--out", job.dir, "--quiet",
@@ -200,22 +203,38 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
+std::vector<std::string> scene_folder_names(const std::vector<std::string>& scenes) {
+  // Taken from the start: what the batch itself writes beside the folders.
+  std::set<std::string> taken = {"batch.csv", ".tubeswarm"};
+  std::vector<std::string> names;
+  for (const std::string& scene : scenes) {
+    std::string stem = fs::path(scene).stem().string();
+    stem.erase(0, stem.find_first_not_of('.'));  // no hidden folders, and neither "." nor ".."
+    if (stem.empty()) stem = "scene";
+    if (owned_output_name(stem)) stem = "scene_" + stem;
+    std::string name = stem;
+    for (int k = 2; taken.count(name) || name.rfind("batch.csv.tmp.", 0) == 0; ++k) name = stem + "_" + std::to_string(k);
+    taken.insert(name);
+    names.push_back(name);
+  }
+  return names;
+}
+
 int run_batch(const BatchOptions& o) {
-  prepare_output_dir(o.out_dir);
+  const OutputFolder folder(o.out_dir, 0.0);  // one batch at a time in a folder
   const int cores = std::max(1u, std::thread::hardware_concurrency());
   const int jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, static_cast<int>(o.scenes.size()));
   const int threads = std::max(1, cores / jobs);
 
+  // Every folder decided, unique and apart from the batch's own files, before anything runs.
   std::vector<Job> all;
-  std::map<std::string, int> names;
-  for (const std::string& scene : o.scenes) {
+  const std::vector<std::string> names = scene_folder_names(o.scenes);
+  for (size_t k = 0; k < o.scenes.size(); ++k) {
     Job j;
-    j.scene = scene;
-    const std::string stem = fs::path(scene).stem().string();
-    const int seen = ++names[stem];
-    j.name = seen == 1 ? stem : stem + "_" + std::to_string(seen);
+    j.scene = o.scenes[k];
+    j.name = names[k];
     j.dir = (fs::path(o.out_dir) / j.name).string();
-    j.log = (fs::path(o.out_dir) / (j.name + ".log")).string();  // kept if the scene fails
+    j.log = (fs::path(j.dir) / "render.log").string();  // kept if the scene fails
     all.push_back(std::move(j));
   }
 
@@ -223,7 +242,18 @@ int run_batch(const BatchOptions& o) {
   const auto start = Clock::now();
   size_t next = 0, done = 0;
   std::vector<size_t> running;
+  int forwarded = 0;                 // the stop signal passed on to the running renders
+  Clock::time_point forwarded_at;
   while (done < all.size()) {
+    if (stop_signal != 0 && forwarded == 0) {  // each render stops as it would alone: outputs marked incomplete
+      forwarded = stop_signal;
+      forwarded_at = Clock::now();
+      for (size_t k : running) ::kill(all[k].pid, forwarded);
+    }
+    if (forwarded != 0 && since(forwarded_at) > kStopGraceSeconds) {  // one that does not stop is killed
+      for (size_t k : running) ::kill(all[k].pid, SIGKILL);
+      forwarded_at = Clock::now();
+    }
     while (stop_signal == 0 && running.size() < static_cast<size_t>(jobs) && next < all.size()) {
       launch(all[next], o, threads);
       running.push_back(next++);

@@ -13,6 +13,7 @@ namespace tubeswarm::cli {
 constexpr int kBadInput = 2;       // exit status for any bad input
 constexpr int kRuntimeFault = 3;   // exit status when a robot's state became non-finite
 constexpr int kBatchFailed = 1;    // exit status of a batch in which a scene failed
+constexpr int kOutputFailed = 4;   // exit status when writing the outputs failed after the work began
 
 using tubeswarm::stop_signal;  // interrupt.hpp
 
@@ -30,6 +31,10 @@ struct BatchOptions {
   std::vector<std::string> render_args;     // passed to each `tubeswarm render`
   bool quiet = false;
 };
+
+// The folder in DIR of each scene: its file's stem, made unique with _2, _3, ... and kept apart from what
+// the batch writes itself (batch.csv) and from names tubeswarm owns; decided before anything runs.
+std::vector<std::string> scene_folder_names(const std::vector<std::string>& scenes);
 
 // Renders every scene in its own `tubeswarm render` process, `jobs` at a time; prints progress and a
 // table; returns the exit status (0 all succeeded, kBatchFailed if any failed).

@@ -1,9 +1,11 @@
 // tubeswarm: the command line. Thin: parse arguments, load the scene, run, write outputs.
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -63,21 +65,36 @@ void install_stop_handlers() {
 }
 constexpr double kProgressSeconds = 0.5;  // [s] between progress updates on a terminal
 
+constexpr long kMaxBenchSteps = 1'000'000'000;
+constexpr double kMaxBenchBytes = 4e9;  // the command log bench replays through Box2D alone
+
+// A whole number given to a flag, from lo to hi; a located error otherwise.
+long whole_number(const std::string& flag, const std::string& text, long lo, long hi) {
+  long v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
+    throw SceneError("command line (" + flag + " " + text + ")", "",
+                     "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + text + "'");
+  return v;
+}
+
+// A flag that sets a scene field becomes an override the scene loader checks as it checks the file, and
+// names as the flag: "--width -2" is refused as render.width would be, never dropped.
+std::string flag_override(const std::string& flag, const std::string& path, const std::string& value) {
+  return flag + " " + value + "\t" + path + "=" + value;
+}
+
 struct SceneOptions {
   std::string scene;
   std::vector<std::string> overrides;
   std::string controller;
-  double duration = 0.0;
+  std::optional<std::string> duration, threads;
 
   std::vector<std::string> all_overrides() const {
     std::vector<std::string> all;
-    if (!controller.empty()) all.push_back("controller.type=" + controller);
-    if (duration > 0.0) {
-      std::ostringstream s;
-      s.precision(17);
-      s << "simulation.duration=" << duration;
-      all.push_back(s.str());
-    }
+    if (!controller.empty()) all.push_back(flag_override("--controller", "controller.type", controller));
+    if (duration) all.push_back(flag_override("--duration", "simulation.duration", *duration));
+    if (threads) all.push_back(flag_override("--threads", "simulation.threads", *threads));
     all.insert(all.end(), overrides.begin(), overrides.end());
     return all;
   }
@@ -136,14 +153,16 @@ void print_run(const Scene& scene, const State& state, double wall_seconds = -1.
 
 int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   const Scene scene = load_scene_shown(o.scene, o.all_overrides());
-  prepare_output_dir(out_dir);
+  const OutputFolder folder(out_dir, expected_output_bytes(scene));
+  RunFiles files(out_dir);
   if (!quiet) std::printf("%s (%s): safety preflight\n%s", scene.name.c_str(), scene.source.c_str(),
                           describe(safety_preflight(scene), scene).c_str());
   const auto start = std::chrono::steady_clock::now();
   const bool terminal = !quiet && ::isatty(STDERR_FILENO);
   auto last = start;
   State state = initial_state(scene);
-  const RunOutcome outcome = run(scene, state, [&](const State& s) {
+  const RunOutcome outcome = run(scene, state, [&](State& s) {
+    files.drain(s);
     if (stop_signal != 0) return false;
     if (terminal) {
       const auto now = std::chrono::steady_clock::now();
@@ -158,7 +177,7 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   if (terminal) std::fprintf(stderr, "\r%60s\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool completed = outcome == RunOutcome::Completed;
-  write_run_outputs(out_dir, scene, state, wall, completed, stopped_by(outcome));
+  files.publish(scene, state, wall, completed, stopped_by(outcome));
   if (outcome == RunOutcome::Fault) {
     std::fprintf(stderr,
                  "tubeswarm: %s: the run stopped at step %ld (t = %g s) in the %s stage: robot %d: %s; wrote "
@@ -185,18 +204,23 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
 // loader checks them as it checks the file.
 struct RenderOptions {
   bool frames = false, no_video = false, no_plots = false;
-  std::string layer, camera, labels;
-  int width = 0, height = 0, fps = 0, samples = 0;
+  std::optional<std::string> layer, camera, labels, width, height, fps, samples;
   int progress_fd = -1;  // batch's children report "t duration" lines here
 
   void add_overrides(std::vector<std::string>& o) const {
-    if (!layer.empty()) o.push_back("render.layer=" + layer);
-    if (!camera.empty()) o.push_back("render.camera=" + camera);
-    if (!labels.empty()) o.push_back("render.labels=" + labels);
-    if (width > 0) o.push_back("render.width=" + std::to_string(width));
-    if (height > 0) o.push_back("render.height=" + std::to_string(height));
-    if (fps > 0) o.push_back("render.fps=" + std::to_string(fps));
-    if (samples > 0) o.push_back("render.samples=" + std::to_string(samples));
+    const std::pair<const char*, const std::optional<std::string>*> fields[] = {
+        {"layer", &layer}, {"camera", &camera}, {"labels", &labels}, {"width", &width},
+        {"height", &height}, {"fps", &fps}, {"samples", &samples}};
+    for (const auto& [name, value] : fields)
+      if (*value) o.push_back(flag_override(std::string("--") + name, std::string("render.") + name, **value));
+  }
+  // The same flags again, for batch's children.
+  void add_args(std::vector<std::string>& a) const {
+    const std::pair<const char*, const std::optional<std::string>*> fields[] = {
+        {"--layer", &layer}, {"--camera", &camera}, {"--labels", &labels}, {"--width", &width},
+        {"--height", &height}, {"--fps", &fps}, {"--samples", &samples}};
+    for (const auto& [flag, value] : fields)
+      if (*value) a.insert(a.end(), {flag, **value});
   }
 };
 
@@ -204,12 +228,9 @@ void add_render_options(CLI::App& cmd, RenderOptions& r) {
   cmd.add_flag("--frames", r.frames, "Also write every frame as DIR/frames/frame_NNNNN.png");
   cmd.add_flag("--no-video", r.no_video, "Write no DIR/video.mp4 (with --frames: PNG frames only, no ffmpeg needed)");
   cmd.add_flag("--no-plots", r.no_plots, "Make no plots in DIR/plots/");
-  cmd.add_option("--layer", r.layer, "Density layer under the robots (render.layer)")
-      ->check(CLI::IsMember({"density", "error", "none"}));
-  cmd.add_option("--camera", r.camera, "fit: the whole tube; follow: the occupied region (render.camera)")
-      ->check(CLI::IsMember({"fit", "follow"}));
-  cmd.add_option("--labels", r.labels, "ids: each robot's index at its centre (render.labels, default none)")
-      ->check(CLI::IsMember({"none", "ids"}));
+  cmd.add_option("--layer", r.layer, "Density layer under the robots: density, error or none (render.layer)");
+  cmd.add_option("--camera", r.camera, "fit: the whole tube; follow: the occupied region (render.camera)");
+  cmd.add_option("--labels", r.labels, "ids: each robot's index at its centre (render.labels, default none)");
   cmd.add_option("--width", r.width, "Frame width [px], even (render.width, default 1280)");
   cmd.add_option("--height", r.height, "Frame height [px], even (render.height, default 720)");
   cmd.add_option("--fps", r.fps, "Frames per simulated second (render.fps, default 30)");
@@ -264,8 +285,8 @@ bool want_video(const RenderOptions& r) {
 
 // Records the takes into out_dir (video, frames), reporting progress; a rendering failure is reported and
 // returns nullopt.
-std::optional<RecordingReport> record_into(std::vector<Take>& takes, const RenderOptions& r, bool video,
-                                           const std::string& out_dir, bool quiet) {
+std::optional<RecordingReport> record_into(std::vector<Take>& takes, std::vector<std::unique_ptr<RunFiles>>& files,
+                                           const RenderOptions& r, bool video, const std::string& out_dir, bool quiet) {
   namespace fs = std::filesystem;
   RecordingOptions options;
   if (video) options.video_path = (fs::path(out_dir) / "video.mp4").string();
@@ -275,9 +296,14 @@ std::optional<RecordingReport> record_into(std::vector<Take>& takes, const Rende
   }
   RenderProgress progress(takes.front().scene->simulation.duration, quiet, r.progress_fd);
   options.progress = [&](double t) { progress(t); };
-  options.keep_going = [] { return stop_signal == 0; };
+  options.keep_going = [&] {
+    for (size_t k = 0; k < takes.size(); ++k) files[k]->drain(takes[k].state);
+    return stop_signal == 0;
+  };
   try {
     return record(takes, options);
+  } catch (const OutputWriteError&) {
+    throw;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tubeswarm: rendering failed: %s\n", e.what());
     return std::nullopt;
@@ -318,13 +344,15 @@ int render_command(const SceneOptions& o, const RenderOptions& r, const std::str
   r.add_overrides(overrides);
   const Scene scene = load_scene_shown(o.scene, overrides);
   const bool video = want_video(r);
-  prepare_output_dir(out_dir);
+  const OutputFolder folder(out_dir, expected_output_bytes(scene));
   std::vector<Take> takes;
   takes.push_back(start_take(scene, to_string(scene.controller.type)));
-  const auto report = record_into(takes, r, video, out_dir, quiet);
+  std::vector<std::unique_ptr<RunFiles>> files;
+  files.push_back(std::make_unique<RunFiles>(out_dir));
+  const auto report = record_into(takes, files, r, video, out_dir, quiet);
   if (!report) return 1;
-  const State& state = takes.front().state;
-  write_run_outputs(out_dir, scene, state, report->wall_seconds, takes.front().outcome == RunOutcome::Completed,
+  State& state = takes.front().state;
+  files[0]->publish(scene, state, report->wall_seconds, takes.front().outcome == RunOutcome::Completed,
                     stopped_by(takes.front().outcome), render_json(*report));
   if (!quiet) {
     print_run(scene, state);
@@ -344,17 +372,21 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
   const Scene flow_scene = load_scene_shown(o.scene, flow);
   const Scene base_scene = load_scene_shown(o.scene, base);
   const bool video = want_video(r);
-  prepare_output_dir(out_dir);
+  const OutputFolder folder(out_dir, 2.0 * expected_output_bytes(flow_scene));
   const std::vector<std::pair<const Scene*, std::string>> runs = {{&flow_scene, "flow_adaptive"}, {&base_scene, "baseline"}};
-  for (const auto& [scene, name] : runs) prepare_output_dir(out_dir + "/" + name);
   std::vector<Take> takes;
-  for (const auto& [scene, name] : runs) takes.push_back(start_take(*scene, name));
-  const auto report = record_into(takes, r, video, out_dir, quiet);
+  std::vector<std::unique_ptr<RunFiles>> files;
+  for (const auto& [scene, name] : runs) {
+    prepare_output_dir(out_dir + "/" + name);  // cleared with the folder above
+    takes.push_back(start_take(*scene, name));
+    files.push_back(std::make_unique<RunFiles>(out_dir + "/" + name));
+  }
+  const auto report = record_into(takes, files, r, video, out_dir, quiet);
   if (!report) return 1;
   for (size_t k = 0; k < takes.size(); ++k) {
-    const Take& t = takes[k];
-    write_run_outputs(out_dir + "/" + runs[k].second, *t.scene, t.state, report->wall_seconds,
-                      t.outcome == RunOutcome::Completed, stopped_by(t.outcome), render_json(*report));
+    Take& t = takes[k];
+    files[k]->publish(*t.scene, t.state, report->wall_seconds, t.outcome == RunOutcome::Completed, stopped_by(t.outcome),
+                      render_json(*report));
     if (!quiet) print_run(*t.scene, t.state);
   }
   if (!quiet) {
@@ -386,31 +418,23 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", out_dir, "Output folder (created if missing)")->required();
   run_cmd->add_option("--controller", run_opts.controller, "Override controller.type")
       ->check(CLI::IsMember({"flow_adaptive", "baseline"}));
-  run_cmd->add_option("--duration", run_opts.duration, "Override simulation.duration [s]")
-      ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--duration", run_opts.duration, "Override simulation.duration [s]");
   run_cmd->add_flag("--quiet,-q", quiet, "Print nothing but errors");
-  int run_threads = -1;
-  run_cmd->add_option("--threads", run_threads, "Threads for the per-robot stages (0: every core; results do not depend on it)")
-      ->check(CLI::Range(0, 256));
+  run_cmd->add_option("--threads", run_opts.threads, "Threads for the per-robot stages (0: every core; results do not depend on it)");
 
   SceneOptions bench_opts;
-  long bench_steps = 0, bench_robots = 0;
-  int bench_threads = -1;
+  std::optional<std::string> bench_steps, bench_robots;
   CLI::App* bench_cmd = app.add_subcommand(
       "bench", "Time a scene without rendering; print one JSON object (stage times, Box2D alone, memory)");
   add_scene_options(*bench_cmd, bench_opts);
-  bench_cmd->add_option("--steps", bench_steps, "Steps to time (default: the scene's whole duration)")
-      ->check(CLI::PositiveNumber);
-  bench_cmd->add_option("--threads", bench_threads, "Threads for the per-robot stages (0: every core)")
-      ->check(CLI::Range(0, 256));
-  bench_cmd->add_option("--robots", bench_robots, "Keep only the scene's first N robots (robots.limit)")
-      ->check(CLI::PositiveNumber);
+  bench_cmd->add_option("--steps", bench_steps, "Steps to time (default: the scene's whole duration)");
+  bench_cmd->add_option("--threads", bench_opts.threads, "Threads for the per-robot stages (0: every core)");
+  bench_cmd->add_option("--robots", bench_robots, "Keep only the scene's first N robots (robots.limit)");
 
   SceneOptions render_opts;
   RenderOptions render_flags;
   std::string render_out;
   bool render_quiet = false;
-  int render_threads = -1;
   CLI::App* render_cmd = app.add_subcommand(
       "render", "Run a scene and render it: DIR/video.mp4 (H.264), DIR/frames/*.png with --frames, "
                 "DIR/metrics.csv, DIR/summary.json, DIR/plots/*.png");
@@ -418,8 +442,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--out", render_out, "Output folder (created if missing)")->required();
   render_cmd->add_option("--controller", render_opts.controller, "Override controller.type")
       ->check(CLI::IsMember({"flow_adaptive", "baseline"}));
-  render_cmd->add_option("--duration", render_opts.duration, "Override simulation.duration [s]")->check(CLI::PositiveNumber);
-  render_cmd->add_option("--threads", render_threads, "Threads for the per-robot stages (0: every core)")->check(CLI::Range(0, 256));
+  render_cmd->add_option("--duration", render_opts.duration, "Override simulation.duration [s]");
+  render_cmd->add_option("--threads", render_opts.threads, "Threads for the per-robot stages (0: every core)");
   add_render_options(*render_cmd, render_flags);
   render_cmd->add_flag("--quiet,-q", render_quiet, "Print nothing but errors");
   render_cmd->add_option("--progress-fd", render_flags.progress_fd, "Write 't duration' progress lines to this file descriptor")
@@ -434,14 +458,14 @@ int main(int argc, char** argv) {
                  "DIR/plots/amd_comparison.png, DIR/flow_adaptive/ and DIR/baseline/ (metrics.csv, summary.json)");
   add_scene_options(*compare_cmd, compare_opts);
   compare_cmd->add_option("--out", compare_out, "Output folder (created if missing)")->required();
-  compare_cmd->add_option("--duration", compare_opts.duration, "Override simulation.duration [s]")->check(CLI::PositiveNumber);
+  compare_cmd->add_option("--duration", compare_opts.duration, "Override simulation.duration [s]");
   add_render_options(*compare_cmd, compare_flags);
   compare_cmd->add_flag("--quiet,-q", compare_quiet, "Print nothing but errors");
 
   BatchOptions batch;
   RenderOptions batch_flags;
   std::vector<std::string> batch_overrides;
-  double batch_duration = 0.0;
+  std::optional<std::string> batch_duration;
   CLI::App* batch_cmd = app.add_subcommand(
       "batch", "Render many scenes in parallel, each into DIR/<scene>/ as `render` does; a progress bar, then a "
                "table (also DIR/batch.csv); exit status 1 if any scene failed");
@@ -449,7 +473,7 @@ int main(int argc, char** argv) {
   batch_cmd->add_option("--out", batch.out_dir, "Output folder (created if missing)")->required();
   batch_cmd->add_option("--jobs,-j", batch.jobs, "Scenes rendered at once (default: one per core)")->check(CLI::Range(1, 64));
   batch_cmd->add_option("--set", batch_overrides, "Override a field of every scene (repeatable)")->type_name("PATH=VALUE");
-  batch_cmd->add_option("--duration", batch_duration, "Override simulation.duration [s] of every scene")->check(CLI::PositiveNumber);
+  batch_cmd->add_option("--duration", batch_duration, "Override simulation.duration [s] of every scene");
   add_render_options(*batch_cmd, batch_flags);
   batch_cmd->add_flag("--quiet,-q", batch.quiet, "Print only the table and errors");
 
@@ -480,32 +504,44 @@ int main(int argc, char** argv) {
     return kBadInput;
   }
 
-  if (run_threads >= 0) run_opts.overrides.push_back("simulation.threads=" + std::to_string(run_threads));
-  if (bench_threads >= 0) bench_opts.overrides.push_back("simulation.threads=" + std::to_string(bench_threads));
-  if (bench_robots > 0) bench_opts.overrides.push_back("robots.limit=" + std::to_string(bench_robots));
+  if (bench_robots) bench_opts.overrides.push_back(flag_override("--robots", "robots.limit", *bench_robots));
   try {
     if (*run_cmd) return run_command(run_opts, out_dir, quiet);
-    if (*render_cmd) {
-      if (render_threads >= 0) render_opts.overrides.push_back("simulation.threads=" + std::to_string(render_threads));
-      return render_command(render_opts, render_flags, render_out, render_quiet);
-    }
+    if (*render_cmd) return render_command(render_opts, render_flags, render_out, render_quiet);
     if (*compare_cmd) return compare_command(compare_opts, compare_flags, compare_out, compare_quiet);
     if (*batch_cmd) {
       // Each child `tubeswarm render` gets the same flags; it checks them (and its scene) itself.
       std::vector<std::string>& a = batch.render_args;
       for (const std::string& o : batch_overrides) a.insert(a.end(), {"--set", o});
-      if (batch_duration > 0.0) a.insert(a.end(), {"--duration", std::to_string(batch_duration)});
+      if (batch_duration) a.insert(a.end(), {"--duration", *batch_duration});
       if (batch_flags.frames) a.push_back("--frames");
       if (batch_flags.no_video) a.push_back("--no-video");
       if (batch_flags.no_plots) a.push_back("--no-plots");
-      std::vector<std::string> render_sets;
-      batch_flags.add_overrides(render_sets);
-      for (const std::string& o : render_sets) a.insert(a.end(), {"--set", o});
+      batch_flags.add_args(a);
       return run_batch(batch);
     }
     if (*bench_cmd) {
+      const long steps = bench_steps ? whole_number("--steps", *bench_steps, 1, kMaxBenchSteps) : 0;
       const Scene scene = load_scene_shown(bench_opts.scene, bench_opts.all_overrides());
-      std::cout << to_json(scene, bench_scene(scene, bench_steps)) << "\n";
+      if (const double bytes = bench_memory_bytes(scene, steps); bytes > kMaxBenchBytes)
+        throw SceneError(bench_steps ? "command line (--steps " + *bench_steps + ")" : scene.source, "",
+                         "timing " + std::to_string(steps > 0 ? steps : scene.total_steps()) + " steps of " +
+                             std::to_string(scene.robot_count()) + " robots keeps about " +
+                             std::to_string(static_cast<long>(bytes / 1e9)) + " GB of commands for the Box2D-only "
+                             "replay, more than the " + std::to_string(static_cast<long>(kMaxBenchBytes / 1e9)) +
+                             " GB a bench may: expected fewer --steps");
+      const BenchResult report = bench_scene(scene, steps, [] { return stop_signal == 0; });
+      if (report.fault) {
+        std::cerr << "tubeswarm: " << scene.source << ": the bench stopped at step " << report.steps
+                  << ": a robot's state became non-finite (tubeswarm run says where)\n";
+        return kRuntimeFault;
+      }
+      if (stop_signal != 0) {
+        std::cerr << "tubeswarm: bench stopped by " << (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") << " after "
+                  << report.steps << " steps; no figures printed\n";
+        return 128 + stop_signal;
+      }
+      std::cout << to_json(scene, report) << "\n";
       return 0;
     }
     if (*validate_cmd) {
@@ -516,6 +552,9 @@ int main(int argc, char** argv) {
   } catch (const SceneError& e) {
     std::cerr << "tubeswarm: " << e.what() << "\n";
     return kBadInput;
+  } catch (const OutputWriteError& e) {
+    std::cerr << "tubeswarm: " << e.what() << "; the run's files were taken back, nothing was published\n";
+    return kOutputFailed;
   } catch (const Interrupted& e) {
     std::cerr << "tubeswarm: " << e.what() << "; nothing was written\n";
     return 128 + stop_signal;

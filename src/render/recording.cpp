@@ -67,14 +67,13 @@ RecordingReport record(std::vector<Take>& takes, const RecordingOptions& options
   std::unique_ptr<VideoEncoder> video;
   if (!options.video_path.empty()) video = std::make_unique<VideoEncoder>(options.video_path, r.width, r.height, r.fps);
 
-  const long frames = frame_count(scene);
-  for (long k = 0; k < frames && !report.stopped && !report.fault; ++k) {
-    // Step every take to the step nearest this frame's time.
+  // Steps every take up to `target(take)`; false if a stop or a fault ended it.
+  auto advance = [&](auto&& target) {
     for (Take& t : takes) {
       const Scene& s = *t.scene;
-      const long target = std::min(s.total_steps(), std::lround(static_cast<double>(k) / r.fps / s.simulation.dt));
+      const long until = std::min(s.total_steps(), target(s));
       const auto stepping = Clock::now();
-      while (t.state.step < target) {
+      while (t.state.step < until) {
         if (options.keep_going && !options.keep_going()) {
           report.stopped = true;
           t.outcome = RunOutcome::Stopped;
@@ -88,9 +87,14 @@ RecordingReport record(std::vector<Take>& takes, const RecordingOptions& options
         }
       }
       t.simulation_seconds += since(stepping);
-      if (report.stopped || report.fault) break;
+      if (report.stopped || report.fault) return false;
     }
-    if (report.stopped || report.fault) break;
+    return true;
+  };
+  const long frames = frame_count(scene);
+  for (long k = 0; k < frames; ++k) {
+    // Every take at the step nearest this frame's time.
+    if (!advance([&](const Scene& s) { return std::lround(static_cast<double>(k) / r.fps / s.simulation.dt); })) break;
 
     renderer.begin_frame();
     for (size_t p = 0; p < takes.size(); ++p) renderer.draw_panel(takes[p].state, takes[p].label, takes[p].camera, panels[p]);
@@ -106,6 +110,9 @@ RecordingReport record(std::vector<Take>& takes, const RecordingOptions& options
     report.frames += 1;
     if (options.progress) options.progress(takes.front().state.time);
   }
+  // The simulation reaches its duration though the last frame may come before it (duration x fps not
+  // whole): frames are a view of the run, not its clock.
+  if (!report.stopped && !report.fault) advance([](const Scene& s) { return s.total_steps(); });
   for (Take& t : takes)
     if (t.outcome == RunOutcome::Completed && t.state.step < t.scene->total_steps()) t.outcome = RunOutcome::Stopped;
   if (video) {

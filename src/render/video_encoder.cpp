@@ -6,17 +6,21 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <poll.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include "interrupt.hpp"
 
 extern char** environ;
 
@@ -28,6 +32,15 @@ namespace {
 
 constexpr const char* kEncoderPreset = "veryfast";  // 2.4x quicker than medium at 1080p (platform.md)
 constexpr const char* kQuality = "20";             // x264's constant rate factor: visually lossless for flat art
+constexpr double kStallSeconds = 60.0;     // an ffmpeg that takes no data for this long has hung
+constexpr double kStoppingSeconds = 5.0;   // ... or for this long once a stop signal has come
+
+// kStallSeconds, or TUBESWARM_FFMPEG_STALL_SECONDS (tests use a short one).
+double stall_seconds() {
+  const char* s = std::getenv("TUBESWARM_FFMPEG_STALL_SECONDS");
+  const double v = s ? std::atof(s) : 0.0;
+  return v > 0.0 ? v : kStallSeconds;
+}
 
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -58,41 +71,49 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int f
                              "PNG frames need no ffmpeg: --frames --no-video");
   std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg must show as EPIPE from write(), not kill us
   int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error(std::string("cannot make a pipe to ffmpeg: ") + std::strerror(errno));
-  ::fcntl(fds[1], F_SETFD, FD_CLOEXEC);
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot make a pipe to ffmpeg: ") + std::strerror(errno));
 
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const std::string rate = std::to_string(fps);
-  std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y",
+  // The output as an absolute file: URL, so that no --out text ("http://...", "pipe:", "-y") is read by
+  // ffmpeg as a protocol or an option.
+  const std::string output = "file:" + fs::absolute(partial_).string();
+  std::vector<std::string> args = {"ffmpeg", "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
                                    "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size, "-framerate", rate, "-i", "pipe:0",
                                    "-c:v", "libx264", "-preset", kEncoderPreset, "-crf", kQuality,
-                                   "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", partial_};
+                                   "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", output};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  // Its own process group: a Ctrl-C at the terminal reaches tubeswarm only, which then finishes the video.
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  posix_spawnattr_setpgroup(&attributes, 0);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-  const int error = posix_spawn(&pid_, ffmpeg->c_str(), &actions, &attributes, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attributes);
+  const int log = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  const pid_t parent = ::getpid();
+  // fork + exec rather than posix_spawn, for PR_SET_PDEATHSIG: ffmpeg dies with us, even by kill -9. Between
+  // the two, only async-signal-safe calls.
+  pid_ = ::fork();
+  if (pid_ == 0) {
+    ::setpgid(0, 0);  // its own process group: a Ctrl-C at the terminal reaches tubeswarm only, which finishes the video
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // we died before the line above took effect
+    ::dup2(fds[0], STDIN_FILENO);
+    if (null >= 0) ::dup2(null, STDOUT_FILENO);
+    if (log >= 0) ::dup2(log, STDERR_FILENO);
+    ::signal(SIGPIPE, SIG_DFL);
+    ::execve(ffmpeg->c_str(), argv.data(), environ);
+    ::_exit(127);
+  }
+  const int error = pid_ < 0 ? errno : 0;
   ::close(fds[0]);
-  if (error != 0) {
+  if (log >= 0) ::close(log);
+  if (null >= 0) ::close(null);
+  if (pid_ < 0) {
     ::close(fds[1]);
     std::error_code ignored;
     fs::remove(log_, ignored);
     throw std::runtime_error("cannot start " + *ffmpeg + ": " + std::strerror(error));
   }
   pipe_ = fds[1];
+  ::fcntl(pipe_, F_SETFL, O_NONBLOCK);  // writes wait in poll(), with a deadline
 }
 
 VideoEncoder::~VideoEncoder() { abandon(); }
@@ -125,16 +146,32 @@ void VideoEncoder::write(const Image& frame) {
   const auto start = std::chrono::steady_clock::now();
   const auto* data = frame.rgba.data();
   size_t left = frame.rgba.size();
+  // An ffmpeg that takes nothing for stall_seconds() (or for a few seconds once a stop was asked for) has
+  // hung: give up rather than wait for ever.
+  auto last_progress = std::chrono::steady_clock::now();
   while (left > 0) {
     const ssize_t n = ::write(pipe_, data, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string message = failure("ffmpeg stopped taking frames");
+    if (n > 0) {
+      data += n;
+      left -= static_cast<size_t>(n);
+      last_progress = std::chrono::steady_clock::now();
+      continue;
+    }
+    if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
+      const double limit = stop_signal != 0 ? std::min(stall_seconds(), kStoppingSeconds) : stall_seconds();
+      if (since(last_progress) < limit) {
+        pollfd p{pipe_, POLLOUT, 0};
+        ::poll(&p, 1, 100);
+        continue;
+      }
+      const std::string message =
+          failure("ffmpeg took no frame data for " + std::to_string(static_cast<int>(limit)) + " s: it has hung");
       abandon();
       throw std::runtime_error(message);
     }
-    data += n;
-    left -= static_cast<size_t>(n);
+    const std::string message = failure("ffmpeg stopped taking frames");
+    abandon();
+    throw std::runtime_error(message);
   }
   frames_ += 1;
   seconds_ += since(start);
@@ -147,7 +184,17 @@ void VideoEncoder::finish() {
   pipe_ = -1;
   int status = 0;
   struct rusage usage {};
-  while (::wait4(pid_, &status, 0, &usage) < 0 && errno == EINTR) {
+  // ffmpeg finishes the file once its input ends; one that does not within a deadline has hung.
+  pid_t done = 0;
+  while ((done = ::wait4(pid_, &status, WNOHANG, &usage)) == 0) {
+    const double limit = stop_signal != 0 ? std::max(kStoppingSeconds, 2.0 * stall_seconds()) : 2.0 * stall_seconds();
+    if (since(start) > limit) {
+      const std::string message =
+          failure("ffmpeg did not finish the video within " + std::to_string(static_cast<int>(limit)) + " s of its last frame");
+      abandon();
+      throw std::runtime_error(message);
+    }
+    ::usleep(10'000);
   }
   pid_ = -1;
   seconds_ += since(start);
