@@ -77,6 +77,8 @@ BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool
     log.record(scene, state);
     state.rows.clear();  // nothing is written: only the timings matter
     state.contact_events.clear();
+    if (state.envelope.closed_count() > 0) state.envelope.take_closed();
+    if (state.stalls.ended_count() > 0) state.stalls.take_ended();
   }
   r.wall_seconds = stepping;
   r.steps = k;

@@ -56,15 +56,10 @@ nlohmann::ordered_json envelope_json(const Scene& scene, const State& state) {
   constexpr EnvelopeKind kinds[] = {EnvelopeKind::RobotRobot, EnvelopeKind::SectionWall, EnvelopeKind::Wall};
   nlohmann::ordered_json j, breaches, near, worst = nlohmann::ordered_json::object();
   for (EnvelopeKind kind : kinds) {
-    long b = 0, n = 0;
-    const EnvelopeEvent* w = nullptr;
-    for (const EnvelopeEvent& e : state.envelope.events()) {
-      if (e.kind != kind) continue;
-      (e.breach() ? b : n)++;
-      if (w == nullptr || e.worst < w->worst) w = &e;
-    }
-    breaches[to_string(kind)] = b;
-    near[to_string(kind)] = n;
+    const EnvelopeTotals totals = state.envelope.totals(kind);
+    breaches[to_string(kind)] = totals.breaches;
+    near[to_string(kind)] = totals.near_misses;
+    const EnvelopeEvent* w = totals.any ? &totals.worst : nullptr;
     if (w != nullptr)
       worst[to_string(kind)] = {{"robot", w->a},         {"other", w->b >= 0 ? nlohmann::json(w->b) : nlohmann::json()},
                                 {"distance", w->worst},  {"bound", w->bound},
@@ -81,20 +76,13 @@ nlohmann::ordered_json envelope_json(const Scene& scene, const State& state) {
 
 // Stalls: how many, how many at the end, and the longest few (stalls.csv has them all).
 nlohmann::ordered_json stalls_json(const State& state) {
-  constexpr size_t kLongest = 10;
-  const std::vector<Stall>& all = state.stalls.stalls();
-  auto length = [&](const Stall& s) { return (std::isnan(s.until) ? state.time : s.until) - s.since; };
-  std::vector<const Stall*> order;
-  for (const Stall& s : all) order.push_back(&s);
-  std::stable_sort(order.begin(), order.end(), [&](const Stall* a, const Stall* b) { return length(*a) > length(*b); });
   nlohmann::ordered_json longest = nlohmann::ordered_json::array();
-  for (size_t k = 0; k < std::min(kLongest, order.size()); ++k) {
-    const Stall& s = *order[k];
+  for (const Stall& s : state.stalls.longest(state.time)) {
     longest.push_back({{"robot", s.robot}, {"since", s.since}, {"until", finite_or_null(s.until)},
                        {"where", {s.where.x(), s.where.y()}}, {"l", s.l}});
   }
   nlohmann::ordered_json j;
-  j["count"] = all.size();
+  j["count"] = state.stalls.count();
   j["at_end"] = state.stalls.stalled_now();
   j["longest"] = longest;
   j["file"] = "stalls.csv";
@@ -205,27 +193,15 @@ OutputFolder::OutputFolder(const std::string& dir, double bytes_needed) {
   prepare_output_dir(dir);
   const fs::path marker = fs::path(dir) / kMarker;
   const bool ours = fs::exists(marker);
-  // Check every entry before touching any: a refusal leaves the folder as it was.
-  std::vector<fs::path> stale;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (!owned_output_name(name)) continue;
-    const bool folder = is_one_of(name, kOwnedFolders);
-    const auto status = entry.symlink_status();
-    if (folder ? !fs::is_directory(status) : !fs::is_regular_file(status))
-      throw std::runtime_error("the output folder " + dir + " holds " + name + " as " +
-                               (fs::is_directory(status) ? "a folder" : fs::is_symlink(status) ? "a symbolic link"
-                                : fs::is_regular_file(status) ? "a file" : "something else") +
-                               ", where tubeswarm writes " + (folder ? "a folder" : "a file") +
-                               ": move it away or choose another --out");
-    if (!ours)
-      throw std::runtime_error("the output folder " + dir + " holds " + name + ", which tubeswarm did not write there (no " +
-                               (fs::path(dir) / kMarker).string() + "): choose another --out, or move it away");
-    stale.push_back(entry.path());
-  }
   lock_fd_ = ::open(marker.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) throw std::runtime_error("cannot write into the output folder " + dir + ": " + std::strerror(errno));
+  // Everything below under the lock: another command's files do not change while they are looked at.
+  auto refuse = [&](const std::string& why) {
+    if (!ours) ::unlink(marker.c_str());  // a refused folder is left as it was
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw std::runtime_error(why);
+  };
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     char pid[32] = {0};
     const ssize_t n = ::pread(lock_fd_, pid, sizeof pid - 1, 0);
@@ -235,22 +211,38 @@ OutputFolder::OutputFolder(const std::string& dir, double bytes_needed) {
                              (n > 0 ? " (pid " + std::string(pid, static_cast<size_t>(n)) + ")" : std::string()) +
                              ": wait for it, or choose another --out");
   }
-  const std::string me = std::to_string(::getpid());
-  if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) < 0) { /* the pid is a courtesy */ }
-  for (const fs::path& p : stale) fs::remove_all(p, ec);  // under the lock: no other tubeswarm is writing them
+  // Check every entry before touching any: a refusal leaves the folder as it was.
+  std::vector<fs::path> stale;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!owned_output_name(name)) continue;
+    const bool folder = is_one_of(name, kOwnedFolders);
+    const auto status = entry.symlink_status();
+    if (folder ? !fs::is_directory(status) : !fs::is_regular_file(status))
+      refuse("the output folder " + dir + " holds " + name + " as " +
+             (fs::is_directory(status) ? "a folder" : fs::is_symlink(status) ? "a symbolic link"
+              : fs::is_regular_file(status) ? "a file" : "something else") +
+             ", where tubeswarm writes " + (folder ? "a folder" : "a file") + ": move it away or choose another --out");
+    if (!ours)
+      refuse("the output folder " + dir + " holds " + name + ", which tubeswarm did not write there (no " +
+             marker.string() + "): choose another --out, or move it away");
+    stale.push_back(entry.path());
+  }
   struct statvfs fsinfo {};
   if (::statvfs(dir.c_str(), &fsinfo) == 0) {
     const double free_bytes = static_cast<double>(fsinfo.f_bavail) * static_cast<double>(fsinfo.f_frsize);
     if (bytes_needed > free_bytes) {
-      ::close(lock_fd_);
-      lock_fd_ = -1;
       std::ostringstream why;
       why.precision(3);
       why << "the output folder " << dir << " has " << free_bytes / 1e6 << " MB free, and this run's metrics.csv needs up to "
           << bytes_needed / 1e6 << " MB: free some space, raise output.every, or choose another --out";
-      throw std::runtime_error(why.str());
+      refuse(why.str());
     }
   }
+  const std::string me = std::to_string(::getpid());
+  if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) < 0) { /* the pid is a courtesy */ }
+  for (const fs::path& p : stale) fs::remove_all(p, ec);
 }
 
 OutputFolder::~OutputFolder() {
@@ -264,7 +256,9 @@ double expected_output_bytes(const Scene& scene) {
 RunFiles::RunFiles(const std::string& dir) : dir_(dir) {
   const std::string pid = std::to_string(::getpid());
   for (auto [stream, name, header] : {std::tuple{&metrics_, "metrics.csv", kMetricsColumns},
-                                      std::tuple{&contacts_, "contacts.csv", kContactColumns}}) {
+                                      std::tuple{&contacts_, "contacts.csv", kContactColumns},
+                                      std::tuple{&violations_, "violations.csv", kViolationColumns},
+                                      std::tuple{&stalls_, "stalls.csv", kStallColumns}}) {
     stream->path = (fs::path(dir) / name).string();
     stream->tmp = stream->path + ".tmp." + pid;
     stream->file = std::fopen(stream->tmp.c_str(), "wb");
@@ -282,7 +276,7 @@ RunFiles::~RunFiles() {
 }
 
 void RunFiles::discard() {
-  for (Stream* s : {&metrics_, &contacts_}) {
+  for (Stream* s : {&metrics_, &contacts_, &violations_, &stalls_}) {
     if (s->file) std::fclose(s->file);
     s->file = nullptr;
     if (!s->tmp.empty()) std::remove(s->tmp.c_str());
@@ -303,12 +297,16 @@ void RunFiles::drain(State& state) {
   if (!state.contact_events.empty()) append(contacts_, contacts_csv_rows(state.contact_events));
   state.rows.clear();
   state.contact_events.clear();
+  if (state.envelope.closed_count() > 0) append(violations_, violations_csv_rows(state.envelope.take_closed()));
+  if (state.stalls.ended_count() > 0) append(stalls_, stalls_csv_rows(state.stalls.take_ended()));
 }
 
 void RunFiles::publish(const Scene& scene, State& state, double wall_seconds, bool completed,
                        const std::string& stopped_by, const std::string& render) {
   drain(state);
-  for (Stream* s : {&metrics_, &contacts_}) {
+  append(violations_, violations_csv_rows(state.envelope.events()));  // still open at the end
+  append(stalls_, stalls_csv_rows(state.stalls.stalls()));            // still going on
+  for (Stream* s : {&metrics_, &contacts_, &violations_, &stalls_}) {
     const bool ok = std::fflush(s->file) == 0 && ::fsync(::fileno(s->file)) == 0;
     const std::string why = std::strerror(errno);
     if (!ok) {
@@ -316,15 +314,8 @@ void RunFiles::publish(const Scene& scene, State& state, double wall_seconds, bo
       throw OutputWriteError("writing " + s->path + " failed: " + why);
     }
   }
-  try {  // the small files beside them, each atomically; a failure takes the streams back too
-    write_atomically((fs::path(dir_) / "violations.csv").string(), violations_csv(state.envelope.events()));
-    write_atomically((fs::path(dir_) / "stalls.csv").string(), stalls_csv(state.stalls.stalls()));
-  } catch (const std::runtime_error& e) {
-    discard();
-    throw OutputWriteError(e.what());
-  }
   const std::string summary = summary_json(scene, state, wall_seconds, completed, stopped_by, render);
-  for (Stream* s : {&metrics_, &contacts_}) {
+  for (Stream* s : {&metrics_, &contacts_, &violations_, &stalls_}) {
     const bool closed = std::fclose(s->file) == 0;
     s->file = nullptr;
     if (!closed || std::rename(s->tmp.c_str(), s->path.c_str()) != 0) {

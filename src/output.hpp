@@ -51,9 +51,10 @@ class OutputFolder {
 // The bytes metrics.csv will take at most, for OutputFolder's free-space check.
 double expected_output_bytes(const Scene& scene);
 
-// The CSV files of one run, streamed as it goes: metrics.csv and contacts.csv grow in temporaries beside
-// their names (NAME.tmp.PID), so memory stays bounded however long the run; publish() renames them into
-// place with violations.csv, stalls.csv and summary.json. An unpublished run leaves no temporaries.
+// The CSV files of one run, streamed as it goes: metrics.csv, contacts.csv, violations.csv and stalls.csv
+// grow in temporaries beside their names (NAME.tmp.PID) as rows come, intervals close and stalls end, so
+// memory stays bounded however long the run; publish() adds what is still open, renames them into place
+// and writes summary.json. An unpublished run leaves no temporaries.
 // Write failures throw OutputWriteError.
 class RunFiles {
  public:
@@ -62,7 +63,8 @@ class RunFiles {
   RunFiles(const RunFiles&) = delete;
   RunFiles& operator=(const RunFiles&) = delete;
 
-  // Appends the state's rows and contact events to their files and drops them from the state.
+  // Appends the state's rows, contact events, closed intervals and ended stalls to their files and drops
+  // them from the state.
   void drain(State& state);
   // Drains the rest, writes the other files and renames every file into place.
   void publish(const Scene& scene, State& state, double wall_seconds, bool completed,
@@ -77,7 +79,7 @@ class RunFiles {
   void discard();
 
   std::string dir_;
-  Stream metrics_, contacts_;
+  Stream metrics_, contacts_, violations_, stalls_;
   bool published_ = false;
 };
 

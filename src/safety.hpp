@@ -41,45 +41,83 @@ struct Stall {
   double l = 0.0;             // [m] its l there
 };
 
+// Of every interval of one kind so far: how many were breaches and near misses, and the worst of them.
+struct EnvelopeTotals {
+  long breaches = 0, near_misses = 0;
+  bool any = false;
+  EnvelopeEvent worst;  // the smallest distance; of equal ones the first counted
+  void add(const EnvelopeEvent& e);
+};
+
+// Intervals leave memory once closed (take_closed, for violations.csv as the run goes); the totals keep
+// what the summary needs of them.
 class SafetyWatch {
  public:
   // Called once per step for each robot or pair within the margin; `value` the distance, `bound` its limit.
   void observe(EnvelopeKind kind, int a, int b, double value, double bound, const Vec2& where, long step, double t);
   // Closes the intervals not observed in this step.
   void end_step(long step);
-  const std::vector<EnvelopeEvent>& events() const { return events_; }
+  // The intervals not yet taken: the closed ones in the order they closed, then the open ones in the order
+  // they began.
+  std::vector<EnvelopeEvent> events() const;
+  // Takes the closed intervals out.
+  std::vector<EnvelopeEvent> take_closed();
+  size_t closed_count() const { return closed_.size(); }
+  // Per kind, over every interval so far, the open ones included.
+  EnvelopeTotals totals(EnvelopeKind kind) const;
   int open() const { return static_cast<int>(open_.size()); }
 
  private:
-  std::vector<EnvelopeEvent> events_;
-  std::map<std::tuple<int, int, int>, size_t> open_;  // (kind, a, b) -> index in events_, last seen this step
+  std::vector<EnvelopeEvent> closed_;
+  std::map<std::tuple<int, int, int>, EnvelopeEvent> open_;  // (kind, a, b) -> its interval, last seen this step
+  EnvelopeTotals totals_[3];                                  // of the closed intervals, per kind
 };
 
+// Stalls leave memory once over (take_ended, for stalls.csv as the run goes); the count and the longest
+// few stay for the summary.
 class StallWatch {
  public:
+  static constexpr size_t kLongest = 10;  // the longest stalls summary.json lists
+
   void reset(int robots);
   // Robot i is at p (curvilinear l) at time t; `reach` = stall_speed * stall_seconds.
   void observe(int i, const Vec2& p, double l, double t, double reach, double seconds);
   // Robot i left the tube: a stall it was in ends.
   void left(int i, double t);
-  const std::vector<Stall>& stalls() const { return stalls_; }
-  bool stalled(int i) const { return open_[static_cast<size_t>(i)] >= 0; }
+  // The stalls not yet taken: those over in the order they ended, then those going on in robot order.
+  std::vector<Stall> stalls() const;
+  // Takes the stalls that are over out.
+  std::vector<Stall> take_ended();
+  size_t ended_count() const { return ended_.size(); }
+  bool stalled(int i) const { return open_[static_cast<size_t>(i)].robot >= 0; }
   int stalled_now() const { return stalled_now_; }
+  long count() const { return count_; }  // every stall so far
+  // The kLongest longest stalls so far, those going on counted up to `now`; longest first.
+  std::vector<Stall> longest(double now) const;
 
  private:
+  void end(size_t k, double t);
+
   std::vector<Vec2> anchor_;
   std::vector<double> anchor_time_, anchor_l_;
-  std::vector<long> open_;  // index into stalls_, or -1
-  std::vector<Stall> stalls_;
+  std::vector<Stall> open_;    // per robot: its stall going on (robot = -1: none)
+  std::vector<Stall> ended_;   // over, not yet taken
+  std::vector<Stall> longest_; // the kLongest longest that are over, longest first
+  long count_ = 0;
   int stalled_now_ = 0;
 };
 
 const char* to_string(EnvelopeKind kind);
 
-// stalls.csv as text: a header, then one line per stall in the order they were detected.
+// stalls.csv as text: a header, then one line per stall (a run writes them as they end, then those going on).
 std::string stalls_csv(const std::vector<Stall>& stalls);
+extern const char* const kStallColumns;
+std::string stalls_csv_rows(const std::vector<Stall>& stalls);
 
-// violations.csv as text: a header, then one line per interval in the order they began.
+// violations.csv as text: a header, then one line per interval (a run writes them as they close, then the
+// open ones in the order they began).
 std::string violations_csv(const std::vector<EnvelopeEvent>& events);
+extern const char* const kViolationColumns;
+std::string violations_csv_rows(const std::vector<EnvelopeEvent>& events);
 
 }  // namespace tubeswarm

@@ -22,15 +22,16 @@ TEST(SafetyWatch, OpensAnIntervalKeepsItsWorstAndClosesItWhenNotSeen) {
   EXPECT_EQ(w.open(), 0);
   w.observe(EnvelopeKind::Wall, 3, -1, 0.53, 0.5, Vec2(4, 0), 20, 0.20);  // a new interval
   w.end_step(20);
-  ASSERT_EQ(w.events().size(), 2u);
-  const EnvelopeEvent& e = w.events()[0];
+  const std::vector<EnvelopeEvent> events = w.events();
+  ASSERT_EQ(events.size(), 2u);
+  const EnvelopeEvent& e = events[0];
   EXPECT_EQ(e.start_step, 10);
   EXPECT_EQ(e.end_step, 12);
   EXPECT_DOUBLE_EQ(e.worst, 0.48);
   EXPECT_DOUBLE_EQ(e.worst_time, 0.11);
   EXPECT_EQ(e.where, Vec2(2, 0));
   EXPECT_TRUE(e.breach());
-  EXPECT_FALSE(w.events()[1].breach());  // 0.53 >= 0.5: a near miss
+  EXPECT_FALSE(events[1].breach());  // 0.53 >= 0.5: a near miss
 }
 
 TEST(SafetyWatch, KeepsKindsAndPairsApart) {
@@ -111,14 +112,53 @@ TEST(WatchSafety, SeesTheBreachBox2DSeesWithTheNearMissesAroundItAndEveryStepsMi
   EXPECT_EQ(state.contacts_robot_robot, 1);
 
   // The watch: one interval of the pair within the margin, a breach, whose worst is the run's minimum.
-  ASSERT_EQ(state.envelope.events().size(), 1u);
-  const EnvelopeEvent& e = state.envelope.events()[0];
+  const std::vector<EnvelopeEvent> events = state.envelope.events();
+  ASSERT_EQ(events.size(), 1u);
+  const EnvelopeEvent& e = events[0];
   EXPECT_EQ(e.kind, EnvelopeKind::RobotRobot);
   EXPECT_TRUE(e.breach());
   EXPECT_NEAR(e.start, 1.9, 0.02);  // within 2 r_s + 0.1 m from 1.9 s on
   EXPECT_NEAR(e.end, 2.6, 0.03);
   EXPECT_DOUBLE_EQ(e.worst, state.min_robot_distance) << "the watch and the running minimum see every step alike";
   EXPECT_LT(e.worst, 1.0);
+}
+
+// Closed intervals and ended stalls leave memory as a run streams them; the summary's totals stay whole.
+TEST(SafetyWatch, TotalsOutliveTheIntervalsTakenOut) {
+  SafetyWatch w;
+  w.observe(EnvelopeKind::Wall, 1, -1, 0.45, 0.5, Vec2(1, 0), 1, 0.01);  // a breach, closed at step 2
+  w.end_step(1);
+  w.end_step(2);
+  w.observe(EnvelopeKind::Wall, 2, -1, 0.55, 0.5, Vec2(2, 0), 3, 0.03);  // a near miss, still open
+  w.end_step(3);
+  ASSERT_EQ(w.take_closed().size(), 1u);
+  EXPECT_EQ(w.closed_count(), 0u);
+  const EnvelopeTotals t = w.totals(EnvelopeKind::Wall);
+  EXPECT_EQ(t.breaches, 1);
+  EXPECT_EQ(t.near_misses, 1) << "the open interval counts";
+  EXPECT_DOUBLE_EQ(t.worst.worst, 0.45) << "the worst was taken out, and is still known";
+  ASSERT_EQ(w.events().size(), 1u);
+  EXPECT_EQ(w.events()[0].a, 2);
+}
+
+TEST(StallWatch, TheLongestStallsCountThoseGoingOnUpToNow) {
+  StallWatch w;
+  w.reset(3);
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = 0.01 * k;
+    w.observe(0, Vec2(0, 0), 0.0, t, 0.1, 1.0);                               // stalls from 0 s on, never ends
+    w.observe(1, Vec2(k < 300 ? 0.0 : k, 0), 0.0, t, 0.1, 1.0);             // stalls 0 .. 3 s, then moves on
+    if (k < 500) w.observe(2, Vec2(0, 0), 0.0, t, 0.1, 1.0);                // stalls 0 .. 5 s, then leaves
+    if (k == 500) w.left(2, t);
+  }
+  EXPECT_EQ(w.count(), 3);
+  EXPECT_EQ(w.take_ended().size(), 2u);
+  const std::vector<Stall> longest = w.longest(10.0);
+  ASSERT_EQ(longest.size(), 3u);
+  EXPECT_EQ(longest[0].robot, 0);  // 10 s and going on
+  EXPECT_TRUE(std::isnan(longest[0].until));
+  EXPECT_EQ(longest[1].robot, 2);  // 5 s
+  EXPECT_EQ(longest[2].robot, 1);  // 3 s
 }
 
 }  // namespace

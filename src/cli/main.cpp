@@ -145,8 +145,12 @@ void print_run(const Scene& scene, const State& state, double wall_seconds = -1.
               scene.name.c_str(), to_string(scene.controller.type), scene.robot_count(), state.exited(), state.time,
               state.contacts_robot_robot, state.contacts_robot_wall, state.min_robot_distance, state.min_wall_distance);
   long breaches = 0, near = 0;
-  for (const EnvelopeEvent& e : state.envelope.events()) (e.breach() ? breaches : near)++;
-  std::printf("; envelope breaches %ld, near misses %ld; stalls %zu", breaches, near, state.stalls.stalls().size());
+  for (EnvelopeKind kind : {EnvelopeKind::RobotRobot, EnvelopeKind::SectionWall, EnvelopeKind::Wall}) {
+    const EnvelopeTotals t = state.envelope.totals(kind);
+    breaches += t.breaches;
+    near += t.near_misses;
+  }
+  std::printf("; envelope breaches %ld, near misses %ld; stalls %ld", breaches, near, state.stalls.count());
   if (wall_seconds >= 0.0) std::printf("; %.3f s", wall_seconds);
   std::printf("\n");
 }
