@@ -115,7 +115,7 @@ class SceneReader {
   void read_placement(const YamlValue& v, Scene& s);
   void read_safety(YamlMap& m, Scene& s);
   void check_initial_swarm(const Scene& s) const;
-  void check_work_per_step(const Scene& s, const YamlValue& placement) const;
+  void check_work_per_step(const Scene& s, double robots, const YamlValue& at) const;
 
   YamlSource& source_;
   SceneLimits limits_;
@@ -179,7 +179,7 @@ Scene SceneReader::read(const YAML::Node& root) {
   }
   robots.finish();
   check_initial_swarm(s);
-  check_work_per_step(s, robots.require("placement", ""));
+  check_work_per_step(s, s.robot_count(), robots.require("placement", ""));
   return s;
 }
 
@@ -687,6 +687,7 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
                    " % of it; a grid packs denser)");
       r.seed = m.get("seed") ? static_cast<std::uint64_t>(m.get("seed")->integer(0, 1L << 53)) : s.simulation.seed;
       m.finish();
+      check_work_per_step(s, static_cast<double>(r.count + s.robot_count()), count);  // before placing them
       placed = random_positions(s.tube, s.walls, r, s.robots.safety_radius, s.initial_positions, &placed_l);
       if (static_cast<long>(placed.size()) < r.count)
         body.fail("could place only " + std::to_string(placed.size()) + " of " + std::to_string(r.count) +
@@ -703,12 +704,12 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
   }
 }
 
-void SceneReader::check_work_per_step(const Scene& s, const YamlValue& placement) const {
+void SceneReader::check_work_per_step(const Scene& s, double robots, const YamlValue& at) const {
   // Kernel evaluations a step may take, from above: each robot's KDE sums over the robots within
   // kde_cutoff h (all of them when exact), and the L2 error's quadrature, 16 points per cell of 2h over
-  // the whole tube, sums over those within 6h. No more robots fit in a disc of radius R than discs of
-  // radius r_s pack into it (0.907 of its area).
-  const double n = s.robot_count(), h = s.controller.h, rs = s.robots.safety_radius;
+  // the whole tube, sums over those within 6h (an output step does both). No more robots fit in a disc
+  // of radius R than discs of radius r_s pack into it (0.907 of its area).
+  const double n = robots, h = s.controller.h, rs = s.robots.safety_radius;
   auto within = [&](double radius) { return std::min(n, 0.907 * (radius / rs) * (radius / rs) + 1.0); };
   const double kde = s.controller.type == ControllerType::Baseline ? 0.0
                      : n * (s.controller.kde_cutoff > 0.0 ? within(s.controller.kde_cutoff * h) : n);
@@ -720,14 +721,14 @@ void SceneReader::check_work_per_step(const Scene& s, const YamlValue& placement
   if (kde + quadrature <= kMaxKernelEvaluations) return;
   std::ostringstream why;
   why.precision(3);
-  why << "h = " << h << " m with " << s.robot_count() << " robots makes a step take up to " << kde + quadrature
+  why << "h = " << h << " m with " << static_cast<long>(robots) << " robots makes a step take up to " << kde + quadrature
       << " kernel evaluations (the density error's quadrature " << quadrature << ", the KDE at the robots " << kde
       << "), more than the " << kMaxKernelEvaluations << " a step may take: ";
   if (quadrature >= kde)  // its cells shrink as h^2
     why << "expected h of at least about " << h * std::sqrt(quadrature / kMaxKernelEvaluations) << " m here";
   else
     why << "expected fewer robots, a kde_cutoff (the KDE sums over every robot when exact) or a smaller h";
-  (bandwidth_ ? *bandwidth_ : placement).fail(why.str());
+  (bandwidth_ ? *bandwidth_ : at).fail(why.str());
 }
 
 void SceneReader::check_initial_swarm(const Scene& s) const {

@@ -20,7 +20,7 @@ inline constexpr long kMinFrameSize = 32;              // [px] a rendered frame'
 inline constexpr long kMaxFrameWidth = 7680;           // [px] 8K
 inline constexpr long kMaxFrameHeight = 4320;
 inline constexpr long kMaxFps = 240;
-inline constexpr double kMaxKernelEvaluations = 1e9;  // per step, KDE and density error: about 5 s on one core
+inline constexpr double kMaxKernelEvaluations = 5e9;  // per step, KDE and density error: about 30 s on one core
 
 // Limits of one load, the defaults above unless a caller (such as the fuzzer) asks for tighter ones.
 struct SceneLimits {

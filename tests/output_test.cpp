@@ -7,6 +7,7 @@
 #include <memory>
 
 #include <sys/resource.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -228,6 +229,25 @@ TEST(RunFiles, AWriteFailureAfterTheWorkExitsFourAndPublishesNothing) {
   std::vector<std::string> left;
   for (const auto& entry : fs::directory_iterator(dir / "out")) left.push_back(entry.path().filename().string());
   EXPECT_EQ(left, std::vector<std::string>{".tubeswarm"});
+  fs::remove_all(dir);
+}
+
+// dt = 0.001 for 999,999 s with a row every step: 10^9 rows, about 200 GB of metrics.csv. Refused before the
+// run where the disk has less free (it once ran out of memory instead); rows stream, so memory is no limit.
+TEST(OutputFolder, ARunWhoseMetricsCannotFitIsRefusedUpFront) {
+  const Scene s = test::scene_from(test::straight_tube_yaml(20, 2, "    - positions: [[2, 0]]\n",
+                                                            "simulation: {dt: 0.001, duration: 999999}\noutput: {every: 1}\n"));
+  EXPECT_NEAR(expected_output_bytes(s), 200.0 * 999999000.0, 1e3);
+  const fs::path dir = test::temp_dir("no_room");
+  struct statvfs info {};
+  ASSERT_EQ(::statvfs(dir.c_str(), &info), 0);
+  if (static_cast<double>(info.f_bavail) * info.f_frsize > expected_output_bytes(s)) GTEST_SKIP() << "this disk has 200 GB free";
+  try {
+    const OutputFolder folder(dir.string(), expected_output_bytes(s));
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("MB free, and this run's metrics.csv needs up to 2e+05 MB"), std::string::npos) << e.what();
+  }
   fs::remove_all(dir);
 }
 

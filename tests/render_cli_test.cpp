@@ -314,13 +314,9 @@ TEST(RenderCommand, AKilledRenderTakesFfmpegAlongAndTheNextRunClearsItsLeftovers
   const std::string scene = test::write_file(dir / "long.yaml", test::straight_tube_yaml(
       40, 2, "    - grid: {origin: [2, -1], rows: 2, columns: 3, spacing: [1.2, 1.2]}\n",
       "simulation: {duration: 600}\nrender: {width: 320, height: 180, fps: 60}\n"));
-  const std::string exe = TUBESWARM_EXE, o = out.string();
-  std::vector<std::string> args{exe, "render", scene, "--out", o, "--no-plots", "-q"};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  const std::string o = out.string();
+  const pid_t pid = test::spawn_tubeswarm({"render", scene, "--out", o, "--no-plots", "-q"});
+  ASSERT_GT(pid, 0);
   for (int k = 0; k < 6000 && !fs::exists(out / "video.mp4.partial"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   // ffmpeg is the child of tubeswarm.
@@ -380,25 +376,12 @@ TEST(BatchCommand, SigtermReachesEveryRenderEvenOneBlockedOnItsScene) {
   const std::string fifo = (dir / "blocked.yaml").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const fs::path out = dir / "out";
-  const std::string exe = TUBESWARM_EXE, o = out.string();
-  std::vector<std::string> args{exe, "batch", a, fifo, "--out", o, "--jobs", "2", "--no-plots", "-q"};
-  std::vector<char*> argv;
-  for (std::string& x : args) argv.push_back(x.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  const pid_t pid = test::spawn_tubeswarm({"batch", a, fifo, "--out", out.string(), "--jobs", "2", "--no-plots", "-q"});
+  ASSERT_GT(pid, 0);
   for (int k = 0; k < 6000 && !fs::exists(out / "a" / "video.mp4.partial"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ::kill(pid, SIGTERM);
-  int status = 0;
-  bool ended = false;
-  for (int k = 0; k < 3000 && !(ended = waitpid(pid, &status, WNOHANG) == pid); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  if (!ended) {
-    ::kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-  }
-  ASSERT_TRUE(ended) << "batch still running 30 s after SIGTERM";
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  ASSERT_EQ(test::wait_exit(pid, 30.0), 128 + SIGTERM) << "-1: batch still running 30 s after SIGTERM";
   const std::string csv = test::read_file(out / "batch.csv");
   EXPECT_NE(csv.find("a.yaml,6,"), std::string::npos) << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;

@@ -13,7 +13,6 @@
 
 #include "test_support.hpp"
 
-extern char** environ;
 
 namespace tubeswarm {
 namespace {
@@ -106,27 +105,11 @@ TEST(Interrupt, AFifoThatNeverDeliversDoesNotBlockTheSignal) {
   const std::string fifo = (dir / "scene.yaml").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   for (const int signo : {SIGINT, SIGTERM}) {
-    const std::string exe = TUBESWARM_EXE;
-    std::vector<std::string> args{exe, "run", fifo, "--out", (dir / "out").string()};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+    const pid_t pid = test::spawn_tubeswarm({"run", fifo, "--out", (dir / "out").string()});
+    ASSERT_GT(pid, 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     kill(pid, signo);
-    int status = 0;
-    bool ended = false;
-    for (int k = 0; k < 500 && !(ended = waitpid(pid, &status, WNOHANG) == pid); ++k)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (!ended) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      ADD_FAILURE() << "still blocked 5 s after the signal";
-      continue;
-    }
-    EXPECT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 128 + signo);
+    EXPECT_EQ(test::wait_exit(pid, 5.0), 128 + signo) << "-1: still blocked 5 s after the signal";
     EXPECT_FALSE(fs::exists(dir / "out"));
   }
   fs::remove_all(dir);
@@ -135,27 +118,27 @@ TEST(Interrupt, AFifoThatNeverDeliversDoesNotBlockTheSignal) {
 // bench stops on SIGINT and SIGTERM like every other command: 128 + signal, no figures.
 TEST(Interrupt, BenchStopsOnTheSignal) {
   for (const int signo : {SIGINT, SIGTERM}) {
-    const std::string exe = TUBESWARM_EXE, scene = test::source_path("scenes/wide_10k.yaml");
-    std::vector<std::string> args{exe, "bench", scene, "--steps", "2000"};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+    const pid_t pid = test::spawn_tubeswarm({"bench", test::source_path("scenes/wide_10k.yaml"), "--steps", "2000"});
+    ASSERT_GT(pid, 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     kill(pid, signo);
-    int status = 0;
-    bool ended = false;
-    for (int k = 0; k < 1000 && !(ended = waitpid(pid, &status, WNOHANG) == pid); ++k)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (!ended) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-    }
-    EXPECT_TRUE(ended) << "bench still running 10 s after the signal";
-    EXPECT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 128 + signo);
+    EXPECT_EQ(test::wait_exit(pid, 10.0), 128 + signo) << "-1: still running 10 s after the signal";
   }
+}
+
+// Placing a million robots at random takes tens of seconds: a signal stops it there, with nothing written.
+TEST(Interrupt, StopsLongPlacementWhileLoading) {
+  const fs::path dir = test::temp_dir("placing");
+  const std::string scene = test::write_file(dir / "million.yaml",
+      "tube:\n  curve:\n    - line: {from: [0, 0], to: [5000, 0]}\n  radius: 200\n"
+      "robots:\n  placement:\n    - random: {count: 1000000}\n");
+  const pid_t pid = test::spawn_tubeswarm({"run", scene, "--out", (dir / "out").string()});
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGTERM);
+  EXPECT_EQ(test::wait_exit(pid, 5.0), 128 + SIGTERM) << "-1: still loading 5 s after SIGTERM";
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
 }
 
 }  // namespace

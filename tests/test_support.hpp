@@ -9,7 +9,14 @@
 #include <sstream>
 #include <string>
 
+#include <csignal>
+#include <vector>
+
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
 
 #include <gtest/gtest.h>
 
@@ -82,6 +89,29 @@ inline CommandResult run_tubeswarm_in(const std::string& dir, const std::string&
 }
 
 inline CommandResult run_tubeswarm(const std::string& args) { return run_tubeswarm_in("", args); }
+
+// Starts the tubeswarm executable with `args` (not through a shell); returns its pid, or -1.
+inline pid_t spawn_tubeswarm(std::vector<std::string> args) {
+  args.insert(args.begin(), TUBESWARM_EXE);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  return ::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) == 0 ? pid : -1;
+}
+
+// Waits up to `seconds` for `pid` to end; then its exit status (128 + signal if a signal killed it), or -1
+// if it had not ended (it is killed then, so no test leaves a process behind).
+inline int wait_exit(pid_t pid, double seconds) {
+  int status = 0;
+  for (int k = 0; k < static_cast<int>(seconds * 100); ++k) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    ::usleep(10'000);
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
 
 // Whether process `pid` is still running (a zombie waiting for its parent to reap it is not).
 inline bool process_alive(pid_t pid) {

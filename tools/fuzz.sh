@@ -9,7 +9,8 @@ cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWith
   -DTUBESWARM_BUILD_TESTS=OFF -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-fuzz -j "$(nproc)" --target scene_fuzzer >/dev/null
 mkdir -p build-fuzz/corpus
-# -timeout: a scene that takes longer than 10 s to load counts as a hang; -rss_limit_mb bounds memory.
+# -timeout: a scene that takes longer than 30 s to load counts as a hang (a valid 400 m tube takes 3.5 s under
+# the sanitizers alone, and more than 10 s on a loaded machine); -rss_limit_mb bounds memory.
 build-fuzz/scene_fuzzer build-fuzz/corpus scenes tests/bad_scenes \
-  -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -max_len=8192 \
+  -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 -max_len=8192 \
   -artifact_prefix=build-fuzz/ -print_final_stats=1 2>&1 | tail -n 12
