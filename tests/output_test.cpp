@@ -146,7 +146,9 @@ TEST(RunFiles, MemoryDoesNotGrowWithTheRunsLength) {
   const std::string scene = test::write_file(dir / "s.yaml", test::straight_tube_yaml(
       2000, 2, "    - positions: [[2, 0], [3.2, 0]]\n", "controller: {k1: 0.01}\noutput: {every: 1}\n"));
   auto peak_kb = [&](const std::string& duration) {
-    const test::CommandResult r = test::run_shell("/usr/bin/time -f 'peak %M' '" + std::string(TUBESWARM_EXE) + "' run '" +
+    // Without AddressSanitizer's quarantine, which keeps freed memory for a while by design.
+    const test::CommandResult r = test::run_shell("ASAN_OPTIONS=\"$ASAN_OPTIONS:quarantine_size_mb=0\" /usr/bin/time -f 'peak %M' '" +
+                                                  std::string(TUBESWARM_EXE) + "' run '" +
                                                   scene + "' --out '" + (dir / "out").string() + "' --duration " +
                                                   duration + " -q 2>&1");
     EXPECT_EQ(r.status, 0) << r.output;

@@ -127,16 +127,17 @@ TEST(Interrupt, BenchStopsOnTheSignal) {
 }
 
 // Placing a million robots at random takes tens of seconds: a signal stops it there, with nothing written.
+// A short, wide tube: building a 5 km one alone takes 13 s under the sanitizers (0.7 s without).
 TEST(Interrupt, StopsLongPlacementWhileLoading) {
   const fs::path dir = test::temp_dir("placing");
   const std::string scene = test::write_file(dir / "million.yaml",
-      "tube:\n  curve:\n    - line: {from: [0, 0], to: [5000, 0]}\n  radius: 200\n"
+      "tube:\n  curve:\n    - line: {from: [0, 0], to: [500, 0]}\n  radius: 2000\n"
       "robots:\n  placement:\n    - random: {count: 1000000}\n");
   const pid_t pid = test::spawn_tubeswarm({"run", scene, "--out", (dir / "out").string()});
   ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   kill(pid, SIGTERM);
-  EXPECT_EQ(test::wait_exit(pid, 5.0), 128 + SIGTERM) << "-1: still loading 5 s after SIGTERM";
+  EXPECT_EQ(test::wait_exit(pid, 30.0), 128 + SIGTERM) << "-1: still loading 30 s after SIGTERM";
   EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }
