@@ -7,8 +7,8 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
-#include <tuple>
 #include <stdexcept>
+#include <tuple>
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -53,9 +53,8 @@ nlohmann::ordered_json contacts_json(const State& state) {
 
 // The controller's envelope: breaches and near misses per kind, the worst of each (violations.csv has them all).
 nlohmann::ordered_json envelope_json(const Scene& scene, const State& state) {
-  constexpr EnvelopeKind kinds[] = {EnvelopeKind::RobotRobot, EnvelopeKind::SectionWall, EnvelopeKind::Wall};
   nlohmann::ordered_json j, breaches, near, worst = nlohmann::ordered_json::object();
-  for (EnvelopeKind kind : kinds) {
+  for (EnvelopeKind kind : kEnvelopeKinds) {
     const EnvelopeTotals totals = state.envelope.totals(kind);
     breaches[to_string(kind)] = totals.breaches;
     near[to_string(kind)] = totals.near_misses;
@@ -329,6 +328,7 @@ void RunFiles::publish(const Scene& scene, State& state, double wall_seconds, bo
   try {  // last: a summary.json says the files beside it are whole
     write_atomically((fs::path(dir_) / "summary.json").string(), summary);
   } catch (const std::runtime_error& e) {
+    for (Stream* s : {&metrics_, &contacts_, &violations_, &stalls_}) std::remove(s->path.c_str());  // none without it
     throw OutputWriteError(e.what());
   }
 }

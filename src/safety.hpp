@@ -19,6 +19,8 @@ enum class EnvelopeKind {
   Wall,         // the Euclidean distance to the wall polylines against r_s, what Box2D measures
 };
 
+inline constexpr EnvelopeKind kEnvelopeKinds[] = {EnvelopeKind::RobotRobot, EnvelopeKind::SectionWall, EnvelopeKind::Wall};
+
 // One interval of steps in which a robot (or pair) was within the margin of one bound of the envelope.
 struct EnvelopeEvent {
   EnvelopeKind kind = EnvelopeKind::RobotRobot;

@@ -768,32 +768,29 @@ std::string read_file(const std::string& path) {
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > static_cast<std::uintmax_t>(kMaxSceneBytes))
     throw SceneError(path, "", "the scene file is " + std::to_string(size >> 20) + " MB, more than the " + cap);
-  int fd;
-  while ((fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC)) < 0 && errno == EINTR) throw_if_interrupted("opening the scene file");
-  if (fd < 0) throw SceneError(path, "", std::string("cannot read the scene file: ") + std::strerror(errno));
+  struct File {
+    int fd = -1;
+    ~File() {
+      if (fd >= 0) ::close(fd);
+    }
+  } file;
+  while ((file.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC)) < 0 && errno == EINTR)
+    throw_if_interrupted("opening the scene file");
+  if (file.fd < 0) throw SceneError(path, "", std::string("cannot read the scene file: ") + std::strerror(errno));
   std::string text;
   char buffer[1 << 16];
   for (;;) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    const ssize_t n = ::read(file.fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) {
-      if (stop_signal != 0) ::close(fd);
       throw_if_interrupted("reading the scene file");
       continue;
     }
-    if (n < 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      throw SceneError(path, "", "cannot read the scene file: " + why);
-    }
-    if (n == 0) break;
+    if (n < 0) throw SceneError(path, "", std::string("cannot read the scene file: ") + std::strerror(errno));
+    if (n == 0) return text;
     text.append(buffer, static_cast<size_t>(n));
-    if (text.size() > static_cast<size_t>(kMaxSceneBytes)) {
-      ::close(fd);
+    if (text.size() > static_cast<size_t>(kMaxSceneBytes))
       throw SceneError(path, "", "the scene file holds more than the " + cap + " (reading stopped there)");
-    }
   }
-  ::close(fd);
-  return text;
 }
 
 }  // namespace

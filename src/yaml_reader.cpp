@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
 #include <sstream>
 #include <unordered_map>
 
+#include <iconv.h>
 #include <yaml.h>
 
 namespace tubeswarm {
@@ -259,33 +261,25 @@ std::optional<std::string> did_you_mean(const std::string& word, const std::vect
 
 namespace {
 
-// The length of the UTF-8 sequence at text[k], or 0 if none starts there (RFC 3629: no overlongs, no
-// surrogates, nothing above U+10FFFF).
-size_t utf8_sequence(const std::string& text, size_t k) {
-  const auto byte = [&](size_t i) { return i < text.size() ? static_cast<unsigned char>(text[i]) : 0u; };
-  const unsigned c = byte(k);
-  const auto tail = [&](size_t i) { return (byte(i) & 0xC0u) == 0x80u; };
-  if (c < 0x80) return 1;
-  if (c >= 0xC2 && c <= 0xDF) return tail(k + 1) ? 2 : 0;
-  if (c >= 0xE0 && c <= 0xEF) {
-    const unsigned lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
-    return byte(k + 1) >= lo && byte(k + 1) <= hi && tail(k + 2) ? 3 : 0;
-  }
-  if (c >= 0xF0 && c <= 0xF4) {
-    const unsigned lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
-    return byte(k + 1) >= lo && byte(k + 1) <= hi && tail(k + 2) && tail(k + 3) ? 4 : 0;
-  }
-  return 0;
-}
-
-// The offset of the first byte of `text` that is not valid UTF-8, or npos.
+// The offset of the first byte of `text` that begins no valid UTF-8 character, or npos: glibc's iconv,
+// UTF-8 to UTF-8, stops there (it refuses overlong forms, surrogates and code points above U+10FFFF).
 size_t first_invalid_utf8(const std::string& text) {
-  for (size_t k = 0; k < text.size();) {
-    const size_t n = utf8_sequence(text, k);
-    if (n == 0) return k;
-    k += n;
+  const iconv_t cd = ::iconv_open("UTF-8", "UTF-8");
+  if (cd == reinterpret_cast<iconv_t>(-1)) throw std::runtime_error("iconv cannot convert UTF-8");
+  char* in = const_cast<char*>(text.data());
+  size_t left = text.size();
+  size_t bad = std::string::npos;
+  while (left > 0) {
+    char out[4096];
+    char* o = out;
+    size_t room = sizeof out;
+    if (::iconv(cd, &in, &left, &o, &room) == static_cast<size_t>(-1) && errno != E2BIG) {
+      bad = static_cast<size_t>(in - text.data());  // EILSEQ, or EINVAL: a sequence cut off at the end
+      break;
+    }
   }
-  return std::string::npos;
+  ::iconv_close(cd);
+  return bad;
 }
 
 }  // namespace
@@ -295,15 +289,13 @@ bool is_utf8(const std::string& text) { return first_invalid_utf8(text) == std::
 std::string printable(const std::string& text) {
   std::string out;
   for (size_t k = 0; k < text.size();) {
-    const size_t n = utf8_sequence(text, k);
-    if (n > 0) {
-      out.append(text, k, n);
-      k += n;
-      continue;
-    }
+    const size_t bad = first_invalid_utf8(text.substr(k));
+    if (bad == std::string::npos) return out + text.substr(k);
+    out += text.substr(k, bad);
     char hex[8];
-    std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned char>(text[k++]));
+    std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned char>(text[k + bad]));
     out += hex;
+    k += bad + 1;
   }
   return out;
 }

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -145,7 +145,7 @@ void print_run(const Scene& scene, const State& state, double wall_seconds = -1.
               scene.name.c_str(), to_string(scene.controller.type), scene.robot_count(), state.exited(), state.time,
               state.contacts_robot_robot, state.contacts_robot_wall, state.min_robot_distance, state.min_wall_distance);
   long breaches = 0, near = 0;
-  for (EnvelopeKind kind : {EnvelopeKind::RobotRobot, EnvelopeKind::SectionWall, EnvelopeKind::Wall}) {
+  for (EnvelopeKind kind : kEnvelopeKinds) {
     const EnvelopeTotals t = state.envelope.totals(kind);
     breaches += t.breaches;
     near += t.near_misses;
