@@ -159,7 +159,9 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
     j["fault"] = {{"step", state.fault.step}, {"t", static_cast<double>(state.fault.step) * scene.simulation.dt},
                   {"robot", state.fault.robot}, {"stage", state.fault.stage}, {"what", state.fault.what}};
   if (!render.empty()) j["render"] = nlohmann::ordered_json::parse(render);
-  return j.dump(2) + "\n";
+  // Every text in it was checked to be UTF-8 when the scene was loaded; should one still not be, it is
+  // replaced rather than thrown after the work is done.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 namespace {
@@ -284,7 +286,9 @@ void RunFiles::discard() {
 
 void RunFiles::append(Stream& s, const std::string& text) {
   if (text.empty()) return;
-  if (std::fwrite(text.data(), 1, text.size(), s.file) != text.size()) {
+  // Flushed as it comes (a row per output step at most): the temporary shows how far the run is, and a
+  // full disk is seen at once rather than at the end.
+  if (std::fwrite(text.data(), 1, text.size(), s.file) != text.size() || std::fflush(s.file) != 0) {
     const std::string why = std::strerror(errno);
     discard();
     throw OutputWriteError("writing " + s.path + " failed: " + why);

@@ -253,5 +253,15 @@ TEST(OutputFolder, ARunWhoseMetricsCannotFitIsRefusedUpFront) {
   fs::remove_all(dir);
 }
 
+// The loader refuses text that is not UTF-8; should some still reach the summary, it is replaced, never
+// thrown after the run (which once left metrics.csv and no summary.json).
+TEST(Output, ASummaryNeverFailsOnText) {
+  Scene s = test::scene_from(test::straight_tube_yaml(6, 2, "    - positions: [[2, 0]]\n", "simulation: {duration: 0.1}\n"));
+  s.name = "caf\xE9";
+  State st = initial_state(s);
+  const auto j = nlohmann::json::parse(summary_json(s, st, 0.0, true));
+  EXPECT_EQ(j.at("scene"), "caf\xEF\xBF\xBD") << "U+FFFD in place of the bad byte";
+}
+
 }  // namespace
 }  // namespace tubeswarm

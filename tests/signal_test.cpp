@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "metrics.hpp"
 #include "test_support.hpp"
 
 
@@ -19,8 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Starts `tubeswarm run SCENE --out DIR -q`, sends `signo` `delay` after the run began (the output folder
-// appears once the scene is loaded: loading takes longer under the sanitizers), and returns its exit status.
+// Starts `tubeswarm run SCENE --out DIR -q`, sends `signo` `delay` after the run began, and returns its exit
+// status. The run has begun when its streamed metrics.csv holds the row of t = 0 (written as the first step
+// starts); loading and building the state take seconds under the sanitizers.
 int run_and_signal(const std::string& scene, const fs::path& out, int signo, std::chrono::milliseconds delay) {
   const std::string exe = TUBESWARM_EXE, dir = out.string();
   std::vector<std::string> args{exe, "run", scene, "--out", dir, "-q"};
@@ -29,7 +31,15 @@ int run_and_signal(const std::string& scene, const fs::path& out, int signo, std
   argv.push_back(nullptr);
   pid_t pid = 0;
   EXPECT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  for (int k = 0; k < 6000 && !fs::exists(out); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  auto begun = [&] {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(out, ec))
+      if (entry.path().filename().string().rfind("metrics.csv.tmp.", 0) == 0 &&
+          fs::file_size(entry.path(), ec) > std::string(kMetricsColumns).size() + 1)
+        return true;
+    return false;
+  };
+  for (int k = 0; k < 6000 && !begun(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(delay);
   kill(pid, signo);
   int status = 0;
