@@ -20,7 +20,8 @@ inline constexpr long kMinFrameSize = 32;              // [px] a rendered frame'
 inline constexpr long kMaxFrameWidth = 7680;           // [px] 8K
 inline constexpr long kMaxFrameHeight = 4320;
 inline constexpr long kMaxFps = 240;
-inline constexpr double kMaxKernelEvaluations = 5e9;  // per step, KDE and density error: about 30 s on one core
+inline constexpr double kMaxKernelEvaluations = 5e9;  // per step, KDE and density error: about 3 s on one core (6 s
+                                                       // measured for two output steps, h = 3.2e-4 m on a 20 m tube of radius 3)
 
 // Limits of one load, the defaults above unless a caller (such as the fuzzer) asks for tighter ones.
 struct SceneLimits {
