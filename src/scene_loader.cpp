@@ -100,7 +100,7 @@ class SceneReader {
   void read_output(YamlMap& m, Scene& s);
   void read_render(YamlMap& m, Scene& s);
   void read_robot_params(YamlMap& robots, Scene& s);
-  Tube read_tube(const YamlValue& v, const RobotParams& robots);
+  Tube read_tube(const YamlValue& v, const RobotParams& robots, Walls& walls);  // walls: the tube's, checked
   Curve read_curve(const YamlValue& v, bool closed);
   std::vector<CurvePiece> read_piece(const YamlValue& v, CurveEnd& end);
   std::vector<CurvePiece> read_line(YamlMap& m, CurveEnd& end);
@@ -164,8 +164,7 @@ Scene SceneReader::read(const YAML::Node& root) {
     read_safety(c, s);
   }
   m.finish();
-  s.tube = read_tube(tube_v, s.robots);
-  s.walls = Walls(s.tube);
+  s.tube = read_tube(tube_v, s.robots, s.walls);
   read_placement(robots.require("placement", "a list of grid, positions or random blocks"), s);
   if (auto limit = robots.get("limit")) {
     const long n = limit->integer(1, kMaxRobots);
@@ -301,7 +300,7 @@ void SceneReader::read_robot_params(YamlMap& m, Scene& s) {
   }
 }
 
-Tube SceneReader::read_tube(const YamlValue& v, const RobotParams& robots) {
+Tube SceneReader::read_tube(const YamlValue& v, const RobotParams& robots, Walls& walls) {
   YamlMap m(v);
   const bool closed = m.get("closed") ? m.get("closed")->boolean() : false;
   const Curve curve = read_curve(m.require("curve", "a list of pieces: line, arc, polyline, spline, parametric"), closed);
@@ -330,7 +329,8 @@ Tube SceneReader::read_tube(const YamlValue& v, const RobotParams& robots) {
              ": its cross-section radius r_c = " + fmt(rc) + " m is not larger than r_s = " +
              fmt(robots.safety_radius) + " m");
   }
-  if (const auto why = tube.regularity_violation()) v.fail(*why);
+  walls = Walls(tube);
+  if (const auto why = tube.regularity_violation(walls)) v.fail(*why);
   return tube;
 }
 

@@ -191,7 +191,7 @@ std::vector<NarrowSection> Tube::narrow_sections(double safety_radius) const {
   return out;
 }
 
-std::optional<std::string> Tube::regularity_violation() const {
+std::optional<std::string> Tube::regularity_violation(const Walls& walls) const {
   // Locally, cross-sections on the inner side of a bend meet at the centre of curvature.
   for (double l : samples(kRegularityStep)) {
     const double kappa = frame(l).curvature;
@@ -206,7 +206,7 @@ std::optional<std::string> Tube::regularity_violation() const {
     }
   }
   // Globally, the boundary (both walls and, on an open tube, C(0) and C(L)) must be simple.
-  if (const auto hit = Walls(*this).first_self_intersection()) {
+  if (const auto hit = walls.first_self_intersection()) {
     std::ostringstream s;
     s << "the tube is not regular (Assumption 1): its boundary near " << where(*this, hit->first)
       << " crosses its boundary near " << where(*this, hit->second)

@@ -36,12 +36,10 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
          ((o3 <= 0.0 && o4 >= 0.0) || (o3 >= 0.0 && o4 <= 0.0));
 }
 
-// The wall curve at the given side as a polyline: greedy simplification of fine samples, each edge as
-// long as every fine sample it skips stays within kChordTolerance of it.
-void sample_wall(const Tube& tube, bool upper, std::vector<Vec2>& points, std::vector<double>& ls) {
-  std::vector<double> l = tube.samples(kWallStep);
-  std::vector<Vec2> fine;
-  for (double s : l) fine.push_back(upper ? tube.upper_wall(s) : tube.lower_wall(s));
+// A wall curve's fine samples as a polyline: greedy simplification, each edge as long as every fine sample
+// it skips stays within kChordTolerance of it.
+void simplify_wall(const Tube& tube, const std::vector<double>& l, const std::vector<Vec2>& fine,
+                   std::vector<Vec2>& points, std::vector<double>& ls) {
   size_t a = 0;
   points.push_back(fine[0]);
   ls.push_back(l[0]);
@@ -70,8 +68,16 @@ void sample_wall(const Tube& tube, bool upper, std::vector<Vec2>& points, std::v
 Walls::Walls(const Tube& tube) : closed_(tube.closed()) {
   std::vector<double>& lu = upper_l_;
   std::vector<double>& ld = lower_l_;
-  sample_wall(tube, true, upper_, lu);
-  sample_wall(tube, false, lower_, ld);
+  // Both walls from one frame per fine sample: p_u = C + r_u n, p_d = C - r_d n.
+  const std::vector<double> l = tube.samples(kWallStep);
+  std::vector<Vec2> fine_upper(l.size()), fine_lower(l.size());
+  for (size_t k = 0; k < l.size(); ++k) {
+    const CurveFrame f = tube.frame(l[k]);
+    fine_upper[k] = f.point + tube.r_u(l[k]).value * f.normal;
+    fine_lower[k] = f.point - tube.r_d(l[k]).value * f.normal;
+  }
+  simplify_wall(tube, l, fine_upper, upper_, lu);
+  simplify_wall(tube, l, fine_lower, lower_, ld);
   if (closed_) {
     add_loop(upper_, lu, 0, std::vector<int>(upper_.size(), 0));
     add_loop(lower_, ld, 1, std::vector<int>(lower_.size(), 1));

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "walls.hpp"
+
 namespace tubeswarm {
 namespace {
 
@@ -143,11 +145,12 @@ TEST(Tube, NarrowSectionsAreWhereTheRadiusAdmitsOneRobot) {
 }
 
 TEST(Regularity, ARadiusOfCurvatureBelowTheWidthIsRejectedWithItsPlace) {
-  const auto why = arc_tube(1.0, M_PI, 1.5).regularity_violation();
+  const Tube tight = arc_tube(1.0, M_PI, 1.5), loose = arc_tube(2.0, M_PI, 1.5);
+  const auto why = tight.regularity_violation(Walls(tight));
   ASSERT_TRUE(why);
   EXPECT_NE(why->find("upper width"), std::string::npos) << *why;
   EXPECT_NE(why->find("l = "), std::string::npos);
-  EXPECT_FALSE(arc_tube(2.0, M_PI, 1.5).regularity_violation());
+  EXPECT_FALSE(loose.regularity_violation(Walls(loose)));
 }
 
 TEST(Regularity, ACurveThatCrossesItselfIsRejected) {
@@ -156,7 +159,7 @@ TEST(Regularity, ACurveThatCrossesItselfIsRejected) {
                       CurvePiece::line({7, 3}, {7, -5})},
                      false),
                WidthProfile::constant(1.0), WidthProfile::constant(1.0));
-  const auto why = t.regularity_violation();
+  const auto why = t.regularity_violation(Walls(t));
   ASSERT_TRUE(why);
   EXPECT_NE(why->find("crosses"), std::string::npos) << *why;
 }
