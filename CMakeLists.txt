@@ -40,8 +40,9 @@ pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 # Threads for the per-robot stages (g++'s libgomp, or clang's libomp); without OpenMP they run serially.
 find_package(OpenMP)
 
-# The simulation: everything but the command line.
-add_library(tubeswarm_core
+# The simulation: everything but the command line and the renderer. A shared library, so that the renderer
+# module (below) and the executable share one copy of it and of its globals (the stop signal).
+add_library(tubeswarm_core SHARED
   src/barrier.cpp
   src/bench.cpp
   src/contacts.cpp
@@ -49,6 +50,7 @@ add_library(tubeswarm_core
   src/curve.cpp
   src/density.cpp
   src/expression.cpp
+  src/interrupt.cpp
   src/metrics.cpp
   src/neighbors.cpp
   src/output.cpp
@@ -56,6 +58,7 @@ add_library(tubeswarm_core
   src/scene.cpp
   src/scene_loader.cpp
   src/preflight.cpp
+  src/programs.cpp
   src/safety.cpp
   src/simulation.cpp
   src/swarm.cpp
@@ -68,7 +71,9 @@ target_include_directories(tubeswarm_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tubeswarm_core
   PUBLIC Eigen3::Eigen box2d::box2d $<$<TARGET_EXISTS:OpenMP::OpenMP_CXX>:OpenMP::OpenMP_CXX>
   PRIVATE yaml-cpp PkgConfig::LIBYAML muparser::muparser nlohmann_json::nlohmann_json)
-target_compile_options(tubeswarm_core PRIVATE -Wall -Wextra -Wpedantic $<$<NOT:$<TARGET_EXISTS:OpenMP::OpenMP_CXX>>:-Wno-unknown-pragmas>)
+# -fno-semantic-interposition: calls within the library bind directly, as they would in a static one.
+target_compile_options(tubeswarm_core PRIVATE -Wall -Wextra -Wpedantic -fno-semantic-interposition
+                       $<$<NOT:$<TARGET_EXISTS:OpenMP::OpenMP_CXX>>:-Wno-unknown-pragmas>)
 
 # The renderer: OSMesa frames, PNG files, ffmpeg videos. Its shaders are embedded from shaders/ at build time.
 set(TUBESWARM_SHADERS
@@ -84,7 +89,9 @@ add_custom_command(
   DEPENDS ${shader_paths} ${PROJECT_SOURCE_DIR}/tools/embed_shaders.cmake
   COMMENT "Embedding shaders/ into the executable"
   VERBATIM)
-add_library(tubeswarm_render
+# The renderer: a shared library that the executable loads on first use (src/render/renderer_module.hpp),
+# so that commands drawing no frame never load OSMesa, LLVM or FreeType. The tests link it directly.
+add_library(tubeswarm_render SHARED
   src/render/camera.cpp
   src/render/colour_map.cpp
   src/render/font.cpp
@@ -92,6 +99,7 @@ add_library(tubeswarm_render
   src/render/gl_context.cpp
   src/render/image.cpp
   src/render/recording.cpp
+  src/render/renderer_module.cpp
   src/render/shader_program.cpp
   src/render/video_encoder.cpp
   ${embedded_shaders}
@@ -99,8 +107,9 @@ add_library(tubeswarm_render
 target_link_libraries(tubeswarm_render PUBLIC tubeswarm_core PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype)
 target_compile_options(tubeswarm_render PRIVATE -Wall -Wextra -Wpedantic)
 
-add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/plots.cpp)
-target_link_libraries(tubeswarm PRIVATE tubeswarm_core tubeswarm_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/load_renderer.cpp src/cli/plots.cpp)
+target_link_libraries(tubeswarm PRIVATE tubeswarm_core CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+add_dependencies(tubeswarm tubeswarm_render)  # not linked: loaded from beside the executable
 target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The plotting script beside the executable, so it is found wherever the executable is run from.
 add_custom_command(TARGET tubeswarm POST_BUILD

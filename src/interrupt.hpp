@@ -8,8 +8,9 @@
 
 namespace tubeswarm {
 
-// The signal that asked the process to stop, or 0. Signals are process-wide by nature.
-inline volatile std::sig_atomic_t stop_signal = 0;
+// The signal that asked the process to stop, or 0. Signals are process-wide by nature: one variable, defined
+// in interrupt.cpp, whichever library (the core, the renderer) or executable reads it.
+extern volatile std::sig_atomic_t stop_signal;
 
 // Thrown by work that a stop signal ended before it was done; the command line exits with 128 + signal.
 class Interrupted : public std::runtime_error {
@@ -25,7 +26,7 @@ inline void throw_if_interrupted(const char* doing) {
 
 // Where long work before a run (placing and locating a million robots) reports how far it is; the command
 // line sets it to print on a terminal. done of total.
-inline void (*progress_hook)(const char* doing, long done, long total) = nullptr;
+extern void (*progress_hook)(const char* doing, long done, long total);
 
 // A long loop's poll: a stop signal ends it (Interrupted), and its progress is reported.
 inline void poll_long_work(const char* doing, long done, long total) {

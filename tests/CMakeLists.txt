@@ -20,6 +20,7 @@ add_executable(tubeswarm_tests
   physics_test.cpp
   recording_test.cpp
   preflight_test.cpp
+  programs_test.cpp
   render_cli_test.cpp
   safety_scenario_test.cpp
   safety_test.cpp

@@ -182,6 +182,44 @@ TEST(RenderCommand, FindsItsShadersAndPlotsWhereverItIsRunFrom) {
   fs::remove_all(dir);
 }
 
+// The dynamic loader's list of what a command loaded (LD_DEBUG=files names every object it opens).
+std::string loaded_libraries(const std::string& args) {
+  return test::run_shell("LD_DEBUG=files " + std::string(TUBESWARM_EXE) + " " + args + " 2>&1 >/dev/null").output;
+}
+
+TEST(RenderModule, CommandsThatDrawNothingNeverLoadTheRenderer) {
+  const fs::path dir = test::temp_dir("render_module_lazy");
+  const std::string scene = short_scene(dir);
+  for (const std::string& args : {std::string("--help"), "validate '" + scene + "'",
+                                  "run '" + scene + "' --out '" + (dir / "run").string() + "' -q",
+                                  "bench '" + scene + "' --steps 5"}) {
+    const std::string loaded = loaded_libraries(args);
+    EXPECT_NE(loaded.find("libtubeswarm_core"), std::string::npos) << args << ": LD_DEBUG printed nothing?\n" << loaded;
+    EXPECT_EQ(loaded.find("libtubeswarm_render"), std::string::npos) << args;
+    EXPECT_EQ(loaded.find("libOSMesa"), std::string::npos) << args;
+    EXPECT_EQ(loaded.find("libLLVM"), std::string::npos) << args;
+  }
+  const std::string rendered = loaded_libraries("render '" + scene + "' --out '" + (dir / "render").string() + "' --frames --no-video --no-plots -q");
+  EXPECT_NE(rendered.find("libtubeswarm_render"), std::string::npos);
+  EXPECT_NE(rendered.find("libOSMesa"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(RenderModule, AMissingRendererIsNamedBeforeAnythingIsWritten) {
+  const fs::path dir = test::temp_dir("render_module_missing");
+  const std::string scene = short_scene(dir);
+  fs::copy_file(TUBESWARM_EXE, dir / "tubeswarm");  // without libtubeswarm_render.so beside it
+  const auto r = test::run_shell("'" + (dir / "tubeswarm").string() + "' render '" + scene + "' --out '" +
+                                 (dir / "out").string() + "' --frames --no-video -q 2>&1");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot load the renderer " + (dir / "libtubeswarm_render.so").string()), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  const auto run = test::run_shell("'" + (dir / "tubeswarm").string() + "' run '" + scene + "' --out '" +
+                                   (dir / "run").string() + "' -q 2>&1");
+  EXPECT_EQ(run.status, 0) << run.output;  // everything else works without it
+  fs::remove_all(dir);
+}
+
 TEST(CompareCommand, RunsBothControllersIntoOneVideoAndOneAmdPlot) {
   const fs::path dir = test::temp_dir("compare_cli");
   const auto r = test::run_tubeswarm("compare '" + short_scene(dir) + "' --out '" + (dir / "out").string() + "'");

@@ -12,11 +12,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(VideoEncoder, FindsProgramsOnPath) {
-  EXPECT_TRUE(find_program("sh").has_value());
-  EXPECT_FALSE(find_program("no-such-program-tubeswarm").has_value());
-}
-
 TEST(VideoEncoder, WithoutFfmpegOnPathTheErrorSaysSoAndHowToGetIt) {
   const std::string path = std::getenv("PATH");
   ::setenv("PATH", "/nonexistent", 1);

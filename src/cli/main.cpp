@@ -21,8 +21,8 @@
 #include "cli/commands.hpp"
 #include "output.hpp"
 #include "preflight.hpp"
-#include "render/recording.hpp"
-#include "render/video_encoder.hpp"
+#include "programs.hpp"
+#include "render/renderer_module.hpp"
 #include "scene_error.hpp"
 #include "scene_loader.hpp"
 #include "simulation.hpp"
@@ -287,10 +287,21 @@ bool want_video(const RenderOptions& r) {
 }
 
 
+// The renderer module, loaded before any output is made; nullptr, having said why, if it cannot be.
+const RendererModule* renderer() {
+  try {
+    return &load_renderer(std::filesystem::path(self_path()).parent_path().string());
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "tubeswarm: %s\n", e.what());
+    return nullptr;
+  }
+}
+
 // Records the takes into out_dir (video, frames), reporting progress; a rendering failure is reported and
 // returns nullopt.
-std::optional<RecordingReport> record_into(std::vector<Take>& takes, std::vector<std::unique_ptr<RunFiles>>& files,
-                                           const RenderOptions& r, bool video, const std::string& out_dir, bool quiet) {
+std::optional<RecordingReport> record_into(const RendererModule& module, std::vector<Take>& takes,
+                                           std::vector<std::unique_ptr<RunFiles>>& files, const RenderOptions& r,
+                                           bool video, const std::string& out_dir, bool quiet) {
   namespace fs = std::filesystem;
   RecordingOptions options;
   if (video) options.video_path = (fs::path(out_dir) / "video.mp4").string();
@@ -305,7 +316,7 @@ std::optional<RecordingReport> record_into(std::vector<Take>& takes, std::vector
     return stop_signal == 0;
   };
   try {
-    return record(takes, options);
+    return module.record(takes, options);
   } catch (const OutputWriteError&) {
     throw;
   } catch (const std::exception& e) {
@@ -348,16 +359,18 @@ int render_command(const SceneOptions& o, const RenderOptions& r, const std::str
   r.add_overrides(overrides);
   const Scene scene = load_scene_shown(o.scene, overrides);
   const bool video = want_video(r);
+  const RendererModule* module = renderer();
+  if (!module) return 1;
   const OutputFolder folder(out_dir, expected_output_bytes(scene));
   std::vector<Take> takes;
-  takes.push_back(start_take(scene, to_string(scene.controller.type)));
+  takes.push_back(module->start_take(scene, to_string(scene.controller.type)));
   std::vector<std::unique_ptr<RunFiles>> files;
   files.push_back(std::make_unique<RunFiles>(out_dir));
-  const auto report = record_into(takes, files, r, video, out_dir, quiet);
+  const auto report = record_into(*module, takes, files, r, video, out_dir, quiet);
   if (!report) return 1;
   State& state = takes.front().state;
   files[0]->publish(scene, state, report->wall_seconds, takes.front().outcome == RunOutcome::Completed,
-                    stopped_by(takes.front().outcome), render_json(*report));
+                    stopped_by(takes.front().outcome), module->render_json(*report));
   if (!quiet) {
     print_run(scene, state);
     print_recording(*report, out_dir, video, r.frames);
@@ -376,21 +389,23 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
   const Scene flow_scene = load_scene_shown(o.scene, flow);
   const Scene base_scene = load_scene_shown(o.scene, base);
   const bool video = want_video(r);
+  const RendererModule* module = renderer();
+  if (!module) return 1;
   const OutputFolder folder(out_dir, 2.0 * expected_output_bytes(flow_scene));
   const std::vector<std::pair<const Scene*, std::string>> runs = {{&flow_scene, "flow_adaptive"}, {&base_scene, "baseline"}};
   std::vector<Take> takes;
   std::vector<std::unique_ptr<RunFiles>> files;
   for (const auto& [scene, name] : runs) {
     prepare_output_dir(out_dir + "/" + name);  // cleared with the folder above
-    takes.push_back(start_take(*scene, name));
+    takes.push_back(module->start_take(*scene, name));
     files.push_back(std::make_unique<RunFiles>(out_dir + "/" + name));
   }
-  const auto report = record_into(takes, files, r, video, out_dir, quiet);
+  const auto report = record_into(*module, takes, files, r, video, out_dir, quiet);
   if (!report) return 1;
   for (size_t k = 0; k < takes.size(); ++k) {
     Take& t = takes[k];
     files[k]->publish(*t.scene, t.state, report->wall_seconds, t.outcome == RunOutcome::Completed, stopped_by(t.outcome),
-                      render_json(*report));
+                      module->render_json(*report));
     if (!quiet) print_run(*t.scene, t.state);
   }
   if (!quiet) {

@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "cli/commands.hpp"
-#include "render/video_encoder.hpp"
+#include "programs.hpp"
 
 extern char** environ;
 

@@ -8,7 +8,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -16,11 +15,11 @@
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "interrupt.hpp"
+#include "programs.hpp"
 
 extern char** environ;
 
@@ -47,21 +46,6 @@ double since(std::chrono::steady_clock::time_point t) {
 }
 
 }  // namespace
-
-std::optional<std::string> find_program(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return std::nullopt;
-  std::stringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    const std::string candidate = dir + "/" + program;
-    struct stat st {};
-    if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(candidate.c_str(), X_OK) == 0)
-      return candidate;
-  }
-  return std::nullopt;
-}
 
 VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int fps)
     : path_(path), partial_(path + ".partial"), log_(path + ".ffmpeg.log"), width_(width), height_(height) {

@@ -3,16 +3,12 @@
 // name only once ffmpeg has finished it.
 #pragma once
 
-#include <optional>
 #include <string>
 #include <sys/types.h>
 
 #include "render/image.hpp"
 
 namespace tubeswarm {
-
-// The full path of `program` on PATH, if it is there and executable.
-std::optional<std::string> find_program(const std::string& program);
 
 class VideoEncoder {
  public:
