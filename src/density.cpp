@@ -53,18 +53,6 @@ OccupiedRegion occupied_region(const Tube& tube, std::vector<double>& l) {
   return r;
 }
 
-namespace {
-
-// rho_hat(p) alone, without the gradient: the inner loop of the L2 error.
-double kernel_density_value(size_t n, const Vec2& p, double h, const NeighborGrid& grid) {
-  const double inv_2h2 = 1.0 / (2.0 * h * h);
-  double sum = 0.0;
-  grid.for_each_near_squared(p, kErrorCutoff * h, -1, [&](int, double d2) { sum += std::exp(-d2 * inv_2h2); });
-  return sum / (2.0 * std::numbers::pi * static_cast<double>(n) * h * h);
-}
-
-}  // namespace
-
 DensitySample kernel_density(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots,
                              const Vec2& p, double h) {
   DensitySample out;
@@ -194,6 +182,36 @@ DensitySample desired_density(const Tube& tube, const OccupiedRegion& region, co
   return out;
 }
 
+namespace {
+
+// The robots near one quadrature cell of a cross-section, as offsets from the cell's centre: gathered once
+// per cell, so that each of its points' kernel sums is a vectorised pass over them. Per thread, never shrinking.
+struct CellNeighbours {
+  std::vector<double> dx, dy, d2;  // d2: one point's squared distances, scratch
+  std::vector<float> w;            // its kernels' exponents, then the kernels, scratch
+};
+
+// sum_j exp(-|p - p_j|^2 / (2 h^2)) over the gathered robots within sqrt(r2) of p = centre + offset n. The
+// exponentials are Eigen's packet exp in single precision, four at a time: the exponent, at most
+// kErrorCutoff^2 / 2 = 18, rounded to float and exp's own error make each kernel's relative error at most
+// 18 * 2^-24 + 2^-23 = 1.2e-6, so the error's integrand moves by at most 1.2e-6 rho_hat: the density error
+// by at most 1.2e-6 of ||rho_hat||, below the quadrature's 3e-5 of a kernel. Nothing but this metric
+// reads it; the controller's KDE stays in double precision.
+double cell_kernel_sum(CellNeighbours& near, const Vec2& normal, double offset, double inv_2h2, double r2) {
+  const Eigen::Index m = static_cast<Eigen::Index>(near.dx.size());
+  const Eigen::Map<const Eigen::ArrayXd> dx(near.dx.data(), m), dy(near.dy.data(), m);
+  Eigen::Map<Eigen::ArrayXd> d2(near.d2.data(), m);
+  Eigen::Map<Eigen::ArrayXf> w(near.w.data(), m);
+  d2 = (dx + offset * normal.x()).square() + (dy + offset * normal.y()).square();
+  for (Eigen::Index k = 0; k < m; ++k) w[k] = static_cast<float>(-inv_2h2 * d2[k]);
+  w = w.exp();  // float to float: vectorised (a cast inside the expression is not)
+  double sum = 0.0;  // kernels past the cutoff are dropped after the exp: Eigen's select is not vectorised
+  for (Eigen::Index k = 0; k < m; ++k) sum += d2[k] <= r2 ? static_cast<double>(w[k]) : 0.0;
+  return sum;
+}
+
+}  // namespace
+
 double density_l2_error(const Tube& tube, const OccupiedRegion& region, const std::vector<int>& robots, double h,
                         const NeighborGrid& grid, int threads, std::vector<double>& scratch) {
   const double span = region.l_f - region.l_b;
@@ -201,6 +219,9 @@ double density_l2_error(const Tube& tube, const OccupiedRegion& region, const st
   const double cell = h * kBandwidthsPerCell;
   const int nl = std::max(1, static_cast<int>(std::ceil(span / cell)));
   const double dl = span / nl;
+  const double inv_2h2 = 1.0 / (2.0 * h * h), cutoff = kErrorCutoff * h;
+  const double norm = 1.0 / (2.0 * std::numbers::pi * static_cast<double>(robots.size()) * h * h);
+  const Eigen::Matrix2Xd& pos = grid.positions();
   // One partial sum per l-node, reduced in order afterwards: the same result on any number of threads.
   const size_t nodes = static_cast<size_t>(nl) * kGaussPoints;
   if (nodes > scratch.capacity()) scratch.reserve(std::max(nodes, 2 * scratch.capacity()));
@@ -214,12 +235,29 @@ double density_l2_error(const Tube& tube, const OccupiedRegion& region, const st
     const double rho_d = tube.r_c(l).value / region.A;
     const int nm = std::max(1, static_cast<int>(std::ceil((ru + rd) / cell)));
     const double dm = (ru + rd) / nm;
+    thread_local CellNeighbours per_thread;
+    CellNeighbours& near = per_thread;  // one TLS lookup per section
+    if (near.d2.size() < robots.size()) {
+      near.dx.reserve(robots.size());
+      near.dy.reserve(robots.size());
+      near.d2.resize(robots.size());
+      near.w.resize(robots.size());
+    }
     double sum = 0.0;
     for (int b = 0; b < nm; ++b) {
+      // The cell's 4 points lie within dm / 2 of its centre.
+      const double mid = -rd + dm * (b + 0.5);
+      const Vec2 centre = f.point + mid * f.normal;
+      near.dx.clear();
+      near.dy.clear();
+      grid.for_each_near_squared(centre, cutoff + 0.5 * dm, -1, [&](int j, double) {
+        near.dx.push_back(centre.x() - pos(0, j));
+        near.dy.push_back(centre.y() - pos(1, j));
+      });
       for (int gb = 0; gb < kGaussPoints; ++gb) {
-        const double lambda = -rd + dm * (b + 0.5 + 0.5 * kGaussNodes[gb]);
+        const double offset = 0.5 * dm * kGaussNodes[gb], lambda = mid + offset;
         const double w = wl * 0.5 * dm * kGaussWeights[gb] * (1.0 - f.curvature * lambda);
-        const double e = kernel_density_value(robots.size(), f.point + lambda * f.normal, h, grid) - rho_d;
+        const double e = norm * cell_kernel_sum(near, f.normal, offset, inv_2h2, cutoff * cutoff) - rho_d;
         sum += w * e * e;
       }
     }

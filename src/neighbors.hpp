@@ -34,6 +34,8 @@ class NeighborGrid {
   // pair is met from exactly one of its two ends.
   template <class Visit>
   void for_each_later_within_squared(int i, double radius, Visit&& visit) const;
+  // The positions the grid indexes (build's `pos`).
+  const Eigen::Matrix2Xd& positions() const { return *pos_; }
   // Distance from robot i to its nearest indexed neighbour (infinity when it is alone).
   double nearest_distance(int i) const;
 
