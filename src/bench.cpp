@@ -1,5 +1,6 @@
 #include "bench.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -71,7 +72,7 @@ BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool
   for (; k < steps && !(keep_going && !keep_going()); ++k) {
     r.robot_steps += static_cast<double>(state.active.size());
     start = std::chrono::steady_clock::now();
-    step(scene, state);
+    step_overlapped(scene, state);  // as run() steps
     stepping += seconds_since(start);
     if ((r.fault = state.fault.raised)) break;
     log.record(scene, state);
@@ -80,6 +81,9 @@ BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool
     if (state.envelope.closed_count() > 0) state.envelope.take_closed();
     if (state.stalls.ended_count() > 0) state.stalls.take_ended();
   }
+  start = std::chrono::steady_clock::now();
+  settle(scene, state);  // the last step's metrics
+  stepping += seconds_since(start);
   r.wall_seconds = stepping;
   r.steps = k;
   r.peak_rss_bytes = peak_rss_bytes();
@@ -100,7 +104,33 @@ BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool
   return r;
 }
 
-std::string to_json(const Scene& scene, const BenchResult& r) {
+namespace {
+
+struct Spread {
+  double median, min, max;
+};
+
+Spread spread(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.front(), v.back()};
+}
+
+nlohmann::ordered_json to_json(const Spread& s) { return {{"median", s.median}, {"min", s.min}, {"max", s.max}}; }
+
+}  // namespace
+
+std::string to_json(const Scene& scene, const std::vector<BenchResult>& runs) {
+  std::vector<double> wall, box2d, ratio;
+  for (const BenchResult& run : runs) {
+    wall.push_back(run.wall_seconds);
+    box2d.push_back(run.box2d_only_seconds);
+    ratio.push_back(run.box2d_only_seconds > 0.0 ? run.wall_seconds / run.box2d_only_seconds : 0.0);
+  }
+  std::vector<size_t> order(runs.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return wall[a] < wall[b]; });
+  const BenchResult& r = runs[order[(order.size() - 1) / 2]];  // the median run (the lower of two middles)
   nlohmann::ordered_json j;
   j["scene"] = scene.name;
   j["controller"] = to_string(scene.controller.type);
@@ -117,6 +147,10 @@ std::string to_json(const Scene& scene, const BenchResult& r) {
                         {"safety", r.safety}};
   j["box2d_only_seconds"] = r.box2d_only_seconds;
   j["step_over_box2d"] = r.box2d_only_seconds > 0.0 ? r.wall_seconds / r.box2d_only_seconds : 0.0;
+  j["repeats"] = runs.size();
+  j["spread"] = {{"wall_seconds", to_json(spread(wall))},
+                 {"box2d_only_seconds", to_json(spread(box2d))},
+                 {"step_over_box2d", to_json(spread(ratio))}};
   j["peak_rss_bytes"] = r.peak_rss_bytes;
   j["peak_rss_bytes_per_robot"] = r.robots > 0 ? r.peak_rss_bytes / r.robots : 0;
   j["exited"] = r.exited;

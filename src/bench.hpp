@@ -53,7 +53,9 @@ BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool
 // The command log's bytes at most for `steps` steps of the scene, which the command line bounds.
 double bench_memory_bytes(const Scene& scene, long steps);
 
-// The result as one JSON object.
-std::string to_json(const Scene& scene, const BenchResult& r);
+// Repeated benches of one scene as one JSON object: the run of median wall time in full (its stages),
+// with the median, minimum and maximum over the runs of the wall time, Box2D alone and their ratio (taken
+// run by run, so that it holds while the machine's speed drifts).
+std::string to_json(const Scene& scene, const std::vector<BenchResult>& runs);
 
 }  // namespace tubeswarm

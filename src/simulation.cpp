@@ -144,12 +144,21 @@ void apply_control(const Scene&, State& state) {
   for (int i : state.active) state.physics->set_velocity(i, state.vel.col(i));
 }
 
+namespace {
+
+// The step's end: the clock advanced, the bodies' positions read back.
+void read_positions(const Scene& scene, State& state) {
+  ++state.step;
+  state.time = static_cast<double>(state.step) * scene.simulation.dt;
+  for (int i : state.active) state.pos.col(i) = state.physics->position(i);
+}
+
+}  // namespace
+
 void step_physics(const Scene& scene, State& state) {
   const SimulationParams& sim = scene.simulation;
   state.physics->step(sim.dt, sim.velocity_iterations, sim.position_iterations);
-  ++state.step;
-  state.time = static_cast<double>(state.step) * sim.dt;
-  for (int i : state.active) state.pos.col(i) = state.physics->position(i);
+  read_positions(scene, state);
 }
 
 void remove_exits(const Scene& scene, State& state) {
@@ -201,7 +210,9 @@ void watch_safety(const Scene& scene, State& state) {
   state.envelope.end_step(state.step);
 }
 
-void record_metrics(const Scene& scene, State& state) {
+namespace {
+
+void record_metrics_on(const Scene& scene, State& state, int threads) {
   // Nearest neighbours and wall distances every step, so the minima miss no step. d_t bounds the
   // Euclidean wall distance from above, so the smallest d_t caps every robot's wall search; so does
   // r_s + margin, below which watch_safety needs each robot's exact distance: the larger of the two.
@@ -209,7 +220,7 @@ void record_metrics(const Scene& scene, State& state) {
   double section_min = INFINITY;
   for (int i : state.active) section_min = std::min(section_min, scene.tube.wall_gap(state.coord[i]));
   const double wall_limit = std::max(section_min, scene.robots.safety_radius + scene.safety.margin);
-  parallel_for(state.threads, state.active.size(), [&](size_t k) {
+  parallel_for(threads, state.active.size(), [&](size_t k) {
     const int i = state.active[k];
     state.scratch_nearest[i] = state.grid.nearest_distance(i);
     state.scratch_wall[i] = scene.walls.distance(state.pos.col(i), wall_limit);
@@ -238,14 +249,32 @@ void record_metrics(const Scene& scene, State& state) {
   const double h = scene.controller.h;
   state.density_grid.build(state.pos, state.active, 0.5 * kErrorCutoff * h);
   row.density_l2_error =
-      density_l2_error(scene.tube, region, state.active, h, state.density_grid, state.threads, state.scratch_error);
+      density_l2_error(scene.tube, region, state.active, h, state.density_grid, threads, state.scratch_error);
   row.contacts_robot_robot = state.contacts_robot_robot;
   row.contacts_robot_wall = state.contacts_robot_wall;
   state.metrics_totals.add(row, scene.output.amd_window_start);
   state.rows.push_back(row);
 }
 
-void step(const Scene& scene, State& state) {
+}  // namespace
+
+void record_metrics(const Scene& scene, State& state) { record_metrics_on(scene, state, state.threads); }
+
+namespace {
+
+// The stages that read the step's outcome without changing its course: the metrics, then the safety watch.
+void observe(const Scene& scene, State& state, int threads) {
+  State::StageSeconds& t = state.stage_seconds;
+  timed(t.metrics, [&] { record_metrics_on(scene, state, threads); });
+  timed(t.safety, [&] { watch_safety(scene, state); });
+  state.observation_pending = false;
+}
+
+// One step; with `overlap`, the previous step's pending observation runs beside Box2D's step, and this
+// step's is left pending. It reads positions, coordinates, the active set, the time and the contact counts,
+// none of which changes before Box2D's step has ended; everything it writes (its grids, minima, rows,
+// envelope and stalls) no stage before then reads.
+void advance(const Scene& scene, State& state, bool overlap) {
   State::StageSeconds& t = state.stage_seconds;
   auto coord = [&](int i) { return state.coord[i].l + state.coord[i].lambda; };
   timed(t.projection, [&] { project_robots(scene, state); });
@@ -263,23 +292,56 @@ void step(const Scene& scene, State& state) {
       !all_finite(state, "control", "its commanded velocity is not finite", [&](int i) { return state.vel.col(i).sum(); }))
     return;  // before Box2D sees it
   timed(t.control, [&] { apply_control(scene, state); });
-  timed(t.physics, [&] { step_physics(scene, state); });
+  const SimulationParams& sim = scene.simulation;
+  auto box2d = [&] { timed(t.physics, [&] { state.physics->step(sim.dt, sim.velocity_iterations, sim.position_iterations); }); };
+  if (state.observation_pending)
+    parallel_pair(box2d, [&] { observe(scene, state, 1); });  // one core each
+  else
+    box2d();
+  timed(t.physics, [&] { read_positions(scene, state); });
   if (!all_finite(state, "physics", "its position after the Box2D step is not finite", [&](int i) { return state.pos.col(i).sum(); }))
     return;
   timed(t.projection, [&] { remove_exits(scene, state); });
   timed(t.contacts, [&] { record_contacts(scene, state); });
-  timed(t.metrics, [&] { record_metrics(scene, state); });
-  timed(t.safety, [&] { watch_safety(scene, state); });
+  if (overlap)
+    state.observation_pending = true;
+  else
+    observe(scene, state, state.threads);
+}
+
+}  // namespace
+
+void step(const Scene& scene, State& state) {
+  settle(scene, state);
+  advance(scene, state, false);
+}
+
+void step_overlapped(const Scene& scene, State& state) {
+  // Handing work to a second thread costs tens of microseconds a step on these machines: worth it only
+  // for swarms whose metrics take longer (the threshold of the per-robot stages; docs/performance.md).
+  advance(scene, state, state.threads >= 2 && state.active.size() >= kParallelThreshold);
+}
+
+void settle(const Scene& scene, State& state) {
+  if (state.observation_pending) observe(scene, state, state.threads);
 }
 
 RunOutcome run(const Scene& scene, State& state, const std::function<bool(State&)>& keep_going) {
   const long steps = scene.total_steps();
+  RunOutcome outcome = RunOutcome::Completed;
   while (state.step < steps) {
-    if (keep_going && !keep_going(state)) return RunOutcome::Stopped;
-    step(scene, state);
-    if (state.fault.raised) return RunOutcome::Fault;
+    if (keep_going && !keep_going(state)) {
+      outcome = RunOutcome::Stopped;
+      break;
+    }
+    step_overlapped(scene, state);
+    if (state.fault.raised) {
+      outcome = RunOutcome::Fault;
+      break;
+    }
   }
-  return RunOutcome::Completed;
+  settle(scene, state);
+  return outcome;
 }
 
 }  // namespace tubeswarm

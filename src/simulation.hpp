@@ -25,13 +25,20 @@ void watch_safety(const Scene& scene, State& state);      // the envelope's brea
 // Advances the state by one step of scene.simulation.dt.
 void step(const Scene& scene, State& state);
 
+// The same step, but the step's metrics and safety watch are left pending, and computed during the next
+// step's Box2D step on a second thread, which they do not depend on (with state.threads >= 2 and at least
+// kParallelThreshold robots; otherwise it is step()). The results are step()'s, bit for bit, once settle() has computed what is still pending: a
+// caller reads the state's metrics only after settle().
+void step_overlapped(const Scene& scene, State& state);
+void settle(const Scene& scene, State& state);
+
 enum class RunOutcome {
   Completed,  // the duration was reached
   Stopped,    // keep_going said stop (an interrupt)
   Fault,      // a robot's state became non-finite: state.fault says where
 };
 
-// Steps until the duration is reached, keep_going returns false, or a fault is raised.
+// Steps (overlapped) until the duration is reached, keep_going returns false, or a fault is raised; settled.
 // keep_going may take what it needs of the state (RunFiles::drain) before each step.
 RunOutcome run(const Scene& scene, State& state, const std::function<bool(State&)>& keep_going = {});
 

@@ -70,6 +70,7 @@ struct State {
   MetricsTotals metrics_totals;  // over every row
   std::unique_ptr<PhysicsWorld> physics;
   int threads = 1;               // resolved from scene.simulation.threads
+  bool observation_pending = false;  // step_overlapped left this step's metrics and safety watch to do
 
   // Wall time spent in each stage so far [s] (tubeswarm bench reports it).
   struct StageSeconds {

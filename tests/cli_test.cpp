@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
 
@@ -189,6 +190,27 @@ TEST(Cli, BenchPrintsOneJsonObjectWithStageTimesBox2DAloneAndMemory) {
     EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
   EXPECT_EQ(r.output.find('\n'), r.output.size() - 1);  // one line
   EXPECT_EQ(test::run_tubeswarm("bench " + test::source_path("scenes/paper_narrow.yaml") + " --robots 26").status, 2);
+}
+
+TEST(Cli, BenchRepeatsAndGivesTheMedianMinimumAndMaximum) {
+  const test::CommandResult r = test::run_tubeswarm("bench " + test::source_path("scenes/paper_narrow.yaml") +
+                                                    " --steps 20 --threads 1 --repeat 5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["repeats"], 5);
+  for (const char* figure : {"wall_seconds", "box2d_only_seconds", "step_over_box2d"}) {
+    const nlohmann::json& s = j["spread"][figure];
+    EXPECT_GT(s["min"].get<double>(), 0.0) << figure;
+    EXPECT_LE(s["min"].get<double>(), s["median"].get<double>()) << figure;
+    EXPECT_LE(s["median"].get<double>(), s["max"].get<double>()) << figure;
+  }
+  // With an odd count the median is one of the runs: the run reported in full.
+  EXPECT_EQ(j["wall_seconds"].get<double>(), j["spread"]["wall_seconds"]["median"].get<double>());
+  for (const char* bad : {"0", "101", "2.5", "x"}) {
+    const auto refused = test::run_tubeswarm("bench " + test::source_path("scenes/paper_narrow.yaml") + " --repeat " + bad);
+    EXPECT_EQ(refused.status, 2) << bad;
+    EXPECT_NE(refused.output.find("--repeat"), std::string::npos) << refused.output;
+  }
 }
 
 // The 64 MB cap holds for files that never end: devices, and a pipe that keeps on giving.

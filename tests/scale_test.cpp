@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "metrics.hpp"
+#include "safety.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
 
@@ -93,6 +95,27 @@ TEST(FastPaths, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_TRUE((one.pos.array() == two.pos.array()).all());
   EXPECT_TRUE((one.vel.array() == two.vel.array()).all());
   EXPECT_EQ(metrics_csv(one.rows), metrics_csv(two.rows));
+}
+
+// run() computes each step's metrics and safety watch during the next step's Box2D step, on a second
+// thread: the same rows, minima and events as step() computing them in place.
+TEST(FastPaths, MetricsBesideBox2DEqualMetricsInPlace) {
+  const Scene scene = test::scene_from(
+      "tube:\n  curve:\n    - line: {from: [0, 0], to: [120, 0]}\n"
+      "  radius: {piecewise: [{at: 0, r: 40}, {at: 70, r: 40}, {at: 90, r: 20}]}\n"
+      "robots:\n  placement:\n    - grid: {origin: [2, -32], rows: 50, columns: 50, spacing: 1.3}\n"
+      "controller: {h: 1}\nsimulation: {duration: 1, threads: 2}\noutput: {every: 5}\n");
+  State in_place = initial_state(scene), beside = initial_state(scene);
+  while (in_place.step < scene.total_steps()) step(scene, in_place);
+  EXPECT_EQ(run(scene, beside), RunOutcome::Completed);
+  EXPECT_FALSE(beside.observation_pending);
+  EXPECT_EQ(metrics_csv(in_place.rows), metrics_csv(beside.rows));
+  EXPECT_EQ(in_place.rows.size(), 21u);
+  EXPECT_EQ(in_place.min_robot_distance, beside.min_robot_distance);
+  EXPECT_EQ(in_place.min_wall_distance, beside.min_wall_distance);
+  EXPECT_EQ(violations_csv_rows(in_place.envelope.events()), violations_csv_rows(beside.envelope.events()));
+  EXPECT_EQ(in_place.envelope.closed_count(), beside.envelope.closed_count());
+  EXPECT_EQ(in_place.stage_seconds.metrics > 0.0, beside.stage_seconds.metrics > 0.0);
 }
 
 }  // namespace

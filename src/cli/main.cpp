@@ -66,6 +66,7 @@ void install_stop_handlers() {
 constexpr double kProgressSeconds = 0.5;  // [s] between progress updates on a terminal
 
 constexpr long kMaxBenchSteps = 1'000'000'000;
+constexpr long kMaxBenchRepeats = 100;
 constexpr double kMaxBenchBytes = 4e9;  // the command log bench replays through Box2D alone
 
 // A whole number given to a flag, from lo to hi; a located error otherwise.
@@ -442,13 +443,16 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--threads", run_opts.threads, "Threads for the per-robot stages (0: every core; results do not depend on it)");
 
   SceneOptions bench_opts;
-  std::optional<std::string> bench_steps, bench_robots;
+  std::optional<std::string> bench_steps, bench_robots, bench_repeat;
   CLI::App* bench_cmd = app.add_subcommand(
       "bench", "Time a scene without rendering; print one JSON object (stage times, Box2D alone, memory)");
   add_scene_options(*bench_cmd, bench_opts);
   bench_cmd->add_option("--steps", bench_steps, "Steps to time (default: the scene's whole duration)");
   bench_cmd->add_option("--threads", bench_opts.threads, "Threads for the per-robot stages (0: every core)");
   bench_cmd->add_option("--robots", bench_robots, "Keep only the scene's first N robots (robots.limit)");
+  bench_cmd->add_option("--repeat", bench_repeat,
+                        "Time the steps this many times, each from t = 0 (default 3): the JSON gives the median run "
+                        "and the median, minimum and maximum of the times");
 
   SceneOptions render_opts;
   RenderOptions render_flags;
@@ -541,6 +545,7 @@ int main(int argc, char** argv) {
     }
     if (*bench_cmd) {
       const long steps = bench_steps ? whole_number("--steps", *bench_steps, 1, kMaxBenchSteps) : 0;
+      const long repeats = bench_repeat ? whole_number("--repeat", *bench_repeat, 1, kMaxBenchRepeats) : 3;
       const Scene scene = load_scene_shown(bench_opts.scene, bench_opts.all_overrides());
       if (const double bytes = bench_memory_bytes(scene, steps); bytes > kMaxBenchBytes)
         throw SceneError(bench_steps ? "command line (--steps " + *bench_steps + ")" : scene.source, "",
@@ -549,18 +554,22 @@ int main(int argc, char** argv) {
                              std::to_string(static_cast<long>(bytes / 1e9)) + " GB of commands for the Box2D-only "
                              "replay, more than the " + std::to_string(static_cast<long>(kMaxBenchBytes / 1e9)) +
                              " GB a bench may: expected fewer --steps");
-      const BenchResult report = bench_scene(scene, steps, [] { return stop_signal == 0; });
-      if (report.fault) {
-        std::cerr << "tubeswarm: " << scene.source << ": the bench stopped at step " << report.steps
-                  << ": a robot's state became non-finite (tubeswarm run says where)\n";
-        return kRuntimeFault;
+      std::vector<BenchResult> runs;
+      for (long k = 0; k < repeats; ++k) {
+        runs.push_back(bench_scene(scene, steps, [] { return stop_signal == 0; }));
+        const BenchResult& report = runs.back();
+        if (report.fault) {
+          std::cerr << "tubeswarm: " << scene.source << ": the bench stopped at step " << report.steps
+                    << ": a robot's state became non-finite (tubeswarm run says where)\n";
+          return kRuntimeFault;
+        }
+        if (stop_signal != 0) {
+          std::cerr << "tubeswarm: bench stopped by " << (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") << " after "
+                    << report.steps << " steps of run " << k + 1 << " of " << repeats << "; no figures printed\n";
+          return 128 + stop_signal;
+        }
       }
-      if (stop_signal != 0) {
-        std::cerr << "tubeswarm: bench stopped by " << (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") << " after "
-                  << report.steps << " steps; no figures printed\n";
-        return 128 + stop_signal;
-      }
-      std::cout << to_json(scene, report) << "\n";
+      std::cout << to_json(scene, runs) << "\n";
       return 0;
     }
     if (*validate_cmd) {
