@@ -174,33 +174,30 @@ Walls::Nearest Walls::nearest(const Vec2& p, Side side, double limit) const {
 }
 
 double Walls::distance(const Vec2& p, double limit) const {
-  double best = limit;
-  auto scan = [&](int x0, int x1, int y0, int y1, bool ring_only, int cx, int cy, int r) {
-    for (int y = std::max(0, y0); y <= std::min(ny_ - 1, y1); ++y)
-      for (int x = std::max(0, x0); x <= std::min(nx_ - 1, x1); ++x) {
-        if (ring_only && std::abs(x - cx) != r && std::abs(y - cy) != r) continue;
-        const size_t c = static_cast<size_t>(y) * nx_ + x;
-        for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-          const Segment& s = segments_[cell_items_[k]];
-          if (s.side >= 0) best = std::min(best, segment_distance(p, s.a, s.b));
-        }
-      }
+  // The least squared distance, one square root at the end: sqrt is monotone and correctly rounded, so
+  // sqrt(min d^2) is min sqrt(d^2), bit for bit.
+  double best2 = INFINITY;
+  auto visit = [&](const Segment& s) {
+    if (s.side >= 0) best2 = std::min(best2, (p - closest_on_segment(p, s.a, s.b)).squaredNorm());
   };
   if (std::isfinite(limit)) {
     // Only cells that meet the square of half-side `limit` around p can hold anything nearer.
-    for_segments_near(p, limit, [&](const Segment& s) {
-      if (s.side >= 0) best = std::min(best, segment_distance(p, s.a, s.b));
-    });
-    return best;
+    for_segments_near(p, limit, visit);
+    return std::min(limit, std::sqrt(best2));
   }
   // Ring search: cells at Chebyshev ring r + 1 are at least r cells away from p.
   const auto [cx, cy] = cell_of(p);
   const double outside = (p - p.cwiseMax(origin_).cwiseMin(origin_ + cell_ * Vec2(nx_, ny_))).norm();
   for (int r = 0; r <= std::max(nx_, ny_); ++r) {
-    scan(cx - r, cx + r, cy - r, cy + r, true, cx, cy, r);
-    if (best <= outside + r * cell_) break;
+    for (int y = std::max(0, cy - r); y <= std::min(ny_ - 1, cy + r); ++y)
+      for (int x = std::max(0, cx - r); x <= std::min(nx_ - 1, cx + r); ++x) {
+        if (std::abs(x - cx) != r && std::abs(y - cy) != r) continue;  // the ring only
+        const size_t c = static_cast<size_t>(y) * nx_ + x;
+        for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) visit(segments_[cell_items_[k]]);
+      }
+    if (std::sqrt(best2) <= outside + r * cell_) break;
   }
-  return best;
+  return std::sqrt(best2);
 }
 
 bool Walls::adjacent(const Segment& s, const Segment& t) const {
