@@ -1,6 +1,7 @@
 #include "curve.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 
@@ -81,6 +82,27 @@ double CurvePiece::u_at(double s) const {
   return u;
 }
 
+std::pair<Vec2, Vec2> CurvePiece::bounds() const {
+  switch (kind_) {
+    case Kind::Line:
+      return {c_[0].cwiseMin(c_[0] + c_[1]), c_[0].cwiseMax(c_[0] + c_[1])};
+    case Kind::Arc:
+      return {c_[0] - Vec2(radius_, radius_), c_[0] + Vec2(radius_, radius_)};
+    case Kind::Cubic: {
+      // The power basis' control points: P0 = c0, P1 = c0 + c1/3, P2 = c0 + 2 c1/3 + c2/3, P3 = c0 + c1 + c2 + c3.
+      const std::array<Vec2, 4> control = {c_[0], c_[0] + c_[1] / 3.0, c_[0] + (2.0 * c_[1] + c_[2]) / 3.0,
+                                           c_[0] + c_[1] + c_[2] + c_[3]};
+      Vec2 lo = control[0], hi = control[0];
+      for (const Vec2& q : control) {
+        lo = lo.cwiseMin(q);
+        hi = hi.cwiseMax(q);
+      }
+      return {lo, hi};
+    }
+  }
+  return {c_[0], c_[0]};
+}
+
 CurveFrame CurvePiece::frame(double s) const {
   CurveFrame f{};
   switch (kind_) {
@@ -145,10 +167,26 @@ CurveFrame Curve::frame(double l) const {
 std::optional<double> Curve::first_crossing(int axis, double value) const {
   const int n = std::max(1, static_cast<int>(std::ceil(length_ / kCrossingStep)));
   const double step = length_ / n;
+  // Pieces wholly on one side of `value` (by their boxes, with room for rounding): no sample inside one
+  // changes sign, so none is evaluated there. Only signs decide the scan and the bisection, so the bracket
+  // found, and the result, are the plain scan's, bit for bit.
+  std::vector<int> side(pieces_.size());  // -1 below, +1 above, 0 may cross
+  for (size_t i = 0; i < pieces_.size(); ++i) {
+    const auto [lo, hi] = pieces_[i].bounds();
+    const double margin = 1e-9 * (1.0 + std::abs(lo[axis]) + std::abs(hi[axis]) + std::abs(value));
+    side[i] = hi[axis] < value - margin ? -1 : lo[axis] > value + margin ? 1 : 0;
+  }
   double a = 0.0, fa = point(0.0)[axis] - value;
   if (fa == 0.0) return 0.0;
+  size_t piece = 0;
   for (int k = 1; k <= n; ++k) {
     double b = k * step;
+    while (piece + 1 < pieces_.size() && starts_[piece + 1] <= b) ++piece;
+    const double end = piece + 1 < pieces_.size() ? starts_[piece + 1] : length_;
+    if (b > starts_[piece] && b < end && side[piece] != 0 && (fa < 0.0) == (side[piece] < 0)) {
+      a = b;  // fb has fa's sign
+      continue;
+    }
     const double fb = point(b)[axis] - value;
     if (fb == 0.0) return b;
     if ((fa < 0.0) != (fb < 0.0)) {

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "geometry.hpp"
@@ -29,6 +30,9 @@ class CurvePiece {
   double length() const { return length_; }
   // Frame at arc length s in [0, length()] from the piece's start.
   CurveFrame frame(double s) const;
+  // A box holding every point of the piece: the segment's, the whole circle's for an arc, the control
+  // polygon's for a cubic (a Bezier curve lies in the hull of its control points).
+  std::pair<Vec2, Vec2> bounds() const;
 
  private:
   enum class Kind { Line, Arc, Cubic };

@@ -1,6 +1,8 @@
 #include "curve.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -93,6 +95,53 @@ TEST(Curve, FirstCrossingFindsTheFirstOfSeveral) {
   ASSERT_TRUE(l);
   EXPECT_NEAR(*l, M_PI / 2, 1e-9);
   EXPECT_FALSE(c.first_crossing(0, 5.0));
+}
+
+// The scan that first_crossing skips ahead of: every 1 cm sample, then 60 bisections of the first bracket.
+std::optional<double> plain_first_crossing(const Curve& c, int axis, double value) {
+  const int n = std::max(1, static_cast<int>(std::ceil(c.length() / 0.01)));
+  const double step = c.length() / n;
+  double a = 0.0, fa = c.point(0.0)[axis] - value;
+  if (fa == 0.0) return 0.0;
+  for (int k = 1; k <= n; ++k) {
+    double b = k * step;
+    const double fb = c.point(b)[axis] - value;
+    if (fb == 0.0) return b;
+    if ((fa < 0.0) != (fb < 0.0)) {
+      for (int it = 0; it < 60; ++it) {
+        const double m = 0.5 * (a + b), fm = c.point(m)[axis] - value;
+        if ((fa < 0.0) == (fm < 0.0)) {
+          a = m;
+          fa = fm;
+        } else {
+          b = m;
+        }
+      }
+      return 0.5 * (a + b);
+    }
+    a = b;
+    fa = fb;
+  }
+  return std::nullopt;
+}
+
+TEST(Curve, FirstCrossingSkipsPiecesAwayFromTheValueAndFindsWhatTheFullScanFinds) {
+  std::vector<CurvePiece> pieces = spline_y_of_x({{0, 0}, {10, 1}, {20, -1}, {30, 0}}, 0.0, 0.0);
+  pieces.push_back(CurvePiece::line({30, 0}, {50, 0}));
+  pieces.push_back(CurvePiece::arc({50, 5}, 5.0, -M_PI / 2, M_PI));  // up and back to x = 50 at y = 10
+  pieces.push_back(CurvePiece::line({50, 10}, {20, 10}));
+  const Curve c(pieces, false);
+  int found = 0;
+  for (int axis : {0, 1})
+    for (double value = -3.0; value <= 57.0; value += 0.37) {
+      const auto fast = c.first_crossing(axis, value), plain = plain_first_crossing(c, axis, value);
+      ASSERT_EQ(fast.has_value(), plain.has_value()) << axis << " " << value;
+      if (!fast) continue;
+      EXPECT_EQ(*fast, *plain) << axis << " " << value;  // the same bits
+      ++found;
+    }
+  EXPECT_GT(found, 100);
+  EXPECT_EQ(*c.first_crossing(0, 50.0), *plain_first_crossing(c, 0, 50.0));  // at a piece boundary
 }
 
 }  // namespace
