@@ -64,6 +64,11 @@ Vec2 Tube::upper_wall(double l) const {
   return f.point + r_u(l).value * f.normal;
 }
 
+Tube::SectionEnds Tube::section_ends(double l) const {
+  const CurveFrame f = frame(l);
+  return {f.point - r_d(l).value * f.normal, f.point + r_u(l).value * f.normal};
+}
+
 Vec2 Tube::lower_wall(double l) const {
   const CurveFrame f = frame(l);
   return f.point - r_d(l).value * f.normal;

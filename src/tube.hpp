@@ -48,6 +48,11 @@ class Tube {
   Jet r_c(double l) const;  // (r_u + r_d) / 2, the flow capacity sigma(l)
   Vec2 upper_wall(double l) const;  // p_u(l)
   Vec2 lower_wall(double l) const;  // p_d(l)
+  // Both ends of the cross-section C(l), p_d(l) and p_u(l), from one frame (the same values as above).
+  struct SectionEnds {
+    Vec2 lower, upper;
+  };
+  SectionEnds section_ends(double l) const;
 
   // Curvilinear coordinates of p: Newton from l_guess (warm start), with a global search as fallback.
   TubeLocation locate(const Vec2& p, double l_guess) const;

@@ -68,13 +68,12 @@ void simplify_wall(const Tube& tube, const std::vector<double>& l, const std::ve
 Walls::Walls(const Tube& tube) : closed_(tube.closed()) {
   std::vector<double>& lu = upper_l_;
   std::vector<double>& ld = lower_l_;
-  // Both walls from one frame per fine sample: p_u = C + r_u n, p_d = C - r_d n.
   const std::vector<double> l = tube.samples(kWallStep);
   std::vector<Vec2> fine_upper(l.size()), fine_lower(l.size());
   for (size_t k = 0; k < l.size(); ++k) {
-    const CurveFrame f = tube.frame(l[k]);
-    fine_upper[k] = f.point + tube.r_u(l[k]).value * f.normal;
-    fine_lower[k] = f.point - tube.r_d(l[k]).value * f.normal;
+    const Tube::SectionEnds ends = tube.section_ends(l[k]);  // both walls from one frame
+    fine_upper[k] = ends.upper;
+    fine_lower[k] = ends.lower;
   }
   simplify_wall(tube, l, fine_upper, upper_, lu);
   simplify_wall(tube, l, fine_lower, lower_, ld);

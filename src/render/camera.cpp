@@ -61,8 +61,9 @@ View Camera::view(const Scene& scene, const State& state, const OccupiedRegion& 
   Bounds b;
   for (int k = 0; k <= kRegionSamples; ++k) {
     const double l = region.l_b + (region.l_f - region.l_b) * k / kRegionSamples;
-    b.add(scene.tube.upper_wall(l));
-    b.add(scene.tube.lower_wall(l));
+    const Tube::SectionEnds ends = scene.tube.section_ends(l);
+    b.add(ends.upper);
+    b.add(ends.lower);
   }
   for (int i : state.active) b.add(state.pos.col(i));
   const Vec2 middle = 0.5 * (b.lo + b.hi);

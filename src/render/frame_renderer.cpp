@@ -280,7 +280,8 @@ FrameRenderer::FrameRenderer(const Scene& scene, int width, int height, const st
   std::vector<float> strip;
   for (double l : ls) {
     const float rc = static_cast<float>(tube.r_c(l).value);
-    for (const Vec2& p : {tube.lower_wall(l), tube.upper_wall(l)})
+    const Tube::SectionEnds ends = tube.section_ends(l);
+    for (const Vec2& p : {ends.lower, ends.upper})
       strip.insert(strip.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(l), rc});
   }
   g.interior_vertices = static_cast<GLsizei>(strip.size() / 4);
@@ -435,9 +436,13 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
     const int steps = std::max(2, static_cast<int>(std::ceil((n.to - n.from) / (4 * px))));
     for (int k = 0; k < steps; ++k) {
       const double a = n.from + (n.to - n.from) * k / steps, b = n.from + (n.to - n.from) * (k + 1) / steps;
-      under.quad(tube.lower_wall(a), tube.lower_wall(b), tube.upper_wall(b), tube.upper_wall(a), kNarrowShade);
+      const Tube::SectionEnds at_a = tube.section_ends(a), at_b = tube.section_ends(b);
+      under.quad(at_a.lower, at_b.lower, at_b.upper, at_a.upper, kNarrowShade);
     }
-    for (double l : {n.from, n.to}) under.segment(tube.lower_wall(l), tube.upper_wall(l), kCurveWidth * px, kNarrowEdge);
+    for (double l : {n.from, n.to}) {
+      const Tube::SectionEnds ends = tube.section_ends(l);
+      under.segment(ends.lower, ends.upper, kCurveWidth * px, kNarrowEdge);
+    }
   }
   const Colour curve = r.layer == DensityLayer::Density ? kCurveOnField : kCurveOnPlain;
   const double dash = kDash * px, gap = kGap * px;
@@ -454,8 +459,9 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
     under.segment(scene_.walls.upper().back(), scene_.walls.upper().front(), kWallWidth * px, kWall);
     under.segment(scene_.walls.lower().back(), scene_.walls.lower().front(), kWallWidth * px, kWall);
   } else {
-    under.segment(tube.lower_wall(0.0), tube.upper_wall(0.0), kMarkWidth * px, kEntrance);
-    under.segment(tube.lower_wall(tube.length()), tube.upper_wall(tube.length()), kMarkWidth * px, kExit);
+    const Tube::SectionEnds entrance = tube.section_ends(0.0), way_out = tube.section_ends(tube.length());
+    under.segment(entrance.lower, entrance.upper, kMarkWidth * px, kEntrance);
+    under.segment(way_out.lower, way_out.upper, kMarkWidth * px, kExit);
   }
   g.draw_batch(under, world);
 
