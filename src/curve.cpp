@@ -66,8 +66,12 @@ double CurvePiece::u_at(double s) const {
   // Cell holding s; a cubic Hermite guess of u(s) from du/ds = 1/|p'(u)| at the cell's ends; then Newton
   // on s(u) = s with ds/du = |p'(u)| (each step squares the error of the already close guess).
   const double du = 1.0 / kArcLengthCells;
-  const auto it = std::upper_bound(table_s_.begin(), table_s_.end(), s);
-  const int k = std::clamp(static_cast<int>(it - table_s_.begin()) - 1, 0, kArcLengthCells - 1);
+  // The last cell whose start is at most s (the first if none is), found from the cell s would be in at
+  // uniform speed: the speed varies little along a piece, so a step or two at most.
+  const double guess = s / length_ * kArcLengthCells;
+  int k = guess > 0.0 ? static_cast<int>(std::min(guess, kArcLengthCells - 1.0)) : 0;
+  while (k > 0 && table_s_[k] > s) --k;
+  while (k < kArcLengthCells - 1 && table_s_[k + 1] <= s) ++k;
   const double u0 = k * du, s0 = table_s_[k], h = table_s_[k + 1] - s0;
   if (h <= 0.0) return u0;
   const double t = std::clamp((s - s0) / h, 0.0, 1.0);

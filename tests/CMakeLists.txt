@@ -4,6 +4,7 @@ include(GoogleTest)
 # One file per source file (and per scenario); all of them in one executable, which links once.
 add_executable(tubeswarm_tests
   barrier_test.cpp
+  box2d_timer_test.cpp
   camera_test.cpp
   cli_test.cpp
   colour_map_test.cpp

@@ -2,6 +2,7 @@
 #include <cstring>
 #include <filesystem>
 #include <regex>
+#include <sstream>
 
 #include <algorithm>
 
@@ -110,6 +111,52 @@ TEST(Determinism, OutputsAreByteIdenticalOnOneAndTwoThreads) {
   EXPECT_EQ(test::read_file(dir / "1" / "metrics.csv"), test::read_file(dir / "2" / "metrics.csv"));
   EXPECT_EQ(without_wall_seconds(test::read_file(dir / "1" / "summary.json")),
             without_wall_seconds(test::read_file(dir / "2" / "summary.json")));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tubeswarm
+
+namespace tubeswarm {
+namespace {
+
+// SHA-256 of `text`, by coreutils' sha256sum.
+std::string sha256(const std::string& text, const std::filesystem::path& scratch) {
+  const std::string file = test::write_file(scratch, text);
+  const test::CommandResult r = test::run_shell("sha256sum '" + file + "'");
+  EXPECT_EQ(r.status, 0) << r.output;
+  return r.output.substr(0, 64);
+}
+
+// summary.json without the lines that belong to the machine and the checkout, not to the run: its wall time
+// and the scene's path as given on the command line.
+std::string without_machine_lines(const std::string& json) {
+  std::istringstream in(json);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.find("\"wall_seconds\"") == std::string::npos && line.find("\"source\"") == std::string::npos)
+      out += line + '\n';
+  return out;
+}
+
+// Pinned hashes, in the manner of Box2D's test_determinism: the paper scenario's outputs must be these bits
+// on every run, thread count, commit and compiler (g++ -O3 here, clang -O1 in the sanitizer build). They
+// change only on purpose, in a commit that says why (docs/performance.md, "Outputs, bit for bit").
+constexpr const char* kPaperMetricsSha256 = "ad63cf5cbcbf3286dea4e0616067a46d4c3746d6471f767cecabfde3dfe9a445";
+constexpr const char* kPaperSummarySha256 = "66cb3cdba7613ce5b5d2fd668979a287ae3b14afe39ea96f7cad945247957f02";
+
+TEST(Determinism, ThePaperScenarioGivesItsPinnedHashesOnOneAndTwoThreads) {
+  const fs::path dir = test::temp_dir("pinned");
+  for (const char* threads : {"1", "2"}) {
+    const fs::path out = dir / threads;
+    const test::CommandResult r = test::run_tubeswarm(
+        "run " + test::source_path("scenes/paper_narrow.yaml") + " -q --threads " + threads + " --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(sha256(test::read_file(out / "metrics.csv"), dir / "hashed"), kPaperMetricsSha256)
+        << "metrics.csv on " << threads << " thread(s)";
+    EXPECT_EQ(sha256(without_machine_lines(test::read_file(out / "summary.json")), dir / "hashed"), kPaperSummarySha256)
+        << "summary.json (without wall_seconds and source) on " << threads << " thread(s)";
+  }
   fs::remove_all(dir);
 }
 
