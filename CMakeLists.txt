@@ -46,6 +46,7 @@ add_library(tubeswarm_core SHARED
   src/barrier.cpp
   src/box2d_timer.cpp
   src/bench.cpp
+  src/contact_recorder.cpp
   src/contacts.cpp
   src/controller.cpp
   src/curve.cpp
@@ -53,13 +54,17 @@ add_library(tubeswarm_core SHARED
   src/expression.cpp
   src/interrupt.cpp
   src/metrics.cpp
+  src/metrics_rows.cpp
   src/neighbors.cpp
   src/output.cpp
   src/physics.cpp
   src/scene.cpp
   src/scene_loader.cpp
   src/preflight.cpp
+  src/robot_model.cpp
+  src/run.cpp
   src/programs.cpp
+  src/regularity.cpp
   src/safety.cpp
   src/simulation.cpp
   src/swarm.cpp
@@ -70,8 +75,8 @@ add_library(tubeswarm_core SHARED
 )
 target_include_directories(tubeswarm_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tubeswarm_core
-  PUBLIC Eigen3::Eigen box2d::box2d $<$<TARGET_EXISTS:OpenMP::OpenMP_CXX>:OpenMP::OpenMP_CXX>
-  PRIVATE yaml-cpp PkgConfig::LIBYAML muparser::muparser nlohmann_json::nlohmann_json)
+  PUBLIC Eigen3::Eigen $<$<TARGET_EXISTS:OpenMP::OpenMP_CXX>:OpenMP::OpenMP_CXX>
+  PRIVATE box2d::box2d yaml-cpp PkgConfig::LIBYAML muparser::muparser nlohmann_json::nlohmann_json)
 # -fno-semantic-interposition: calls within the library bind directly, as they would in a static one.
 # -ftls-model=initial-exec: its thread_local scratch is reached without a __tls_get_addr call (2 % of the
 # paper's run); sound because the library is always loaded with the executable, never dlopen'ed.

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "robot_model.hpp"
+#include "run.hpp"
 #include "simulation.hpp"
 
 namespace tubeswarm {
@@ -28,12 +30,14 @@ long peak_rss_bytes() {
 
 void CommandLog::record(const Scene& scene, const State& state) {
   Step step;
-  step.velocities.reserve(state.active.size());
+  step.motions.reserve(state.active.size());
   for (int i = 0; i < scene.robot_count(); ++i) {
     // In the tube during this step: still there, or left at its end.
     const bool left_now = state.exit_time[i] == state.time;
     if (!std::isnan(state.exit_time[i]) && !left_now) continue;
-    step.velocities.emplace_back(i, b2Vec2(static_cast<float>(state.vel(0, i)), static_cast<float>(state.vel(1, i))));
+    const BodyMotion m = body_motion(scene.robots, RobotCommand{state.vel.col(i)});
+    step.motions.push_back({i, static_cast<float>(m.velocity.x()), static_cast<float>(m.velocity.y()),
+                            static_cast<float>(m.turn_rate)});
     if (left_now) step.leaving.push_back(i);
   }
   steps_.push_back(std::move(step));
@@ -44,7 +48,7 @@ double CommandLog::replay(const Scene& scene) const {
   const SimulationParams& sim = scene.simulation;
   const auto start = std::chrono::steady_clock::now();
   for (const Step& step : steps_) {
-    for (const auto& [i, v] : step.velocities) world.set_velocity(i, Vec2(v.x, v.y));
+    for (const Motion& m : step.motions) world.drive(m.robot, {Vec2(m.vx, m.vy), m.turn_rate});
     world.step(sim.dt, sim.velocity_iterations, sim.position_iterations);
     world.clear_contacts();
     for (int i : step.leaving) world.remove(i);
@@ -54,10 +58,38 @@ double CommandLog::replay(const Scene& scene) const {
 
 double bench_memory_bytes(const Scene& scene, long steps) {
   if (steps <= 0) steps = scene.total_steps();
-  return static_cast<double>(steps) * (static_cast<double>(scene.robot_count()) * sizeof(std::pair<int, b2Vec2>) + 64.0);
+  return static_cast<double>(steps) * (static_cast<double>(scene.robot_count()) * sizeof(CommandLog::Motion) + 64.0);
 }
 
-BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool()>& keep_going) {
+namespace {
+
+// Bench's own observer: counts the robot-steps, logs each step's body motions for the replay (its own time
+// kept apart from the run's) and drops what a run would have written, so that memory stays the state's.
+class BenchLog : public RunObserver {
+ public:
+  void stepped(std::vector<Take>& takes) override {
+    const auto start = std::chrono::steady_clock::now();
+    State& state = takes.front().state;
+    robot_steps += static_cast<double>(active_before);
+    active_before = state.active.size();
+    if (!state.fault.raised) log.record(*takes.front().scene, state);
+    state.rows.clear();  // nothing is written: only the timings matter
+    state.contact_events.clear();
+    if (state.envelope.closed_count() > 0) state.envelope.take_closed();
+    if (state.stalls.ended_count() > 0) state.stalls.take_ended();
+    own_seconds += seconds_since(start);
+  }
+  void started(std::vector<Take>& takes) override { active_before = takes.front().state.active.size(); }
+
+  CommandLog log;
+  double robot_steps = 0.0;
+  double own_seconds = 0.0;
+  size_t active_before = 0;
+};
+
+}  // namespace
+
+BenchResult bench_scene(const Scene& scene, long steps, const std::vector<RunObserver*>& observers) {
   if (steps <= 0) steps = scene.total_steps();
   BenchResult r;
   r.robots = scene.robot_count();
@@ -66,26 +98,15 @@ BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool
   r.setup_seconds = seconds_since(start);
   r.threads = state.threads;
 
-  CommandLog log;
-  double stepping = 0.0;
-  long k = 0;
-  for (; k < steps && !(keep_going && !keep_going()); ++k) {
-    r.robot_steps += static_cast<double>(state.active.size());
-    start = std::chrono::steady_clock::now();
-    step_overlapped(scene, state);  // as run() steps
-    stepping += seconds_since(start);
-    if ((r.fault = state.fault.raised)) break;
-    log.record(scene, state);
-    state.rows.clear();  // nothing is written: only the timings matter
-    state.contact_events.clear();
-    if (state.envelope.closed_count() > 0) state.envelope.take_closed();
-    if (state.stalls.ended_count() > 0) state.stalls.take_ended();
-  }
+  BenchLog bench;
+  std::vector<RunObserver*> all = observers;
+  all.push_back(&bench);
   start = std::chrono::steady_clock::now();
-  settle(scene, state);  // the last step's metrics
-  stepping += seconds_since(start);
-  r.wall_seconds = stepping;
-  r.steps = k;
+  const RunOutcome outcome = run(scene, state, all, steps);  // as `tubeswarm run` runs, rows included
+  r.wall_seconds = seconds_since(start) - bench.own_seconds;
+  r.fault = outcome == RunOutcome::Fault;
+  r.steps = state.step;
+  r.robot_steps = bench.robot_steps;
   r.peak_rss_bytes = peak_rss_bytes();
   r.exited = state.exited();
   r.contacts_robot_robot = state.contacts_robot_robot;
@@ -100,7 +121,7 @@ BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool
   r.safety = t.safety;
   state = State();  // free the run's world before the replay builds its own
 
-  r.box2d_only_seconds = log.replay(scene);
+  r.box2d_only_seconds = bench.log.replay(scene);
   return r;
 }
 

@@ -2,13 +2,11 @@
 // bodies alone with the same velocities.
 #pragma once
 
-#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <box2d/box2d.h>
-
+#include "run.hpp"
 #include "scene.hpp"
 #include "state.hpp"
 
@@ -32,6 +30,10 @@ struct BenchResult {
 // What Box2D received at each step of a run, to step the same bodies again with no controller.
 class CommandLog {
  public:
+  struct Motion {  // one robot's, as Box2D keeps it, in floats
+    int robot;
+    float vx, vy, turn_rate;
+  };
   // Call after each step: the velocities the robots in the tube were given, and which of them then left.
   void record(const Scene& scene, const State& state);
   // Wall seconds of Box2D alone stepping a fresh world of the scene through the recorded steps.
@@ -39,16 +41,17 @@ class CommandLog {
 
  private:
   struct Step {
-    std::vector<std::pair<int, b2Vec2>> velocities;  // as Box2D keeps them, in floats
+    std::vector<Motion> motions;
     std::vector<int> leaving;
   };
   std::vector<Step> steps_;
 };
 
-// Runs `steps` steps of the scene (its whole duration if steps <= 0), while keep_going says so; a fault
-// ends it too (r.steps says how far it got). Rows and contact events are dropped as they come: memory is
-// the state and the command log, bounded by bench_memory_bytes.
-BenchResult bench_scene(const Scene& scene, long steps, const std::function<bool()>& keep_going = {});
+// Runs `steps` steps of the scene (its whole duration if steps <= 0) through the run loop, with the
+// observers given (a stop, say); a fault ends it too (r.steps says how far it got). Rows and contact events
+// are computed as in a run and dropped as they come: memory is the state and the command log, bounded by
+// bench_memory_bytes.
+BenchResult bench_scene(const Scene& scene, long steps, const std::vector<RunObserver*>& observers = {});
 
 // The command log's bytes at most for `steps` steps of the scene, which the command line bounds.
 double bench_memory_bytes(const Scene& scene, long steps);

@@ -254,7 +254,7 @@ double expected_output_bytes(const Scene& scene) {
   return kBytesPerMetricsRow * (static_cast<double>(scene.total_steps() / scene.output.every) + 2.0);
 }
 
-RunFiles::RunFiles(const std::string& dir) : dir_(dir) {
+RunFiles::RunFiles(const std::string& dir, size_t take) : dir_(dir), take_(take) {
   const std::string pid = std::to_string(::getpid());
   for (auto [stream, name, header] : {std::tuple{&metrics_, "metrics.csv", kMetricsColumns},
                                       std::tuple{&contacts_, "contacts.csv", kContactColumns},

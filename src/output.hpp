@@ -4,6 +4,7 @@
 #include <string>
 
 #include "scene.hpp"
+#include "observer.hpp"
 #include "state.hpp"
 
 namespace tubeswarm {
@@ -56,9 +57,10 @@ double expected_output_bytes(const Scene& scene);
 // memory stays bounded however long the run; publish() adds what is still open, renames them into place
 // and writes summary.json. An unpublished run leaves no temporaries.
 // Write failures throw OutputWriteError.
-class RunFiles {
+// As an observer of the run loop, it drains its take (the `take`-th) before each round of steps.
+class RunFiles : public RunObserver {
  public:
-  explicit RunFiles(const std::string& dir);
+  explicit RunFiles(const std::string& dir, size_t take = 0);
   ~RunFiles();
   RunFiles(const RunFiles&) = delete;
   RunFiles& operator=(const RunFiles&) = delete;
@@ -66,6 +68,10 @@ class RunFiles {
   // Appends the state's rows, contact events, closed intervals and ended stalls to their files and drops
   // them from the state.
   void drain(State& state);
+  bool keep_going(std::vector<Take>& takes) override {
+    drain(takes[take_].state);
+    return true;
+  }
   // Drains the rest, writes the other files and renames every file into place.
   void publish(const Scene& scene, State& state, double wall_seconds, bool completed,
                const std::string& stopped_by = "", const std::string& render = "");
@@ -79,6 +85,7 @@ class RunFiles {
   void discard();
 
   std::string dir_;
+  size_t take_;
   Stream metrics_, contacts_, violations_, stalls_;
   bool published_ = false;
 };

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 
+#include <box2d/box2d.h>
+
+#include "contact_recorder.hpp"
+#include "scene.hpp"
+
 namespace tubeswarm {
 
 namespace {
@@ -37,17 +42,24 @@ void add_chain(b2Body* ground, std::vector<Vec2> points, bool reverse, bool loop
 
 }  // namespace
 
+struct PhysicsWorld::Box2d {
+  explicit Box2d(int lower_vertices) : world(b2Vec2(0.0f, 0.0f)), recorder(lower_vertices) {}
+  b2World world;
+  std::vector<b2Body*> bodies;  // nullptr once a robot has left
+  ContactRecorder recorder;
+};
+
 PhysicsWorld::PhysicsWorld(const Scene& scene)
-    : world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))),
-      recorder_(static_cast<int>(scene.walls.lower().size())) {
-  world_->SetAllowSleeping(false);
-  world_->SetContinuousPhysics(scene.controller.v_max * scene.simulation.dt >
+    : box2d_(std::make_unique<Box2d>(static_cast<int>(scene.walls.lower().size()))) {
+  b2World& world = box2d_->world;
+  world.SetAllowSleeping(false);
+  world.SetContinuousPhysics(scene.controller.v_max * scene.simulation.dt >
                                kTunnelingFraction * scene.robots.safety_radius);
-  world_->SetContactListener(&recorder_);
+  world.SetContactListener(&box2d_->recorder);
 
   b2BodyDef ground_def;
   ground_def.userData.pointer = kWallTag;
-  b2Body* ground = world_->CreateBody(&ground_def);
+  b2Body* ground = world.CreateBody(&ground_def);
   // The interior lies at -n_c from p_u (right of increasing l) and at +n_c from p_d (left of it).
   add_chain(ground, scene.walls.upper(), false, scene.walls.closed(), 1);  // side 0 + 1
   add_chain(ground, scene.walls.lower(), true, scene.walls.closed(), 2);
@@ -64,34 +76,49 @@ PhysicsWorld::PhysicsWorld(const Scene& scene)
     def.fixedRotation = true;
     def.position = to_b2(scene.initial_positions[i]);
     def.userData.pointer = static_cast<uintptr_t>(i) + 1;
-    b2Body* body = world_->CreateBody(&def);
+    b2Body* body = world.CreateBody(&def);
     body->CreateFixture(&fixture);
-    bodies_.push_back(body);
+    box2d_->bodies.push_back(body);
   }
 }
 
-void PhysicsWorld::set_velocity(int robot, const Vec2& v) { bodies_[robot]->SetLinearVelocity(to_b2(v)); }
+PhysicsWorld::~PhysicsWorld() = default;
+
+void PhysicsWorld::drive(int robot, const BodyMotion& motion) {
+  b2Body* body = box2d_->bodies[static_cast<size_t>(robot)];
+  body->SetLinearVelocity(to_b2(motion.velocity));
+  body->SetAngularVelocity(static_cast<float>(motion.turn_rate));
+}
 
 void PhysicsWorld::step(double dt, int velocity_iterations, int position_iterations) {
-  world_->Step(static_cast<float>(dt), velocity_iterations, position_iterations);
+  box2d_->world.Step(static_cast<float>(dt), velocity_iterations, position_iterations);
 }
 
 Vec2 PhysicsWorld::position(int robot) const {
-  const b2Vec2 p = bodies_[robot]->GetPosition();
+  const b2Vec2 p = box2d_->bodies[static_cast<size_t>(robot)]->GetPosition();
   return {p.x, p.y};
 }
 
+double PhysicsWorld::heading(int robot) const { return box2d_->bodies[static_cast<size_t>(robot)]->GetAngle(); }
+
 void PhysicsWorld::remove(int robot) {
-  world_->DestroyBody(bodies_[robot]);
-  bodies_[robot] = nullptr;
+  b2Body*& body = box2d_->bodies[static_cast<size_t>(robot)];
+  box2d_->world.DestroyBody(body);
+  body = nullptr;
 }
 
+bool PhysicsWorld::present(int robot) const { return box2d_->bodies[static_cast<size_t>(robot)] != nullptr; }
+
 bool PhysicsWorld::touching(int robot) const {
-  const b2Body* body = bodies_[static_cast<size_t>(robot)];
+  const b2Body* body = box2d_->bodies[static_cast<size_t>(robot)];
   if (body == nullptr) return false;
   for (const b2ContactEdge* e = body->GetContactList(); e != nullptr; e = e->next)
     if (e->contact->IsTouching()) return true;
   return false;
 }
+
+const std::vector<ContactEvent>& PhysicsWorld::contacts() const { return box2d_->recorder.pending(); }
+
+void PhysicsWorld::clear_contacts() { box2d_->recorder.clear(); }
 
 }  // namespace tubeswarm

@@ -1,40 +1,48 @@
-// The Box2D world: each robot a dynamic disc of radius r_s whose velocity the controller sets every step,
-// the walls p_u and p_d as one-sided chain shapes facing the tube's interior.
+// The Box2D world: each robot a dynamic disc of radius r_s whose motion the robot model sets every step,
+// the walls p_u and p_d as one-sided chain shapes facing the tube's interior. Box2D's own types stay in
+// physics.cpp and contact_recorder.*: nothing else sees them.
 #pragma once
 
 #include <memory>
 #include <vector>
 
-#include <box2d/box2d.h>
-
 #include "contacts.hpp"
-#include "scene.hpp"
+#include "geometry.hpp"
 
 namespace tubeswarm {
+
+struct Scene;
+
+// What a body does during one step, as the robot model decides it (robot_model.hpp).
+struct BodyMotion {
+  Vec2 velocity = Vec2::Zero();  // [m/s] of the disc's centre
+  double turn_rate = 0.0;        // [rad/s]
+};
 
 class PhysicsWorld {
  public:
   explicit PhysicsWorld(const Scene& scene);
+  ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;
 
-  void set_velocity(int robot, const Vec2& v);
+  void drive(int robot, const BodyMotion& motion);
   void step(double dt, int velocity_iterations, int position_iterations);
   Vec2 position(int robot) const;
+  double heading(int robot) const;  // [rad] the body's angle, 0 at the start
   // The robot leaves the world (Assumption 4).
   void remove(int robot);
   // Is the robot's body in the world (false once it has left)?
-  bool present(int robot) const { return bodies_[static_cast<size_t>(robot)] != nullptr; }
+  bool present(int robot) const;
   // Is the robot touching another robot or a wall now (a contact of Box2D's, touching after the last step)?
   bool touching(int robot) const;
   // Contacts begun or ended since the last clear_contacts().
-  const std::vector<ContactEvent>& contacts() const { return recorder_.pending(); }
-  void clear_contacts() { recorder_.clear(); }
+  const std::vector<ContactEvent>& contacts() const;
+  void clear_contacts();
 
  private:
-  std::unique_ptr<b2World> world_;
-  std::vector<b2Body*> bodies_;  // nullptr once a robot has left
-  ContactRecorder recorder_;
+  struct Box2d;
+  std::unique_ptr<Box2d> box2d_;
 };
 
 }  // namespace tubeswarm

@@ -13,6 +13,7 @@
 #include "density.hpp"
 #include "expression.hpp"
 #include "interrupt.hpp"
+#include "regularity.hpp"
 #include "swarm.hpp"
 #include "yaml_reader.hpp"
 
@@ -330,7 +331,7 @@ Tube SceneReader::read_tube(const YamlValue& v, const RobotParams& robots, Walls
              fmt(robots.safety_radius) + " m");
   }
   walls = Walls(tube);
-  if (const auto why = tube.regularity_violation(walls)) v.fail(*why);
+  if (const auto why = regularity_violation(tube, walls)) v.fail(*why);
   return tube;
 }
 

@@ -8,14 +8,11 @@
 #include "controller.hpp"
 #include "swarm.hpp"
 #include "parallel.hpp"
+#include "robot_model.hpp"
 
 namespace tubeswarm {
 
 namespace {
-
-bool output_step(const Scene& scene, const State& state) {
-  return state.step % scene.output.every == 0 || state.step == scene.total_steps();
-}
 
 int resolve_threads(int requested) {
   if (requested > 0) return requested;
@@ -42,10 +39,6 @@ bool all_finite(State& state, const char* stage, const char* what, Value&& value
   return true;
 }
 
-void robots_l(const State& state, std::vector<double>& l) {
-  l.clear();
-  for (int i : state.active) l.push_back(state.coord[i].l);
-}
 
 }  // namespace
 
@@ -78,7 +71,7 @@ State initial_state(const Scene& scene) {
   s.physics = std::make_unique<PhysicsWorld>(scene);
   s.stalls.reset(n);
   s.breaching.assign(n, 0);
-  record_metrics(scene, s);
+  measure_distances(scene, s);
   watch_safety(scene, s);
   return s;
 }
@@ -95,7 +88,7 @@ void project_robots(const Scene& scene, State& state) {
 }
 
 void estimate_density(const Scene& scene, State& state) {
-  robots_l(state, state.scratch_l);
+  state.active_l(state.scratch_l);
   state.occupied = occupied_region(scene.tube, state.scratch_l);
   const ControllerParams& c = scene.controller;
   if (c.type == ControllerType::Baseline) return;  // w_i has no u4: nothing reads the density
@@ -140,8 +133,8 @@ void compute_control(const Scene& scene, State& state) {
   });
 }
 
-void apply_control(const Scene&, State& state) {
-  for (int i : state.active) state.physics->set_velocity(i, state.vel.col(i));
+void apply_control(const Scene& scene, State& state) {
+  for (int i : state.active) state.physics->drive(i, body_motion(scene.robots, RobotCommand{state.vel.col(i)}));
 }
 
 namespace {
@@ -212,7 +205,7 @@ void watch_safety(const Scene& scene, State& state) {
 
 namespace {
 
-void record_metrics_on(const Scene& scene, State& state, int threads) {
+void measure_distances_on(const Scene& scene, State& state, int threads) {
   // Nearest neighbours and wall distances every step, so the minima miss no step. d_t bounds the
   // Euclidean wall distance from above, so the smallest d_t caps every robot's wall search; so does
   // r_s + margin, below which watch_safety needs each robot's exact distance: the larger of the two.
@@ -225,55 +218,36 @@ void record_metrics_on(const Scene& scene, State& state, int threads) {
     state.scratch_nearest[i] = state.grid.nearest_distance(i);
     state.scratch_wall[i] = scene.walls.distance(state.pos.col(i), wall_limit);
   });
-  double nearest_sum = 0.0, nearest_min = INFINITY, wall_min = section_min;
+  State::Distances& d = state.distances;
+  d = {0.0, INFINITY, section_min, state.step};
   for (int i : state.active) {  // reductions in index order: the same on any number of threads
-    nearest_sum += state.scratch_nearest[i];
-    nearest_min = std::min(nearest_min, state.scratch_nearest[i]);
-    wall_min = std::min(wall_min, state.scratch_wall[i]);
+    d.nearest_sum += state.scratch_nearest[i];
+    d.nearest_min = std::min(d.nearest_min, state.scratch_nearest[i]);
+    d.wall_min = std::min(d.wall_min, state.scratch_wall[i]);
   }
-  state.min_robot_distance = std::min(state.min_robot_distance, nearest_min);
-  state.min_wall_distance = std::min(state.min_wall_distance, wall_min);
+  state.min_robot_distance = std::min(state.min_robot_distance, d.nearest_min);
+  state.min_wall_distance = std::min(state.min_wall_distance, d.wall_min);
   state.min_section_wall_distance = std::min(state.min_section_wall_distance, section_min);
-  if (!output_step(scene, state)) return;
-
-  const size_t n = state.active.size();
-  MetricsRow row;
-  row.t = state.time;
-  row.in_tube = static_cast<int>(n);
-  row.exited = state.exited();
-  row.amd = n > 1 ? nearest_sum / static_cast<double>(n) : NAN;
-  row.min_robot_distance = n > 1 ? nearest_min : NAN;
-  row.min_wall_distance = n > 0 ? wall_min : NAN;
-  robots_l(state, state.scratch_l);
-  const OccupiedRegion region = occupied_region(scene.tube, state.scratch_l);
-  const double h = scene.controller.h;
-  state.density_grid.build(state.pos, state.active, 0.5 * kErrorCutoff * h);
-  row.density_l2_error =
-      density_l2_error(scene.tube, region, state.active, h, state.density_grid, threads, state.scratch_error);
-  row.contacts_robot_robot = state.contacts_robot_robot;
-  row.contacts_robot_wall = state.contacts_robot_wall;
-  state.metrics_totals.add(row, scene.output.amd_window_start);
-  state.rows.push_back(row);
 }
 
 }  // namespace
 
-void record_metrics(const Scene& scene, State& state) { record_metrics_on(scene, state, state.threads); }
+void measure_distances(const Scene& scene, State& state) { measure_distances_on(scene, state, state.threads); }
 
 namespace {
 
-// The stages that read the step's outcome without changing its course: the metrics, then the safety watch.
+// The stages that measure the step's outcome without changing its course: the distances, then the safety watch.
 void observe(const Scene& scene, State& state, int threads) {
   State::StageSeconds& t = state.stage_seconds;
-  timed(t.metrics, [&] { record_metrics_on(scene, state, threads); });
+  timed(t.metrics, [&] { measure_distances_on(scene, state, threads); });
   timed(t.safety, [&] { watch_safety(scene, state); });
   state.observation_pending = false;
 }
 
 // One step; with `overlap`, the previous step's pending observation runs beside Box2D's step, and this
 // step's is left pending. It reads positions, coordinates, the active set, the time and the contact counts,
-// none of which changes before Box2D's step has ended; everything it writes (its grids, minima, rows,
-// envelope and stalls) no stage before then reads.
+// none of which changes before Box2D's step has ended; everything it writes (its grids, distances,
+// minima, envelope and stalls) no stage before then reads.
 void advance(const Scene& scene, State& state, bool overlap) {
   State::StageSeconds& t = state.stage_seconds;
   auto coord = [&](int i) { return state.coord[i].l + state.coord[i].lambda; };
@@ -324,24 +298,6 @@ void step_overlapped(const Scene& scene, State& state) {
 
 void settle(const Scene& scene, State& state) {
   if (state.observation_pending) observe(scene, state, state.threads);
-}
-
-RunOutcome run(const Scene& scene, State& state, const std::function<bool(State&)>& keep_going) {
-  const long steps = scene.total_steps();
-  RunOutcome outcome = RunOutcome::Completed;
-  while (state.step < steps) {
-    if (keep_going && !keep_going(state)) {
-      outcome = RunOutcome::Stopped;
-      break;
-    }
-    step_overlapped(scene, state);
-    if (state.fault.raised) {
-      outcome = RunOutcome::Fault;
-      break;
-    }
-  }
-  settle(scene, state);
-  return outcome;
 }
 
 }  // namespace tubeswarm

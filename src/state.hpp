@@ -1,5 +1,5 @@
 // The mutable state of one run, advanced by the stages of step() (style.md 1, 4): per-robot fields as
-// contiguous arrays, the Box2D world, contact events and the metrics rows written so far.
+// contiguous arrays, the physics world, contact events and the metrics rows not yet written.
 #pragma once
 
 #include <limits>
@@ -52,6 +52,15 @@ struct State {
   StallWatch stalls;
   std::vector<char> breaching;  // per robot: inside the envelope (not within the margin only) this step
 
+  // This step's distances over the robots in the tube (measure_distances), which its metrics row reads.
+  struct Distances {
+    double nearest_sum = 0.0;       // [m] sum of each robot's distance to its nearest neighbour
+    double nearest_min = std::numeric_limits<double>::infinity();  // [m]
+    double wall_min = std::numeric_limits<double>::infinity();     // [m] Euclidean, or d_t if smaller
+    long step = -1;                 // the step they describe
+  } distances;
+  long row_step = -1;  // the step of the last metrics row (MetricsRows)
+
   // Running minima over every step and every robot in the tube.
   double min_robot_distance = std::numeric_limits<double>::infinity();  // [m] centre to centre
   double min_wall_distance = std::numeric_limits<double>::infinity();   // [m] centre to wall curves
@@ -85,6 +94,11 @@ struct State {
   std::vector<double> scratch_wall;     // [m] per robot, Euclidean distance to the walls, capped (record_metrics)
 
   int exited() const { return static_cast<int>(exit_time.size() - active.size()); }
+  // l of the robots in the tube, in index order, into `out`.
+  void active_l(std::vector<double>& out) const {
+    out.clear();
+    for (int i : active) out.push_back(coord[i].l);
+  }
 };
 
 }  // namespace tubeswarm

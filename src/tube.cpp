@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
-#include "walls.hpp"
 
 namespace tubeswarm {
 
@@ -17,16 +15,7 @@ constexpr double kMaxNewtonStep = 1.0;        // [m] a Newton step longer than t
 constexpr double kMinJacobian = 1e-9;         // 1 - kappa lambda below this: Newton gives up
 constexpr double kContainsTolerance = 1e-9;   // [m] slack of contains() on the walls
 constexpr int kBisections = 60;
-constexpr double kRegularityStep = 0.01;      // [m] l spacing of the local curvature check
 constexpr double kNarrowStep = 0.01;          // [m] l spacing when scanning for narrow sections
-
-std::string where(const Tube& tube, double l) {
-  const Vec2 p = tube.frame(l).point;
-  std::ostringstream s;
-  s.precision(4);
-  s << "l = " << l << " m (x = " << p.x() << ", y = " << p.y() << ")";
-  return s.str();
-}
 
 }  // namespace
 
@@ -194,31 +183,6 @@ std::vector<NarrowSection> Tube::narrow_sections(double safety_radius) const {
   }
   if (open) out.push_back(*open);
   return out;
-}
-
-std::optional<std::string> Tube::regularity_violation(const Walls& walls) const {
-  // Locally, cross-sections on the inner side of a bend meet at the centre of curvature.
-  for (double l : samples(kRegularityStep)) {
-    const double kappa = frame(l).curvature;
-    const double ru = r_u(l).value, rd = r_d(l).value;
-    if (kappa * ru >= 1.0 || -kappa * rd >= 1.0) {
-      std::ostringstream s;
-      s << "the tube is not regular (Assumption 1): at " << where(*this, l)
-        << " the curve bends with radius " << 1.0 / std::abs(kappa) << " m, smaller than the "
-        << (kappa > 0 ? "upper width r_u = " : "lower width r_d = ") << (kappa > 0 ? ru : rd)
-        << " m on the inner side, so neighbouring cross-sections intersect";
-      return s.str();
-    }
-  }
-  // Globally, the boundary (both walls and, on an open tube, C(0) and C(L)) must be simple.
-  if (const auto hit = walls.first_self_intersection()) {
-    std::ostringstream s;
-    s << "the tube is not regular (Assumption 1): its boundary near " << where(*this, hit->first)
-      << " crosses its boundary near " << where(*this, hit->second)
-      << ", so cross-sections there intersect";
-    return s.str();
-  }
-  return std::nullopt;
 }
 
 }  // namespace tubeswarm

@@ -12,8 +12,6 @@
 namespace tubeswarm {
 
 // Curvilinear coordinates of a point: its cross-section l and signed offset lambda along n_c(l).
-class Walls;
-
 struct Curvilinear {
   double l = 0.0;       // [m]
   double lambda = 0.0;  // [m]
@@ -76,9 +74,6 @@ class Tube {
   // Integral of 2 r_c(l)^2 over [a, b] (a <= b; a loop wraps): the normaliser A of rho_d.
   double flow_integral(double a, double b) const;
   std::vector<NarrowSection> narrow_sections(double safety_radius) const;
-  // Why the tube is not regular (Assumption 1), or nothing if it is; `walls` are this tube's (Walls(tube)),
-  // built once by the caller, which keeps them.
-  std::optional<std::string> regularity_violation(const Walls& walls) const;
 
   // Uniform samples of l in [0, L] (for tables, checks and wall polylines).
   std::vector<double> samples(double step) const;

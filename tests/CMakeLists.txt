@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # One file per source file (and per scenario); all of them in one executable, which links once.
 add_executable(tubeswarm_tests
+  architecture_test.cpp
   barrier_test.cpp
   box2d_timer_test.cpp
   camera_test.cpp
@@ -40,7 +41,8 @@ add_executable(tubeswarm_tests
 # allocation_test replaces the global operator new, so it is an executable of its own.
 add_executable(allocation_test allocation_test.cpp)
 
-target_link_libraries(tubeswarm_tests PRIVATE tubeswarm_render)
+# box2d: for Box2dTimer, which steps a bare b2World.
+target_link_libraries(tubeswarm_tests PRIVATE tubeswarm_render box2d::box2d)
 # Mesa's own one-time allocations are not ours to fix (tests/lsan.supp); the executables the tests start
 # inherit the setting.
 set(test_environment "")

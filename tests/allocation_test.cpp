@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "observers.hpp"
+#include "run.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
 
@@ -34,14 +36,20 @@ TEST(Allocation, StepsAfterAWarmUpAllocateNothing) {
         "controller: {h: 1}\nsimulation: {duration: 2, threads: " + std::to_string(threads) + "}\n");
     State state = initial_state(scene);
     // As a run does: rows and contact events leave the state each step (RunFiles::drain), keeping capacity.
-    auto step_and_drain = [&] {
-      step(scene, state);
-      state.rows.clear();
-      state.contact_events.clear();
-    };
-    for (int k = 0; k < 60; ++k) step_and_drain();  // warm-up: grids and scratch reach their size
-    const long before = allocations.load();
-    for (int k = 0; k < 100; ++k) step_and_drain();
+    test::BeforeEachStep drain([](State& st) {
+      st.rows.clear();
+      st.contact_events.clear();
+      return true;
+    });
+    run(scene, state, {&drain}, 60);  // warm-up: grids and scratch reach their size
+    // What a call of the run loop allocates whatever its length (its take and observer lists): one of no step.
+    long before = allocations.load();
+    run(scene, state, {&drain}, 60);
+    const long per_call = allocations.load() - before;
+    before = allocations.load();
+    run(scene, state, {&drain}, 160);
+    EXPECT_EQ(state.step, 160);
+    before += per_call;
     EXPECT_EQ(allocations.load() - before, 0) << "threads " << threads;
   }
 }

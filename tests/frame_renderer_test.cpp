@@ -52,6 +52,31 @@ TEST(FrameRenderer, TheHeatMapIsBrighterWhereRobotsAreDenser) {
   EXPECT_LE(test::channel_distance(f.at({10.0, 1.5}), colour_table(ColourMap::Density).front()), 3);
 }
 
+// One density model: the heat map's field is density.cpp's rho_hat, texel by texel, for the paper's 25
+// robots at t = 0, within what single precision and the kernels' cut at kKernelReach h allow: N kernels
+// cut at exp(-kKernelReach^2 / 2) of their peak 1 / (2 pi N h^2), and float sums of them.
+TEST(FrameRenderer, TheDensityLayersFieldIsTheKernelDensityEstimateOfDensityCpp) {
+  const Scene scene = load_scene(test::source_path("scenes/paper_narrow.yaml"), {"render.width=640", "render.height=360"});
+  const State state = initial_state(scene);
+  FrameRenderer renderer(scene, scene.render.width, scene.render.height);
+  Camera camera(scene.render.camera);
+  renderer.begin_frame();
+  renderer.draw_panel(state, "flow_adaptive", camera, {0, 0, scene.render.width, scene.render.height});
+  renderer.end_frame();
+  const std::vector<FrameRenderer::FieldSample> field = renderer.density_field();
+  ASSERT_GT(field.size(), 1000u);
+  const double h = scene.controller.h;
+  const double cut = std::exp(-0.5 * FrameRenderer::kKernelReach * FrameRenderer::kKernelReach) / (2.0 * M_PI * h * h);
+  double peak = 0.0, worst = 0.0;
+  for (const FrameRenderer::FieldSample& s : field) {
+    const double exact = kernel_density(state.pos, state.active, s.at, h).rho;
+    peak = std::max(peak, exact);
+    worst = std::max(worst, std::abs(s.rho - exact) - (cut + 1e-6 * exact));
+  }
+  EXPECT_GT(peak, 0.01) << "the field covers the swarm";
+  EXPECT_LE(worst, 0.0) << "a texel off density.cpp's rho_hat by more than the bound";
+}
+
 TEST(FrameRenderer, TheErrorLayerIsRedWhereDenserThanDesiredBlueWhereSparserAndPlainOutsideTheRegion) {
   const Scene scene = test::scene_from(test::small_render_yaml("layer: error, velocity_arrows: false"));
   const State state = initial_state(scene);
@@ -101,8 +126,8 @@ TEST(FrameRenderer, ARobotTouchingAnotherIsDrawnInTheWarningColour) {
       "render: {width: 320, height: 180, velocity_arrows: false}\n"));
   State state = initial_state(scene);
   for (int k = 0; k < 20 && !state.physics->touching(0); ++k) {
-    state.physics->set_velocity(0, {0.0, -2.0});
-    state.physics->set_velocity(1, {0.0, 2.0});
+    state.physics->drive(0, {Vec2(0.0, -2.0), 0.0});
+    state.physics->drive(1, {Vec2(0.0, 2.0), 0.0});
     state.physics->step(scene.simulation.dt, 8, 3);
     for (int i = 0; i < 3; ++i) state.pos.col(i) = state.physics->position(i);
   }

@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "observers.hpp"
+#include "run.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
 
@@ -115,12 +117,12 @@ TEST(RunFiles, StreamedRowsAreTheWholeTableAndLeaveTheState) {
   {
     RunFiles files(dir.string());
     size_t most = 0;
-    run(s, streamed, [&](State& st) {
-      files.drain(st);
+    test::BeforeEachStep watch([&](State& st) {
       most = std::max(most, st.rows.size());
       EXPECT_TRUE(fs::exists(dir / ("metrics.csv.tmp." + std::to_string(::getpid()))));
       return true;
     });
+    run(s, streamed, {&files, &watch});
     EXPECT_EQ(most, 0u) << "drained each step";
     files.publish(s, streamed, 0.1, true);
   }

@@ -15,7 +15,7 @@ std::pair<Vec2, std::vector<ContactEvent>> drive(const Scene& scene, const Vec2&
   std::vector<ContactEvent> contacts;
   const int steps = static_cast<int>(seconds / 0.01);
   for (int k = 0; k < steps; ++k) {
-    world.set_velocity(0, velocity);
+    world.drive(0, {velocity, 0.0});
     world.step(0.01, 8, 3);
     contacts.insert(contacts.end(), world.contacts().begin(), world.contacts().end());
     world.clear_contacts();
@@ -40,7 +40,7 @@ TEST(ChainWalls, NameTheSideAndTheEdgeARobotTouchesAndTheEndOfTheContact) {
     PhysicsWorld world(s);
     std::vector<ContactEvent> events;
     for (int k = 0; k < 200; ++k) {  // 1 s towards the wall at 2 m/s, then 1 s back
-      world.set_velocity(0, Vec2(0.0, (k < 100 ? 2.0 : -2.0) * dir));
+      world.drive(0, {Vec2(0.0, (k < 100 ? 2.0 : -2.0) * dir), 0.0});
       world.step(0.01, 8, 3);
       events.insert(events.end(), world.contacts().begin(), world.contacts().end());
       world.clear_contacts();
@@ -74,9 +74,9 @@ TEST(ZeroSkin, DiscsPassingJustApartDoNotTouchAndJustOverlappingDo) {
     PhysicsWorld world(s);
     std::vector<ContactEvent> events;
     for (int k = 0; k < 600; ++k) {  // they pass each other at t = 3 s; robot 2 slides along the upper wall
-      world.set_velocity(0, Vec2(1.0, 0.0));
-      world.set_velocity(1, Vec2(-1.0, 0.0));
-      world.set_velocity(2, Vec2(1.0, 0.0));
+      world.drive(0, {Vec2(1.0, 0.0), 0.0});
+      world.drive(1, {Vec2(-1.0, 0.0), 0.0});
+      world.drive(2, {Vec2(1.0, 0.0), 0.0});
       world.step(0.01, 8, 3);
       events.insert(events.end(), world.contacts().begin(), world.contacts().end());
       world.clear_contacts();
@@ -154,8 +154,8 @@ TEST(Contacts, TwoRobotsDrivenTogetherTouchAndAreRecorded) {
   PhysicsWorld world(s);
   std::vector<ContactEvent> contacts;
   for (int k = 0; k < 200; ++k) {
-    world.set_velocity(0, Vec2(1.0, 0.0));
-    world.set_velocity(1, Vec2(-1.0, 0.0));
+    world.drive(0, {Vec2(1.0, 0.0), 0.0});
+    world.drive(1, {Vec2(-1.0, 0.0), 0.0});
     world.step(0.01, 8, 3);
     contacts.insert(contacts.end(), world.contacts().begin(), world.contacts().end());
     world.clear_contacts();
@@ -171,7 +171,7 @@ TEST(Contacts, TwoRobotsDrivenTogetherTouchAndAreRecorded) {
 TEST(Physics, AFreeRobotMovesByItsVelocityTimesTheStep) {
   const Scene s = test::scene_from(test::straight_tube_yaml(10, 2, "    - positions: [[3, 0]]\n"));
   PhysicsWorld world(s);
-  world.set_velocity(0, Vec2(1.5, 0.5));
+  world.drive(0, {Vec2(1.5, 0.5), 0.0});
   world.step(0.01, 8, 3);
   EXPECT_NEAR(world.position(0).x(), 3.015, 1e-6);
   EXPECT_NEAR(world.position(0).y(), 0.005, 1e-6);

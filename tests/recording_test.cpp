@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "render/image.hpp"
+#include "observers.hpp"
 #include "render/recording.hpp"
 #include "render_support.hpp"
 
@@ -77,8 +78,8 @@ TEST(Recording, AStopFinishesAValidVideoOfTheFramesSoFar) {
   RecordingOptions options;
   options.video_path = (dir / "video.mp4").string();
   long steps = 0;
-  options.keep_going = [&] { return ++steps <= 120; };  // stop in the step to t = 1.21 s
-  const RecordingReport report = record(takes, options);
+  test::BeforeEachStep stop([&](State&) { return ++steps <= 120; });  // stop in the step to t = 1.21 s
+  const RecordingReport report = record(takes, options, {&stop});
   EXPECT_TRUE(report.stopped);
   EXPECT_EQ(report.frames, 13);  // t = 0 .. 1.2 s
   EXPECT_EQ(takes[0].outcome, RunOutcome::Stopped);

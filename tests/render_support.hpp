@@ -11,6 +11,7 @@
 #include "render/camera.hpp"
 #include "render/colour_map.hpp"
 #include "render/frame_renderer.hpp"
+#include "run.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
 

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "run.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
 

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "metrics.hpp"
+#include "metrics_rows.hpp"
 #include "safety.hpp"
+#include "run.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
 
@@ -57,7 +59,7 @@ TEST(FastPaths, AShortCutoffStaysSafeThoughTrajectoriesDrift) {
 TEST(FastPaths, GridMetricsEqualBruteForceOverAllPairsAndAllWallSegments) {
   const Scene scene = test::scene_from(few_hundred("  kde_cutoff: 5\n"));
   State s = initial_state(scene);
-  for (int k = 0; k < 400; ++k) step(scene, s);  // t = 4 s, a row
+  run(scene, s, {}, 400);  // t = 4 s, a row
   ASSERT_EQ(s.rows.back().t, s.time);
   double sum = 0.0, min_pair = INFINITY, min_wall = INFINITY;
   auto segment = [](const Vec2& p, const Vec2& a, const Vec2& b) {
@@ -97,8 +99,8 @@ TEST(FastPaths, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(metrics_csv(one.rows), metrics_csv(two.rows));
 }
 
-// run() computes each step's metrics and safety watch during the next step's Box2D step, on a second
-// thread: the same rows, minima and events as step() computing them in place.
+// run() computes each step's distances and safety watch during the next step's Box2D step, on a second
+// thread: the same rows, minima and events as step() computing them in place, its rows recorded after it.
 TEST(FastPaths, MetricsBesideBox2DEqualMetricsInPlace) {
   const Scene scene = test::scene_from(
       "tube:\n  curve:\n    - line: {from: [0, 0], to: [120, 0]}\n"
@@ -106,7 +108,11 @@ TEST(FastPaths, MetricsBesideBox2DEqualMetricsInPlace) {
       "robots:\n  placement:\n    - grid: {origin: [2, -32], rows: 50, columns: 50, spacing: 1.3}\n"
       "controller: {h: 1}\nsimulation: {duration: 1, threads: 2}\noutput: {every: 5}\n");
   State in_place = initial_state(scene), beside = initial_state(scene);
-  while (in_place.step < scene.total_steps()) step(scene, in_place);
+  MetricsRows::record(scene, in_place);  // t = 0
+  while (in_place.step < scene.total_steps()) {
+    step(scene, in_place);
+    MetricsRows::record(scene, in_place);
+  }
   EXPECT_EQ(run(scene, beside), RunOutcome::Completed);
   EXPECT_FALSE(beside.observation_pending);
   EXPECT_EQ(metrics_csv(in_place.rows), metrics_csv(beside.rows));

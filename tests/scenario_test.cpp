@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "metrics.hpp"
+#include "run.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
 

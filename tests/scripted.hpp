@@ -2,6 +2,8 @@
 // then Box2D steps and every recording stage runs as in step(). For tests that need robots to collide.
 #pragma once
 
+#include "run.hpp"
+#include "metrics_rows.hpp"
 #include "simulation.hpp"
 
 namespace tubeswarm::test {
@@ -14,7 +16,8 @@ void scripted_step(const Scene& scene, State& state, Command&& command) {
   step_physics(scene, state);
   remove_exits(scene, state);
   record_contacts(scene, state);
-  record_metrics(scene, state);
+  measure_distances(scene, state);
+  MetricsRows::record(scene, state);
   watch_safety(scene, state);
 }
 

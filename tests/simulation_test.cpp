@@ -1,5 +1,6 @@
 // The step's stages and the run loop (src/simulation.cpp) against values worked out by hand: exit times,
 // removal from Box2D, a loop without exit, minima taken every step, and contacts counted end to end.
+#include "run.hpp"
 #include "simulation.hpp"
 
 #include <cmath>

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "regularity.hpp"
 #include "walls.hpp"
 
 namespace tubeswarm {
@@ -146,11 +147,11 @@ TEST(Tube, NarrowSectionsAreWhereTheRadiusAdmitsOneRobot) {
 
 TEST(Regularity, ARadiusOfCurvatureBelowTheWidthIsRejectedWithItsPlace) {
   const Tube tight = arc_tube(1.0, M_PI, 1.5), loose = arc_tube(2.0, M_PI, 1.5);
-  const auto why = tight.regularity_violation(Walls(tight));
+  const auto why = regularity_violation(tight, Walls(tight));
   ASSERT_TRUE(why);
   EXPECT_NE(why->find("upper width"), std::string::npos) << *why;
   EXPECT_NE(why->find("l = "), std::string::npos);
-  EXPECT_FALSE(loose.regularity_violation(Walls(loose)));
+  EXPECT_FALSE(regularity_violation(loose, Walls(loose)));
 }
 
 TEST(Regularity, ACurveThatCrossesItselfIsRejected) {
@@ -159,7 +160,7 @@ TEST(Regularity, ACurveThatCrossesItselfIsRejected) {
                       CurvePiece::line({7, 3}, {7, -5})},
                      false),
                WidthProfile::constant(1.0), WidthProfile::constant(1.0));
-  const auto why = t.regularity_violation(Walls(t));
+  const auto why = regularity_violation(t, Walls(t));
   ASSERT_TRUE(why);
   EXPECT_NE(why->find("crosses"), std::string::npos) << *why;
 }

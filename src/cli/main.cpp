@@ -23,6 +23,7 @@
 #include "preflight.hpp"
 #include "programs.hpp"
 #include "render/renderer_module.hpp"
+#include "run.hpp"
 #include "scene_error.hpp"
 #include "scene_loader.hpp"
 #include "simulation.hpp"
@@ -156,6 +157,28 @@ void print_run(const Scene& scene, const State& state, double wall_seconds = -1.
   std::printf("\n");
 }
 
+// "t = ... / ... s, N in the tube" on a terminal, at most every kProgressSeconds, cleared at the end.
+class RunProgress : public RunObserver {
+ public:
+  RunProgress(double duration, bool terminal) : duration_(duration), terminal_(terminal) {}
+  void stepped(std::vector<Take>& takes) override {
+    if (!terminal_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_).count() <= kProgressSeconds) return;
+    last_ = now;
+    const State& s = takes.front().state;
+    std::fprintf(stderr, "\r  t = %.2f / %.2f s, %zu in the tube", s.time, duration_, s.active.size());
+  }
+  void finished(std::vector<Take>&) override {
+    if (terminal_) std::fprintf(stderr, "\r%60s\r", "");
+  }
+
+ private:
+  double duration_;
+  bool terminal_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   const Scene scene = load_scene_shown(o.scene, o.all_overrides());
   const OutputFolder folder(out_dir, expected_output_bytes(scene));
@@ -163,23 +186,10 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   if (!quiet) std::printf("%s (%s): safety preflight\n%s", scene.name.c_str(), scene.source.c_str(),
                           describe(safety_preflight(scene), scene).c_str());
   const auto start = std::chrono::steady_clock::now();
-  const bool terminal = !quiet && ::isatty(STDERR_FILENO);
-  auto last = start;
   State state = initial_state(scene);
-  const RunOutcome outcome = run(scene, state, [&](State& s) {
-    files.drain(s);
-    if (stop_signal != 0) return false;
-    if (terminal) {
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last).count() > kProgressSeconds) {
-        last = now;
-        std::fprintf(stderr, "\r  t = %.2f / %.2f s, %zu in the tube", s.time, scene.simulation.duration,
-                     s.active.size());
-      }
-    }
-    return true;
-  });
-  if (terminal) std::fprintf(stderr, "\r%60s\r", "");
+  StopOnSignal stop;
+  RunProgress progress(scene.simulation.duration, !quiet && ::isatty(STDERR_FILENO));
+  const RunOutcome outcome = run(scene, state, {&files, &stop, &progress});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool completed = outcome == RunOutcome::Completed;
   files.publish(scene, state, wall, completed, stopped_by(outcome));
@@ -242,12 +252,13 @@ void add_render_options(CLI::App& cmd, RenderOptions& r) {
   cmd.add_option("--samples", r.samples, "Anti-aliasing samples per pixel: 1, 2, 4 or 8 (render.samples, default 4)");
 }
 
-// Prints "t = ..., frame ..., ETA ..." on a terminal, or "t duration" lines to batch's progress pipe.
-class RenderProgress {
+// Prints "t = ..., ETA ..." on a terminal, or "t duration" lines to batch's progress pipe.
+class RenderProgress : public RunObserver {
  public:
   RenderProgress(double duration, bool quiet, int fd)
       : duration_(duration), terminal_(!quiet && fd < 0 && ::isatty(STDERR_FILENO)), fd_(fd) {}
-  void operator()(double t) {
+  void stepped(std::vector<Take>& takes) override {
+    const double t = takes.front().state.time;
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last_).count() < kProgressSeconds && t < duration_) return;
     last_ = now;
@@ -311,13 +322,12 @@ std::optional<RecordingReport> record_into(const RendererModule& module, std::ve
     prepare_output_dir(options.frames_dir);
   }
   RenderProgress progress(takes.front().scene->simulation.duration, quiet, r.progress_fd);
-  options.progress = [&](double t) { progress(t); };
-  options.keep_going = [&] {
-    for (size_t k = 0; k < takes.size(); ++k) files[k]->drain(takes[k].state);
-    return stop_signal == 0;
-  };
+  StopOnSignal stop;
+  std::vector<RunObserver*> observers;
+  for (const auto& f : files) observers.push_back(f.get());
+  observers.insert(observers.end(), {&stop, &progress});
   try {
-    return module.record(takes, options);
+    return module.record(takes, options, observers);
   } catch (const OutputWriteError&) {
     throw;
   } catch (const std::exception& e) {
@@ -364,7 +374,7 @@ int render_command(const SceneOptions& o, const RenderOptions& r, const std::str
   if (!module) return 1;
   const OutputFolder folder(out_dir, expected_output_bytes(scene));
   std::vector<Take> takes;
-  takes.push_back(module->start_take(scene, to_string(scene.controller.type)));
+  takes.push_back(start_take(scene));
   std::vector<std::unique_ptr<RunFiles>> files;
   files.push_back(std::make_unique<RunFiles>(out_dir));
   const auto report = record_into(*module, takes, files, r, video, out_dir, quiet);
@@ -398,8 +408,8 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
   std::vector<std::unique_ptr<RunFiles>> files;
   for (const auto& [scene, name] : runs) {
     prepare_output_dir(out_dir + "/" + name);  // cleared with the folder above
-    takes.push_back(module->start_take(*scene, name));
-    files.push_back(std::make_unique<RunFiles>(out_dir + "/" + name));
+    takes.push_back(start_take(*scene, name));
+    files.push_back(std::make_unique<RunFiles>(out_dir + "/" + name, files.size()));
   }
   const auto report = record_into(*module, takes, files, r, video, out_dir, quiet);
   if (!report) return 1;
@@ -556,7 +566,8 @@ int main(int argc, char** argv) {
                              " GB a bench may: expected fewer --steps");
       std::vector<BenchResult> runs;
       for (long k = 0; k < repeats; ++k) {
-        runs.push_back(bench_scene(scene, steps, [] { return stop_signal == 0; }));
+        StopOnSignal stop;
+        runs.push_back(bench_scene(scene, steps, {&stop}));
         const BenchResult& report = runs.back();
         if (report.fault) {
           std::cerr << "tubeswarm: " << scene.source << ": the bench stopped at step " << report.steps

@@ -39,7 +39,6 @@ constexpr Colour kInk{0.1f, 0.11f, 0.13f};
 constexpr Colour kWarningInk{0.8f, 0.1f, 0.1f};
 constexpr Colour kSeparator{0.75f, 0.77f, 0.8f};
 
-constexpr double kKernelReach = 5.0;   // [h] kernels are cut at 5 bandwidths: exp(-12.5) = 4e-6 of the peak
 constexpr double kFieldTexel = 0.25;   // [h] the density field's texel: the Gaussian is smooth at that spacing
 constexpr int kFieldMinTexels = 16;
 constexpr float kWallWidth = 2.0f;     // [px]
@@ -111,6 +110,8 @@ struct FrameRenderer::Gpu {
   GLuint msaa_fbo = 0, msaa_colour = 0, resolve_fbo = 0, resolve_colour = 0;
   GLuint field_fbo = 0, field_texture = 0;
   int field_width = 0, field_height = 0;
+  int field_nx = 0, field_ny = 0;  // the corner of the field the last splat filled, over field_seen
+  Bounds field_seen{};
   GLuint maps[2] = {0, 0};  // 1D textures of ColourMap::Density and ColourMap::Error
   GLuint glyph_texture = 0;
   GLuint shape_vao = 0, shape_vbo = 0;
@@ -351,6 +352,9 @@ void FrameRenderer::splat_density(const State& state, const View& view, const Pi
   g.field.use();
   g.field.set_mat3("to_field", to_field.data());
 
+  g.field_nx = nx;
+  g.field_ny = ny;
+  g.field_seen = seen;
   glBindFramebuffer(GL_FRAMEBUFFER, g.field_fbo);
   glDisable(GL_SCISSOR_TEST);
   glViewport(0, 0, nx, ny);
@@ -371,6 +375,25 @@ void FrameRenderer::splat_density(const State& state, const View& view, const Pi
   }
   glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
   glViewport(0, 0, width_, height_);
+}
+
+std::vector<FrameRenderer::FieldSample> FrameRenderer::density_field() const {
+  const Gpu& g = *gpu_;
+  std::vector<float> texels(static_cast<size_t>(g.field_nx) * g.field_ny);
+  if (texels.empty()) return {};
+  glBindFramebuffer(GL_FRAMEBUFFER, g.field_fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, g.field_nx, g.field_ny, GL_RED, GL_FLOAT, texels.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
+  check_gl("reading the density field back");
+  const Vec2 size = g.field_seen.hi - g.field_seen.lo;
+  std::vector<FieldSample> out;
+  out.reserve(texels.size());
+  for (int y = 0; y < g.field_ny; ++y)
+    for (int x = 0; x < g.field_nx; ++x)
+      out.push_back({g.field_seen.lo + Vec2((x + 0.5) / g.field_nx * size.x(), (y + 0.5) / g.field_ny * size.y()),
+                     texels[static_cast<size_t>(y) * g.field_nx + x]});
+  return out;
 }
 
 void FrameRenderer::draw_interior(const OccupiedRegion& region, bool empty, const View& view) {

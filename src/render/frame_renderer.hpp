@@ -28,6 +28,15 @@ struct FrameTimes {
 
 class FrameRenderer {
  public:
+  // The density layer is density.cpp's KDE, rho_hat(p) = 1/(2 pi N h^2) sum_j exp(-|p - p_j|^2 / (2 h^2))
+  // over the robots in the tube (model.md section 4; kernel.frag), with the scene's h and N, summed by the
+  // GPU in single precision with each kernel cut at kKernelReach h: exp(-12.5) = 4e-6 of its peak.
+  static constexpr double kKernelReach = 5.0;  // [h]
+  struct FieldSample {
+    Vec2 at;     // [m] a texel's centre
+    double rho;  // [1/m^2] the field there
+  };
+
   // A renderer of width x height frames with scene.render's layers; throws std::runtime_error if OpenGL
   // or the font cannot be set up.
   FrameRenderer(const Scene& scene, int width, int height, const std::string& font_file = kDefaultFontFile);
@@ -47,6 +56,9 @@ class FrameRenderer {
   int samples() const;  // MSAA samples per pixel in use: scene.render.samples, or OpenGL's most if fewer
   double density_scale() const { return density_scale_; }   // [1/m^2] top of the density colour bar
   void set_density_scale(double scale) { density_scale_ = scale; }
+  // The density field of the last panel drawn with a density layer, read back texel by texel (tests
+  // compare it with density.cpp's kernel_density).
+  std::vector<FieldSample> density_field() const;
   // Where the HUD's text of a panel is drawn (tests look for it there).
   PixelRect hud_text_area(const PixelRect& panel) const;
   // The pixel rectangle of a panel in which the tube is framed.

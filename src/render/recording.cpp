@@ -1,5 +1,6 @@
 #include "render/recording.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "metrics_rows.hpp"
 #include "render/video_encoder.hpp"
 
 namespace tubeswarm {
@@ -18,15 +20,6 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 }  // namespace
-
-Take start_take(const Scene& scene, const std::string& label) {
-  Take t;
-  t.scene = &scene;
-  t.label = label;
-  t.state = initial_state(scene);
-  t.camera = Camera(scene.render.camera);
-  return t;
-}
 
 long frame_count(const Scene& scene) {
   return static_cast<long>(std::floor(scene.simulation.duration * scene.render.fps + 1e-9)) + 1;
@@ -44,83 +37,105 @@ std::vector<PixelRect> panel_layout(const Scene& scene, int panels, int width, i
   return rects;
 }
 
-RecordingReport record(std::vector<Take>& takes, const RecordingOptions& options) {
+namespace {
+
+// Draws frame k once every take has stepped to the step nearest k / fps (or ended): frame 0 at the start.
+class FrameRecorder : public RunObserver {
+ public:
+  FrameRecorder(const std::vector<Take>& takes, const RecordingOptions& options, RecordingReport& report)
+      : scene_(*takes.front().scene),
+        options_(options),
+        report_(report),
+        renderer_(scene_, scene_.render.width, scene_.render.height),
+        panels_(panel_layout(scene_, static_cast<int>(takes.size()), scene_.render.width, scene_.render.height)),
+        frames_(frame_count(scene_)) {
+    const RenderParams& r = scene_.render;
+    report_.renderer = renderer_.gl_renderer();
+    report_.samples = renderer_.samples();
+    double scale = r.density_scale;
+    if (scale <= 0.0)
+      for (const Take& t : takes) scale = std::max(scale, initial_density_scale(*t.scene, t.state));
+    renderer_.set_density_scale(scale > 0.0 ? scale : 1.0);
+    for (size_t k = 0; k < takes.size(); ++k) cameras_.emplace_back(r.camera);
+    if (!options_.video_path.empty())
+      video_ = std::make_unique<VideoEncoder>(options_.video_path, r.width, r.height, r.fps);
+  }
+
+  void started(std::vector<Take>& takes) override { draw_due(takes); }
+  bool reads_measures(const std::vector<Take>& takes) const override { return due(takes); }
+  void stepped(std::vector<Take>& takes) override { draw_due(takes); }
+  void finished(std::vector<Take>&) override {
+    if (!video_) return;
+    video_->finish();  // also after a stop: the frames so far make a valid video
+    report_.video_seconds = video_->seconds();
+    report_.ffmpeg_cpu_seconds = video_->ffmpeg_cpu_seconds();
+  }
+  FrameTimes times() const { return renderer_.times(); }
+
+ private:
+  // Is the next frame's time reached by every take, none of them stopped or faulted?
+  bool due(const std::vector<Take>& takes) const {
+    if (next_ >= frames_) return false;
+    for (const Take& t : takes) {
+      if (t.outcome != RunOutcome::Completed) return false;
+      const Scene& s = *t.scene;
+      const long target = std::lround(static_cast<double>(next_) / s.render.fps / s.simulation.dt);
+      if (t.state.step < std::min(s.total_steps(), target)) return false;
+    }
+    return true;
+  }
+
+  void draw_due(std::vector<Take>& takes) {
+    for (; due(takes); ++next_) {
+      renderer_.begin_frame();
+      for (size_t p = 0; p < takes.size(); ++p)
+        renderer_.draw_panel(takes[p].state, takes[p].label, cameras_[p], panels_[p]);
+      const Image& image = renderer_.end_frame();
+      if (video_) video_->write(image);
+      if (!options_.frames_dir.empty()) {
+        const auto writing = Clock::now();
+        char name[32];
+        std::snprintf(name, sizeof name, "/frame_%05ld.png", next_);
+        write_png(options_.frames_dir + name, image);
+        report_.png_seconds += since(writing);
+      }
+      report_.frames += 1;
+    }
+  }
+
+  const Scene& scene_;
+  const RecordingOptions& options_;
+  RecordingReport& report_;
+  FrameRenderer renderer_;
+  std::vector<PixelRect> panels_;
+  std::vector<Camera> cameras_;
+  std::unique_ptr<VideoEncoder> video_;
+  long frames_, next_ = 0;
+};
+
+}  // namespace
+
+RecordingReport record(std::vector<Take>& takes, const RecordingOptions& options,
+                       const std::vector<RunObserver*>& observers) {
   const auto start = Clock::now();
-  const Scene& scene = *takes.front().scene;
-  const RenderParams& r = scene.render;
+  const RenderParams& r = takes.front().scene->render;
   RecordingReport report;
   report.width = r.width;
   report.height = r.height;
   report.fps = r.fps;
   report.layer = to_string(r.layer);
   report.camera = to_string(r.camera);
-
-  FrameRenderer renderer(scene, r.width, r.height);
-  report.renderer = renderer.gl_renderer();
-  report.samples = renderer.samples();
-  double scale = r.density_scale;
-  if (scale <= 0.0)
-    for (const Take& t : takes) scale = std::max(scale, initial_density_scale(*t.scene, t.state));
-  renderer.set_density_scale(scale > 0.0 ? scale : 1.0);
-  const std::vector<PixelRect> panels = panel_layout(scene, static_cast<int>(takes.size()), r.width, r.height);
-
-  std::unique_ptr<VideoEncoder> video;
-  if (!options.video_path.empty()) video = std::make_unique<VideoEncoder>(options.video_path, r.width, r.height, r.fps);
-
-  // Steps every take up to `target(take)`; false if a stop or a fault ended it.
-  auto advance = [&](auto&& target) {
-    for (Take& t : takes) {
-      const Scene& s = *t.scene;
-      const long until = std::min(s.total_steps(), target(s));
-      const auto stepping = Clock::now();
-      while (t.state.step < until) {
-        if (options.keep_going && !options.keep_going()) {
-          report.stopped = true;
-          t.outcome = RunOutcome::Stopped;
-          break;
-        }
-        step(s, t.state);
-        if (t.state.fault.raised) {
-          report.fault = true;
-          t.outcome = RunOutcome::Fault;
-          break;
-        }
-      }
-      t.simulation_seconds += since(stepping);
-      if (report.stopped || report.fault) return false;
-    }
-    return true;
-  };
-  const long frames = frame_count(scene);
-  for (long k = 0; k < frames; ++k) {
-    // Every take at the step nearest this frame's time.
-    if (!advance([&](const Scene& s) { return std::lround(static_cast<double>(k) / r.fps / s.simulation.dt); })) break;
-
-    renderer.begin_frame();
-    for (size_t p = 0; p < takes.size(); ++p) renderer.draw_panel(takes[p].state, takes[p].label, takes[p].camera, panels[p]);
-    const Image& image = renderer.end_frame();
-    if (video) video->write(image);
-    if (!options.frames_dir.empty()) {
-      const auto writing = Clock::now();
-      char name[32];
-      std::snprintf(name, sizeof name, "/frame_%05ld.png", k);
-      write_png(options.frames_dir + name, image);
-      report.png_seconds += since(writing);
-    }
-    report.frames += 1;
-    if (options.progress) options.progress(takes.front().state.time);
+  FrameRecorder frames(takes, options, report);
+  MetricsRows rows;
+  std::vector<RunObserver*> all = {&rows};
+  all.insert(all.end(), observers.begin(), observers.end());
+  all.push_back(&frames);
+  run(takes, all);
+  for (const Take& t : takes) {
+    report.stopped = report.stopped || t.outcome == RunOutcome::Stopped;
+    report.fault = report.fault || t.outcome == RunOutcome::Fault;
   }
-  // The simulation reaches its duration though the last frame may come before it (duration x fps not
-  // whole): frames are a view of the run, not its clock.
-  if (!report.stopped && !report.fault) advance([](const Scene& s) { return s.total_steps(); });
-  for (Take& t : takes)
-    if (t.outcome == RunOutcome::Completed && t.state.step < t.scene->total_steps()) t.outcome = RunOutcome::Stopped;
-  if (video) {
-    video->finish();  // also after a stop: the frames so far make a valid video
-    report.video_seconds = video->seconds();
-    report.ffmpeg_cpu_seconds = video->ffmpeg_cpu_seconds();
-  }
-  report.frame_times = renderer.times();
+  report.frame_times = frames.times();
   report.wall_seconds = since(start);
   return report;
 }

@@ -12,8 +12,8 @@ namespace tubeswarm {
 
 // What the executable calls in the module: the recording's entry points (recording.hpp).
 struct RendererModule {
-  Take (*start_take)(const Scene& scene, const std::string& label);
-  RecordingReport (*record)(std::vector<Take>& takes, const RecordingOptions& options);
+  RecordingReport (*record)(std::vector<Take>& takes, const RecordingOptions& options,
+                            const std::vector<RunObserver*>& observers);
   std::string (*render_json)(const RecordingReport& report);
 };
 
