@@ -60,8 +60,10 @@ add_library(tubeswarm_core SHARED
   src/physics.cpp
   src/scene.cpp
   src/scene_loader.cpp
+  src/perturbation.cpp
   src/preflight.cpp
   src/robot_model.cpp
+  src/robotarium.cpp
   src/run.cpp
   src/programs.cpp
   src/regularity.cpp

@@ -8,7 +8,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "robot_model.hpp"
 #include "run.hpp"
 #include "simulation.hpp"
 
@@ -28,6 +27,8 @@ long peak_rss_bytes() {
 
 }  // namespace
 
+void CommandLog::start(const State& state) { headings_ = state.heading; }
+
 void CommandLog::record(const Scene& scene, const State& state) {
   Step step;
   step.motions.reserve(state.active.size());
@@ -35,16 +36,15 @@ void CommandLog::record(const Scene& scene, const State& state) {
     // In the tube during this step: still there, or left at its end.
     const bool left_now = state.exit_time[i] == state.time;
     if (!std::isnan(state.exit_time[i]) && !left_now) continue;
-    const BodyMotion m = body_motion(scene.robots, RobotCommand{state.vel.col(i)});
-    step.motions.push_back({i, static_cast<float>(m.velocity.x()), static_cast<float>(m.velocity.y()),
-                            static_cast<float>(m.turn_rate)});
+    step.motions.push_back({i, static_cast<float>(state.body_velocity(0, i)), static_cast<float>(state.body_velocity(1, i)),
+                            static_cast<float>(state.turn_rate[i])});
     if (left_now) step.leaving.push_back(i);
   }
   steps_.push_back(std::move(step));
 }
 
 double CommandLog::replay(const Scene& scene) const {
-  PhysicsWorld world(scene);
+  PhysicsWorld world(scene, headings_);
   const SimulationParams& sim = scene.simulation;
   const auto start = std::chrono::steady_clock::now();
   for (const Step& step : steps_) {
@@ -79,7 +79,10 @@ class BenchLog : public RunObserver {
     if (state.stalls.ended_count() > 0) state.stalls.take_ended();
     own_seconds += seconds_since(start);
   }
-  void started(std::vector<Take>& takes) override { active_before = takes.front().state.active.size(); }
+  void started(std::vector<Take>& takes) override {
+    active_before = takes.front().state.active.size();
+    log.start(takes.front().state);
+  }
 
   CommandLog log;
   double robot_steps = 0.0;

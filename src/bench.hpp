@@ -34,7 +34,9 @@ class CommandLog {
     int robot;
     float vx, vy, turn_rate;
   };
-  // Call after each step: the velocities the robots in the tube were given, and which of them then left.
+  // Call at t = 0: the bodies' headings, for the replay's world.
+  void start(const State& state);
+  // Call after each step: the motions the robots in the tube were given, and which of them then left.
   void record(const Scene& scene, const State& state);
   // Wall seconds of Box2D alone stepping a fresh world of the scene through the recorded steps.
   double replay(const Scene& scene) const;
@@ -45,6 +47,7 @@ class CommandLog {
     std::vector<int> leaving;
   };
   std::vector<Step> steps_;
+  std::vector<double> headings_;
 };
 
 // Runs `steps` steps of the scene (its whole duration if steps <= 0) through the run loop, with the

@@ -40,7 +40,7 @@ ContactEvent ContactRecorder::describe(b2Contact* contact) const {
     b2Fixture* wall = wall_is_a ? contact->GetFixtureA() : contact->GetFixtureB();
     const int child = wall_is_a ? contact->GetChildIndexA() : contact->GetChildIndexB();
     e.wall_side = static_cast<int>(wall->GetUserData().pointer) - 1;
-    e.wall_segment = e.wall_side == 0 ? child : lower_vertices_ - 2 - child;
+    e.wall_segment = e.wall_side == 1 ? lower_vertices_ - 2 - child : child;  // p_u and the arena run forwards
     if (e.wall_segment < 0) e.wall_segment += lower_vertices_;  // a closed loop's closing edge
   }
   return e;

@@ -26,7 +26,7 @@ std::string contacts_csv_rows(const std::vector<ContactEvent>& events) {
     out += ',' + std::to_string(e.step) + (e.phase == ContactPhase::Begin ? ",begin," : ",end,");
     out += e.kind == ContactKind::RobotRobot ? "robot_robot," : "robot_wall,";
     out += std::to_string(e.a) + ',' + (e.b >= 0 ? std::to_string(e.b) : "") + ',';
-    out += e.wall_side == 0 ? "upper," : e.wall_side == 1 ? "lower," : ",";
+    out += e.wall_side == 0 ? "upper," : e.wall_side == 1 ? "lower," : e.wall_side == 2 ? "arena," : ",";
     out += (e.wall_segment >= 0 ? std::to_string(e.wall_segment) : "") + ',';
     for (double v : {e.where.x(), e.where.y(), e.depth}) {
       append_number(out, v);

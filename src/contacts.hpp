@@ -20,7 +20,7 @@ struct ContactEvent {
   ContactKind kind = ContactKind::RobotRobot;
   int a = -1;         // robot index
   int b = -1;         // the other robot's index, or -1 for a wall
-  int wall_side = -1;     // robot-wall: 0 for p_u, 1 for p_d
+  int wall_side = -1;     // robot-wall: 0 for p_u, 1 for p_d, 2 for the arena's edge
   int wall_segment = -1;  // robot-wall: the wall polyline's edge, counted from C(0) (Walls::upper(), lower())
   Vec2 where = Vec2::Zero();  // [m] contact point (at the end: the last one Box2D gave)
   double depth = 0.0;    // [m] penetration depth from the manifold; at the end the largest over the contact

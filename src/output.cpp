@@ -40,7 +40,7 @@ nlohmann::ordered_json contacts_json(const State& state) {
     ev["step"] = e.step;
     ev["robot"] = e.a;
     if (e.kind == ContactKind::RobotRobot) ev["other"] = e.b;
-    else ev["wall_side"] = e.wall_side == 0 ? "upper" : "lower";
+    else ev["wall_side"] = e.wall_side == 0 ? "upper" : e.wall_side == 1 ? "lower" : "arena";
     ev["where"] = {e.where.x(), e.where.y()};
     ev["depth"] = e.depth;
     ev["impulse"] = e.impulse;
@@ -49,6 +49,25 @@ nlohmann::ordered_json contacts_json(const State& state) {
   c["deepest"] = deepest;
   c["file"] = "contacts.csv";
   return c;
+}
+
+// The robot model and its limits; for unicycles, how often the wheels had to be saturated.
+nlohmann::ordered_json robot_model_json(const RobotParams& r, const State& state) {
+  nlohmann::ordered_json j;
+  j["name"] = to_string(r.model);
+  if (r.model == RobotModel::Unicycle) {
+    j["lookahead"] = r.lookahead;
+    j["wheel_radius"] = r.wheel_radius;
+    j["axle_length"] = r.axle_length;
+    j["max_wheel_speed"] = r.max_wheel_speed;
+    j["max_speed"] = r.max_speed;
+    j["max_turn_rate"] = r.max_turn_rate;
+    j["wheel_saturation"] = to_string(r.wheel_saturation);
+    j["wheel_speed_limited"] = state.wheels_limited;
+  } else if (r.model == RobotModel::DoubleIntegrator) {
+    j["max_acceleration"] = r.max_acceleration;
+  }
+  return j;
 }
 
 // The controller's envelope: breaches and near misses per kind, the worst of each (violations.csv has them all).
@@ -133,6 +152,8 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["seed"] = scene.simulation.seed;
   j["robots"] = scene.robot_count();
   j["safety_radius"] = scene.robots.safety_radius;
+  j["body_radius"] = scene.robots.body_radius;
+  j["model"] = robot_model_json(scene.robots, state);
   j["exited"] = state.exited();
   nlohmann::json exits = nlohmann::json::array();
   std::vector<double> times;
@@ -152,6 +173,15 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["density_l2_error_final"] =
       state.metrics_totals.rows == 0 ? nlohmann::json() : finite_or_null(state.metrics_totals.last.density_l2_error);
   j["tube"] = {{"length", scene.tube.length()}, {"area", scene.tube.area()}, {"closed", scene.tube.closed()}};
+  if (scene.arena.robotarium_checks) {
+    const RobotariumFlags& f = state.robotarium;
+    j["robotarium"] = {{"collisions", f.collisions},
+                       {"collision_steps", f.collision_steps},
+                       {"closest_checked_points", finite_or_null(f.closest)},
+                       {"outside_arena", f.outside},
+                       {"wheel_speed_limited", state.wheels_limited},
+                       {"flagged", f.collisions > 0 || f.outside > 0 || state.wheels_limited > 0}};
+  }
   j["wall_seconds"] = wall_seconds;
   j["completed"] = completed;
   if (!stopped_by.empty()) j["stopped_by"] = stopped_by;

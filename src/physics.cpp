@@ -49,12 +49,12 @@ struct PhysicsWorld::Box2d {
   ContactRecorder recorder;
 };
 
-PhysicsWorld::PhysicsWorld(const Scene& scene)
+PhysicsWorld::PhysicsWorld(const Scene& scene, const std::vector<double>& headings)
     : box2d_(std::make_unique<Box2d>(static_cast<int>(scene.walls.lower().size()))) {
   b2World& world = box2d_->world;
   world.SetAllowSleeping(false);
   world.SetContinuousPhysics(scene.controller.v_max * scene.simulation.dt >
-                               kTunnelingFraction * scene.robots.safety_radius);
+                             kTunnelingFraction * std::min(scene.robots.safety_radius, scene.robots.body_radius));
   world.SetContactListener(&box2d_->recorder);
 
   b2BodyDef ground_def;
@@ -63,9 +63,13 @@ PhysicsWorld::PhysicsWorld(const Scene& scene)
   // The interior lies at -n_c from p_u (right of increasing l) and at +n_c from p_d (left of it).
   add_chain(ground, scene.walls.upper(), false, scene.walls.closed(), 1);  // side 0 + 1
   add_chain(ground, scene.walls.lower(), true, scene.walls.closed(), 2);
+  if (scene.arena.present) {  // the floor's edges, clockwise: their colliding side is the arena's inside
+    const Vec2 lo = scene.arena.lo, hi = scene.arena.hi;
+    add_chain(ground, {{lo.x(), hi.y()}, hi, {hi.x(), lo.y()}, lo}, false, true, 3);  // side 2 + 1
+  }
 
   b2CircleShape disc;
-  disc.m_radius = static_cast<float>(scene.robots.safety_radius);
+  disc.m_radius = static_cast<float>(scene.robots.body_radius);
   b2FixtureDef fixture;
   fixture.shape = &disc;
   fixture.density = 1.0f;
@@ -73,8 +77,9 @@ PhysicsWorld::PhysicsWorld(const Scene& scene)
   for (int i = 0; i < scene.robot_count(); ++i) {
     b2BodyDef def;
     def.type = b2_dynamicBody;
-    def.fixedRotation = true;
+    def.fixedRotation = scene.robots.model != RobotModel::Unicycle;
     def.position = to_b2(scene.initial_positions[i]);
+    if (!headings.empty()) def.angle = static_cast<float>(headings[static_cast<size_t>(i)]);
     def.userData.pointer = static_cast<uintptr_t>(i) + 1;
     b2Body* body = world.CreateBody(&def);
     body->CreateFixture(&fixture);

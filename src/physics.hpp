@@ -1,4 +1,5 @@
-// The Box2D world: each robot a dynamic disc of radius r_s whose motion the robot model sets every step,
+// The Box2D world: each robot a dynamic disc of radius robots.body_radius (r_s unless the scene says
+// otherwise) whose motion the robot model sets every step; only unicycles turn;
 // the walls p_u and p_d as one-sided chain shapes facing the tube's interior. Box2D's own types stay in
 // physics.cpp and contact_recorder.*: nothing else sees them.
 #pragma once
@@ -21,7 +22,8 @@ struct BodyMotion {
 
 class PhysicsWorld {
  public:
-  explicit PhysicsWorld(const Scene& scene);
+  // Bodies at the scene's initial positions, turned to `headings` [rad] (all 0 if empty).
+  explicit PhysicsWorld(const Scene& scene, const std::vector<double>& headings = {});
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;

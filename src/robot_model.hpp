@@ -1,6 +1,7 @@
 // The robot model, between the controller and the body (robots.model): the controller says what it wants
-// of a robot, a velocity in the plane (RobotCommand: v_i, or w_i under the baseline, model.md section 4);
-// the model says what the body does with it (BodyMotion), which physics.cpp gives to Box2D.
+// of a robot, a velocity of its controlled point in the plane (RobotCommand: v_i, or w_i under the
+// baseline, model.md section 4); the model says what the body does with it (BodyMotion), which physics.cpp
+// gives to Box2D. docs/scene-format.md describes the models and their fields.
 #pragma once
 
 #include "geometry.hpp"
@@ -14,7 +15,33 @@ struct RobotCommand {
   Vec2 velocity = Vec2::Zero();  // [m/s] of the robot's controlled point
 };
 
-// single_integrator: a holonomic disc, whose centre moves at the commanded velocity and never turns.
-BodyMotion body_motion(const RobotParams& robots, const RobotCommand& command);
+// What the model knows of the body: its heading and the velocity it was given last step.
+struct BodyState {
+  double heading = 0.0;           // [rad]
+  Vec2 velocity = Vec2::Zero();   // [m/s] of the centre
+};
+
+// The point the controller steers: the unicycle's point `lookahead` ahead of its centre along its heading
+// (the near-identity diffeomorphism of the Robotarium's si-to-uni mapping), the centre itself otherwise.
+Vec2 controlled_point(const RobotParams& robots, const Vec2& centre, double heading);
+
+// Differential drive: wheel speeds from the centre's speed v and turn rate omega, and back.
+struct Wheels {
+  double left = 0.0, right = 0.0;  // [rad/s]
+};
+Wheels wheel_speeds(const RobotParams& robots, double v, double omega);
+void unicycle_velocity(const RobotParams& robots, const Wheels& wheels, double& v, double& omega);
+// Wheels within max_wheel_speed: both scaled by one factor (the turn ratio kept) or each clipped.
+Wheels saturate_wheels(const RobotParams& robots, const Wheels& wheels);
+
+// What the body does during a step of dt under `command`:
+//   single_integrator: its centre moves at the command, without turning;
+//   unicycle: v = cos(theta) u_x + sin(theta) u_y, omega = (-sin(theta) u_x + cos(theta) u_y) / lookahead,
+//             |omega| <= max_turn_rate, |v| <= max_speed, then the wheels saturated; the centre moves along
+//             its heading at v and turns at omega, so the controlled point moves at u while no limit acts;
+//   double_integrator: the velocity moves towards the command by at most max_acceleration dt.
+// `wheels_limited`, if given, says whether the unicycle's wheels had to be saturated.
+BodyMotion body_motion(const RobotParams& robots, const RobotCommand& command, const BodyState& body, double dt,
+                       bool* wheels_limited = nullptr);
 
 }  // namespace tubeswarm

@@ -6,6 +6,17 @@ namespace tubeswarm {
 
 long Scene::total_steps() const { return std::lround(simulation.duration / simulation.dt); }
 
+const char* to_string(RobotModel model) {
+  switch (model) {
+    case RobotModel::SingleIntegrator: return "single_integrator";
+    case RobotModel::Unicycle: return "unicycle";
+    case RobotModel::DoubleIntegrator: return "double_integrator";
+  }
+  return "?";
+}
+
+const char* to_string(WheelSaturation saturation) { return saturation == WheelSaturation::Scale ? "scale" : "clip"; }
+
 const char* to_string(ControllerType type) {
   return type == ControllerType::FlowAdaptive ? "flow_adaptive" : "baseline";
 }

@@ -29,9 +29,39 @@ enum class TubeKeeping {
   Euclidean,  // the true distance to each wall polyline, the one Box2D's contacts measure
 };
 
+// What a robot's body does with the controller's command (robot_model.hpp).
+enum class RobotModel {
+  SingleIntegrator,  // a holonomic disc moving at the commanded velocity: the paper's model
+  Unicycle,          // a differential-drive robot steered through a point `lookahead` ahead of its centre
+  DoubleIntegrator,  // the commanded velocity tracked with an acceleration of at most max_acceleration
+};
+
+// How wheel speeds over max_wheel_speed are brought within it.
+enum class WheelSaturation {
+  Scale,  // both wheels by one factor: the turn ratio v / omega is kept
+  Clip,   // each wheel on its own, as the Robotarium does: the turn ratio changes
+};
+
 struct RobotParams {
-  double safety_radius = 0.5;     // r_s [m], also the Box2D disc radius
+  double safety_radius = 0.5;     // r_s [m], the radius the controller keeps clear
   double avoidance_radius = 0.7;  // r_a [m], > r_s
+  double body_radius = 0.5;       // [m] the disc Box2D collides: r_s unless the scene says otherwise
+  RobotModel model = RobotModel::SingleIntegrator;
+  // unicycle: the GRITSbot's figures by default (../shared/docs/robotarium.md).
+  double lookahead = 0.05;        // d [m]: the controlled point p = c + d (cos theta, sin theta)
+  double wheel_radius = 0.016;    // r [m]
+  double axle_length = 0.105;     // L [m]
+  double max_wheel_speed = 12.5;  // [rad/s] per wheel
+  double max_speed = 0.2;         // [m/s] |v| of the centre
+  double max_turn_rate = 3.64;    // [rad/s] |omega|
+  WheelSaturation wheel_saturation = WheelSaturation::Scale;
+  // double_integrator
+  double max_acceleration = 1.0;  // [m/s^2]
+  // Perturbations, seeded from simulation.seed (perturbation.hpp); all off by default.
+  double velocity_noise = 0.0;    // [m/s] sigma of Gaussian noise on each component of the executed velocity
+  double position_noise = 0.0;    // [m] sigma of Gaussian noise on each component of the positions the controller sees
+  int latency_steps = 0;          // the controller acts on the positions of this many steps ago
+  double dropout = 0.0;           // probability per robot and step that it keeps its last command
 };
 
 struct ControllerParams {
@@ -70,6 +100,16 @@ struct SafetyParams {
   double margin = 0.05;        // [m] near misses: within this of the envelope (default r_s / 10)
   double stall_speed = 0.1;    // [m/s] below this on average ... (default k1 / 20)
   double stall_seconds = 5.0;  // [s] ... for this long, a robot in the tube has stalled
+};
+
+// The floor a testbed gives the tube (the `arena:` block): its edges are Box2D walls, and with
+// robotarium_checks the Robotarium's own flags are counted (../shared/docs/robotarium.md).
+struct ArenaParams {
+  bool present = false;
+  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // [m] corners
+  bool robotarium_checks = false;
+  double check_ahead = 0.025;      // [m] the checked points lie this far ahead of the centres ...
+  double check_distance = 0.135;   // [m] ... and collide when closer than this
 };
 
 struct OutputParams {
@@ -115,6 +155,7 @@ struct Scene {
   ControllerParams controller;
   SimulationParams simulation;
   SafetyParams safety;
+  ArenaParams arena;
   OutputParams output;
   RenderParams render;
 
@@ -123,6 +164,8 @@ struct Scene {
 };
 
 const char* to_string(ControllerType type);
+const char* to_string(RobotModel model);
+const char* to_string(WheelSaturation saturation);
 const char* to_string(TubeKeeping keeping);
 const char* to_string(U4Scaling scaling);
 const char* to_string(DensityLayer layer);

@@ -21,6 +21,10 @@ namespace tubeswarm {
 
 namespace {
 
+constexpr int kRobotariumRobots = 50;  // the testbed's most (../shared/docs/robotarium.md)
+constexpr long kMaxLatencySteps = 10000;
+constexpr double kMaxLatencyBytes = 1e9;  // the positions kept for robots.latency_steps
+
 constexpr double kJoinTolerance = 1e-6;        // [m] gap allowed where two pieces meet
 constexpr double kJoinAngleTolerance = 1e-4;   // [rad] tangent jump allowed where two pieces meet
 constexpr double kExpressionStep = 0.01;       // [m] sampling step of width expressions
@@ -115,6 +119,7 @@ class SceneReader {
   Vec2 read_point(const YamlValue& v, const Curve& curve);
   void read_placement(const YamlValue& v, Scene& s);
   void read_safety(YamlMap& m, Scene& s);
+  void read_arena(YamlMap& m, Scene& s);
   void check_initial_swarm(const Scene& s) const;
   void check_work_per_step(const Scene& s, double robots, const YamlValue& at) const;
 
@@ -122,6 +127,7 @@ class SceneReader {
   SceneLimits limits_;
   std::vector<YamlValue> robot_origin_;  // the placement entry each robot came from
   std::vector<double> robot_jitter_;     // [m] the jitter of that entry
+  std::optional<YamlValue> latency_;     // robots.latency_steps, checked once the robots are placed
   std::optional<YamlValue> bandwidth_;   // controller.h or kde_cutoff as given, where the work is blamed
 };
 
@@ -130,7 +136,8 @@ Scene SceneReader::read(const YAML::Node& root) {
   if (!root.IsDefined() || root.IsNull())
     top.fail("the scene is empty: expected a mapping with the fields tube and robots");
   YamlMap m(top);
-  m.reject_unknown({"name", "description", "tube", "robots", "controller", "simulation", "safety", "output", "render"});
+  m.reject_unknown({"name", "description", "tube", "robots", "controller", "simulation", "safety", "arena", "output",
+                    "render"});
   Scene s;
   s.source = source_.file;
   s.name = std::filesystem::path(source_.file).stem().string();
@@ -164,8 +171,13 @@ Scene SceneReader::read(const YAML::Node& root) {
     YamlMap c(*safety_v);
     read_safety(c, s);
   }
+  const std::optional<YamlValue> arena_v = m.get("arena");
   m.finish();
   s.tube = read_tube(tube_v, s.robots, s.walls);
+  if (arena_v) {
+    YamlMap c(*arena_v);
+    read_arena(c, s);
+  }
   read_placement(robots.require("placement", "a list of grid, positions or random blocks"), s);
   if (auto limit = robots.get("limit")) {
     const long n = limit->integer(1, kMaxRobots);
@@ -178,6 +190,16 @@ Scene SceneReader::read(const YAML::Node& root) {
     robot_jitter_.resize(static_cast<size_t>(n));
   }
   robots.finish();
+  if (latency_) {
+    s.robots.latency_steps = static_cast<int>(latency_->integer(0, kMaxLatencySteps));
+    const double bytes = 16.0 * s.robot_count() * (s.robots.latency_steps + 1);
+    if (bytes > kMaxLatencyBytes)
+      latency_->fail("keeping " + std::to_string(s.robots.latency_steps) + " steps of " + std::to_string(s.robot_count()) +
+                     " positions takes " + fmt(bytes / 1e9) + " GB, more than the 1 GB allowed: expected fewer steps");
+  }
+  if (s.arena.robotarium_checks && s.robot_count() > kRobotariumRobots)
+    arena_v->fail("the Robotarium holds at most " + std::to_string(kRobotariumRobots) + " robots; this scene places " +
+                  std::to_string(s.robot_count()) + ": expected robotarium_checks: false or fewer robots");
   check_initial_swarm(s);
   check_work_per_step(s, s.robot_count(), robots.require("placement", ""));
   return s;
@@ -239,6 +261,26 @@ void SceneReader::read_safety(YamlMap& m, Scene& s) {
   m.finish();
 }
 
+void SceneReader::read_arena(YamlMap& m, Scene& s) {
+  ArenaParams& a = s.arena;
+  a.present = true;
+  const YamlValue from = m.require("from", "a corner [x, y]"), to = m.require("to", "the opposite corner [x, y]");
+  a.lo = from.vec2().cwiseMin(to.vec2());
+  a.hi = from.vec2().cwiseMax(to.vec2());
+  if ((a.hi - a.lo).minCoeff() <= 0.0) to.fail("expected a corner that differs from 'from' in x and in y, got " + to.shown());
+  Vec2 lo = s.walls.lower().front(), hi = lo;
+  for (const auto* wall : {&s.walls.upper(), &s.walls.lower()})
+    for (const Vec2& p : *wall) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  if ((lo.array() < a.lo.array()).any() || (hi.array() > a.hi.array()).any())
+    m.value().fail("the tube's walls reach from " + fmt(lo) + " to " + fmt(hi) + ", outside the arena from " + fmt(a.lo) +
+                   " to " + fmt(a.hi) + ": expected an arena around the tube");
+  if (auto v = m.get("robotarium_checks")) a.robotarium_checks = v->boolean();
+  m.finish();
+}
+
 void SceneReader::read_simulation(YamlMap& m, Scene& s) {
   SimulationParams& p = s.simulation;
   if (auto v = m.get("dt")) {
@@ -291,13 +333,52 @@ void SceneReader::read_render(YamlMap& m, Scene& s) {
 }
 
 void SceneReader::read_robot_params(YamlMap& m, Scene& s) {
-  s.robots.safety_radius = m.positive("safety_radius", s.robots.safety_radius);
+  RobotParams& r = s.robots;
+  r.safety_radius = m.positive("safety_radius", r.safety_radius);
   const auto ra = m.get("avoidance_radius");
-  if (ra) s.robots.avoidance_radius = ra->positive();
-  if (s.robots.avoidance_radius <= s.robots.safety_radius) {
+  if (ra) r.avoidance_radius = ra->positive();
+  if (r.avoidance_radius <= r.safety_radius) {
     const YamlValue& at = ra ? *ra : m.value();
-    at.fail("avoidance_radius r_a = " + fmt(s.robots.avoidance_radius) +
-            " m must be larger than safety_radius r_s = " + fmt(s.robots.safety_radius) + " m");
+    at.fail("avoidance_radius r_a = " + fmt(r.avoidance_radius) +
+            " m must be larger than safety_radius r_s = " + fmt(r.safety_radius) + " m");
+  }
+  r.body_radius = m.positive("body_radius", r.safety_radius);
+  if (auto v = m.get("model")) {
+    const std::string model = v->choice({"single_integrator", "unicycle", "double_integrator"});
+    r.model = model == "unicycle" ? RobotModel::Unicycle
+              : model == "double_integrator" ? RobotModel::DoubleIntegrator : RobotModel::SingleIntegrator;
+  }
+  // Each model's own fields, refused under another model rather than silently unused.
+  const char* const unicycle_fields[] = {"lookahead", "wheel_radius", "axle_length", "max_wheel_speed", "max_speed",
+                                         "max_turn_rate", "wheel_saturation"};
+  for (const char* key : unicycle_fields)
+    if (r.model != RobotModel::Unicycle && m.has(key))
+      m.get(key)->fail(std::string("'") + key + "' is a field of model: unicycle; this scene's model is " + to_string(r.model));
+  if (r.model != RobotModel::DoubleIntegrator && m.has("max_acceleration"))
+    m.get("max_acceleration")->fail(std::string("'max_acceleration' is a field of model: double_integrator; this scene's model is ") +
+                                    to_string(r.model));
+  if (r.model == RobotModel::Unicycle) {
+    for (auto [key, field] : {std::pair{"lookahead", &r.lookahead}, {"wheel_radius", &r.wheel_radius},
+                              {"axle_length", &r.axle_length}, {"max_wheel_speed", &r.max_wheel_speed},
+                              {"max_speed", &r.max_speed}, {"max_turn_rate", &r.max_turn_rate}})
+      *field = m.positive(key, *field);
+    if (auto v = m.get("wheel_saturation"))
+      r.wheel_saturation = v->choice({"scale", "clip"}) == "clip" ? WheelSaturation::Clip : WheelSaturation::Scale;
+    if (auto v = m.get("lookahead"); v && r.lookahead >= r.safety_radius + r.body_radius)
+      v->fail("expected a lookahead below r_s + body_radius = " + fmt(r.safety_radius + r.body_radius) +
+              " m: the controlled point would lie outside the robot's footprint and its safety disc");
+  }
+  if (r.model == RobotModel::DoubleIntegrator) r.max_acceleration = m.positive("max_acceleration", r.max_acceleration);
+  if (auto v = m.get("noise")) {
+    YamlMap noise(*v);
+    if (auto x = noise.get("velocity")) r.velocity_noise = x->at_least(0.0);
+    if (auto x = noise.get("position")) r.position_noise = x->at_least(0.0);
+    noise.finish();
+  }
+  if (auto v = m.get("latency_steps")) latency_ = *v;
+  if (auto v = m.get("dropout")) {
+    r.dropout = v->at_least(0.0);
+    if (r.dropout >= 1.0) v->fail("expected a probability below 1 (1 would never let a command through), got " + v->shown());
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <thread>
 
 #include "controller.hpp"
@@ -67,12 +68,29 @@ State initial_state(const Scene& scene) {
     s.coord[i] = loc.q;
     s.frame[i] = loc.frame;
   });
+  s.centre = s.pos;
+  s.heading.assign(n, 0.0);
+  s.body_velocity.setZero(2, n);
+  s.turn_rate.assign(n, 0.0);
+  if (scene.robots.model == RobotModel::Unicycle) {
+    // Unicycles start along the curve's tangent at their cross-section; the controller steers the point
+    // ahead of each centre, which is then located anew.
+    for (int i = 0; i < n; ++i) {
+      s.heading[i] = std::atan2(s.frame[i].tangent.y(), s.frame[i].tangent.x());
+      s.pos.col(i) = controlled_point(scene.robots, s.centre.col(i), s.heading[i]);
+      const TubeLocation loc = scene.tube.locate(s.pos.col(i), s.coord[i].l);
+      s.coord[i] = loc.q;
+      s.frame[i] = loc.frame;
+    }
+  }
   s.projected_step = 0;
-  s.physics = std::make_unique<PhysicsWorld>(scene);
+  s.perturbation.start(scene.robots, scene.simulation.seed, s.pos, s.coord, s.frame);
+  s.physics = std::make_unique<PhysicsWorld>(scene, s.heading);
   s.stalls.reset(n);
   s.breaching.assign(n, 0);
   measure_distances(scene, s);
   watch_safety(scene, s);
+  if (scene.arena.robotarium_checks) check_robotarium(scene.arena, s.centre, s.heading, s.active, s.robotarium);
   return s;
 }
 
@@ -134,7 +152,21 @@ void compute_control(const Scene& scene, State& state) {
 }
 
 void apply_control(const Scene& scene, State& state) {
-  for (int i : state.active) state.physics->drive(i, body_motion(scene.robots, RobotCommand{state.vel.col(i)}));
+  Perturbation& noise = state.perturbation;
+  for (int i : state.active) {
+    if (scene.robots.dropout > 0.0) {  // the command is lost: the robot keeps the one before
+      if (noise.chance(scene.robots.dropout)) state.vel.col(i) = noise.last_command.col(i);
+      noise.last_command.col(i) = state.vel.col(i);
+    }
+    bool limited = false;
+    BodyMotion m = body_motion(scene.robots, RobotCommand{state.vel.col(i)},
+                                     BodyState{state.heading[i], state.body_velocity.col(i)}, scene.simulation.dt, &limited);
+    state.wheels_limited += limited;
+    if (scene.robots.velocity_noise > 0.0) m.velocity += scene.robots.velocity_noise * state.perturbation.gaussian();
+    state.body_velocity.col(i) = m.velocity;
+    state.turn_rate[i] = m.turn_rate;
+    state.physics->drive(i, m);
+  }
 }
 
 namespace {
@@ -143,7 +175,15 @@ namespace {
 void read_positions(const Scene& scene, State& state) {
   ++state.step;
   state.time = static_cast<double>(state.step) * scene.simulation.dt;
-  for (int i : state.active) state.pos.col(i) = state.physics->position(i);
+  if (scene.robots.model != RobotModel::Unicycle) {
+    for (int i : state.active) state.centre.col(i) = state.pos.col(i) = state.physics->position(i);
+    return;
+  }
+  for (int i : state.active) {
+    state.centre.col(i) = state.physics->position(i);
+    state.heading[i] = state.physics->heading(i);
+    state.pos.col(i) = controlled_point(scene.robots, state.centre.col(i), state.heading[i]);
+  }
 }
 
 }  // namespace
@@ -240,7 +280,11 @@ namespace {
 void observe(const Scene& scene, State& state, int threads) {
   State::StageSeconds& t = state.stage_seconds;
   timed(t.metrics, [&] { measure_distances_on(scene, state, threads); });
-  timed(t.safety, [&] { watch_safety(scene, state); });
+  timed(t.safety, [&] {
+    watch_safety(scene, state);
+    if (scene.arena.robotarium_checks)
+      check_robotarium(scene.arena, state.centre, state.heading, state.active, state.robotarium);
+  });
   state.observation_pending = false;
 }
 
@@ -248,9 +292,41 @@ void observe(const Scene& scene, State& state, int threads) {
 // step's is left pending. It reads positions, coordinates, the active set, the time and the contact counts,
 // none of which changes before Box2D's step has ended; everything it writes (its grids, distances,
 // minima, envelope and stalls) no stage before then reads.
+// The controller's view swapped into the state for its stages, and back (position noise and latency): the
+// projection, density and control see the perturbed positions, the physics, metrics and exits the true ones.
+class ControllerView {
+ public:
+  ControllerView(const Scene& scene, State& state) : state_(state), on_(perceives(scene.robots)) {
+    if (!on_) return;
+    state.perturbation.sense(scene.robots, state.pos, state.active);
+    swap();
+    true_projected_ = state.projected_step;
+    state.projected_step = -1;  // project the seen positions
+  }
+  ~ControllerView() {
+    if (!on_) return;
+    swap();
+    state_.projected_step = true_projected_;
+  }
+  ControllerView(const ControllerView&) = delete;
+  ControllerView& operator=(const ControllerView&) = delete;
+
+ private:
+  void swap() {
+    Perturbation& p = state_.perturbation;
+    state_.pos.swap(p.seen);
+    state_.coord.swap(p.seen_coord);
+    state_.frame.swap(p.seen_frame);
+  }
+  State& state_;
+  bool on_;
+  long true_projected_ = -1;
+};
+
 void advance(const Scene& scene, State& state, bool overlap) {
   State::StageSeconds& t = state.stage_seconds;
   auto coord = [&](int i) { return state.coord[i].l + state.coord[i].lambda; };
+  std::optional<ControllerView> view(std::in_place, scene, state);
   timed(t.projection, [&] { project_robots(scene, state); });
   if (!all_finite(state, "projection", "its curvilinear coordinates <l, lambda> are not finite", coord)) return;
   timed(t.density, [&] { estimate_density(scene, state); });
@@ -265,6 +341,7 @@ void advance(const Scene& scene, State& state, bool overlap) {
                   [&](int i) { return state.u4.col(i).sum(); }) ||
       !all_finite(state, "control", "its commanded velocity is not finite", [&](int i) { return state.vel.col(i).sum(); }))
     return;  // before Box2D sees it
+  view.reset();  // the true positions again
   timed(t.control, [&] { apply_control(scene, state); });
   const SimulationParams& sim = scene.simulation;
   auto box2d = [&] { timed(t.physics, [&] { state.physics->step(sim.dt, sim.velocity_iterations, sim.position_iterations); }); };

@@ -13,7 +13,9 @@
 #include "density.hpp"
 #include "metrics.hpp"
 #include "neighbors.hpp"
+#include "perturbation.hpp"
 #include "physics.hpp"
+#include "robotarium.hpp"
 #include "safety.hpp"
 
 namespace tubeswarm {
@@ -23,8 +25,17 @@ struct State {
   double time = 0.0;  // [s] simulated time of `pos`
 
   // Per robot, N columns or entries; entries of robots that left keep their last values.
-  Eigen::Matrix2Xd pos;               // [m] 2 x N, disc centres as Box2D integrated them
-  Eigen::Matrix2Xd vel;               // [m/s] 2 x N, last commanded velocity (v_i or w_i)
+  Eigen::Matrix2Xd pos;               // [m] 2 x N, the controlled points p_i: what the controller steers
+  Eigen::Matrix2Xd vel;               // [m/s] 2 x N, last commanded velocity of p_i (v_i or w_i)
+  // The bodies (robot_model.hpp): for a unicycle p_i lies `lookahead` ahead of the centre, for the other
+  // models it is the centre.
+  Eigen::Matrix2Xd centre;            // [m] 2 x N, body centres as Box2D integrated them
+  std::vector<double> heading;        // [rad] body headings (0 but for unicycles)
+  Eigen::Matrix2Xd body_velocity;     // [m/s] 2 x N, what each body was last driven at
+  std::vector<double> turn_rate;      // [rad/s] and turned at
+  long wheels_limited = 0;            // robot-steps in which a unicycle's wheels were saturated
+  RobotariumFlags robotarium;         // the testbed's own checks (arena.robotarium_checks)
+  Perturbation perturbation;          // noise, latency and dropout (robots.noise, ...), when the scene has them
   std::vector<Curvilinear> coord;     // <l, lambda> of pos
   std::vector<CurveFrame> frame;      // the curve's frame at coord[i].l
   long projected_step = -1;           // the step whose positions coord and frame describe

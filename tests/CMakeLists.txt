@@ -19,8 +19,11 @@ add_executable(tubeswarm_tests
   metrics_test.cpp
   neighbors_test.cpp
   output_test.cpp
+  perturbation_test.cpp
   physics_test.cpp
   recording_test.cpp
+  robot_model_test.cpp
+  robotarium_test.cpp
   preflight_test.cpp
   programs_test.cpp
   render_cli_test.cpp

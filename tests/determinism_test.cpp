@@ -144,7 +144,7 @@ std::string without_machine_lines(const std::string& json) {
 // on every run, thread count, commit and compiler (g++ -O3 here, clang -O1 in the sanitizer build). They
 // change only on purpose, in a commit that says why (docs/performance.md, "Outputs, bit for bit").
 constexpr const char* kPaperMetricsSha256 = "ad63cf5cbcbf3286dea4e0616067a46d4c3746d6471f767cecabfde3dfe9a445";
-constexpr const char* kPaperSummarySha256 = "66cb3cdba7613ce5b5d2fd668979a287ae3b14afe39ea96f7cad945247957f02";
+constexpr const char* kPaperSummarySha256 = "29b04119a6d654c85212f6604baf040a54ca67cc98ff9a75f7be882ff486184b";
 
 TEST(Determinism, ThePaperScenarioGivesItsPinnedHashesOnOneAndTwoThreads) {
   const fs::path dir = test::temp_dir("pinned");

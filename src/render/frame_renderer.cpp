@@ -488,19 +488,25 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
   }
   g.draw_batch(under, world);
 
-  // The robots: discs of radius r_s, red while touching, orange in breach of the envelope; arrows from the
-  // rim along v_i.
-  const double rs = scene_.robots.safety_radius;
-  const double rs_px = rs * view.pixels_per_metre;
+  // The robots: their bodies, discs of body_radius (r_s by default) at their centres, red while touching,
+  // orange in breach of the envelope; a unicycle's heading as a tick from its centre to its rim; arrows
+  // from the rim along v_i, from the controlled point (the centre but for unicycles).
+  const double rs = scene_.robots.safety_radius, body = scene_.robots.body_radius;
+  const double rs_px = body * view.pixels_per_metre;
+  const bool headings = scene_.robots.model == RobotModel::Unicycle;
   g.instances.resize(state.active.size() * kInstanceStride);
   Batch& over = g.over;
   over.clear();
   const Colour arrow = r.layer == DensityLayer::Density ? kArrowOnField : kArrowOnPlain;
   for (size_t k = 0; k < state.active.size(); ++k) {
     const int i = state.active[k];
-    const Vec2 p = state.pos.col(i);
-    const float xy[2] = {static_cast<float>(p.x()), static_cast<float>(p.y())};
+    const Vec2 p = state.pos.col(i), c = state.centre.col(i);
+    const float xy[2] = {static_cast<float>(c.x()), static_cast<float>(c.y())};
     std::memcpy(&g.instances[k * kInstanceStride], xy, sizeof xy);
+    if (headings) {
+      const Vec2 ahead(std::cos(state.heading[i]), std::sin(state.heading[i]));
+      over.segment(c, c + ahead * body, kArrowWidth * px, kRobotOutline);
+    }
     const bool touching = state.physics && state.physics->touching(i);
     const bool breaching = static_cast<size_t>(i) < state.breaching.size() && state.breaching[i];
     const Rgba fill = to_rgba8(touching ? kTouching : breaching ? kBreaching : kRobot);
@@ -522,7 +528,7 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
   if (!state.active.empty()) {
     g.disc.use();
     g.disc.set_mat3("to_clip", world.data());
-    g.disc.set("radius", static_cast<float>(rs));
+    g.disc.set("radius", static_cast<float>(body));
     g.disc.set("pixels_per_metre", static_cast<float>(view.pixels_per_metre));
     g.disc.set("outline_width", rs_px < 2.0 ? 0.0f : static_cast<float>(std::clamp(0.15 * rs_px, 0.75, 2.0)));
     g.disc.set("outline", kRobotOutline.r, kRobotOutline.g, kRobotOutline.b, 1.0f);

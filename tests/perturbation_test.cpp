@@ -1,0 +1,112 @@
+// Perturbations: seeded, deterministic, and nothing at all when off.
+#include "perturbation.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "metrics.hpp"
+#include "run.hpp"
+#include "scene_error.hpp"
+#include "scene_loader.hpp"
+#include "simulation.hpp"
+#include "test_support.hpp"
+
+namespace tubeswarm {
+namespace {
+
+State run_paper(const std::vector<std::string>& overrides) {
+  const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"), overrides);
+  State st = initial_state(s);
+  EXPECT_EQ(run(s, st), RunOutcome::Completed);
+  return st;
+}
+
+TEST(Perturbations, AtZeroTheRunIsTodaysBitForBit) {
+  const State plain = run_paper({"simulation.duration=10"});
+  const State zero = run_paper({"simulation.duration=10", "robots.latency_steps=0", "robots.dropout=0",
+                                "robots.noise={velocity: 0, position: 0}"});
+  EXPECT_TRUE((plain.pos.array() == zero.pos.array()).all());
+  EXPECT_EQ(metrics_csv(plain.rows), metrics_csv(zero.rows));
+}
+
+TEST(Perturbations, TheSameSeedGivesTheSameRunAndAnotherSeedAnother) {
+  const std::vector<std::string> noisy = {"simulation.duration=10", "robots.noise={velocity: 0.05, position: 0.02}",
+                                          "robots.latency_steps=3", "robots.dropout=0.1"};
+  const State a = run_paper(noisy), b = run_paper(noisy);
+  std::vector<std::string> other = noisy;
+  other.push_back("simulation.seed=2");
+  const State c = run_paper(other), plain = run_paper({"simulation.duration=10"});
+  EXPECT_TRUE((a.pos.array() == b.pos.array()).all());
+  EXPECT_EQ(metrics_csv(a.rows), metrics_csv(b.rows));
+  EXPECT_FALSE((a.pos.array() == c.pos.array()).all());
+  EXPECT_FALSE((a.pos.array() == plain.pos.array()).all());
+}
+
+// The guarantee assumes the controller sees where the robots are. Noise and lost commands of this size
+// leave it intact on the paper's scenario; 30 ms of latency at up to 3 m/s does not, and Box2D, the
+// independent judge, sees the bodies touch (docs/safety.md, perturbations).
+TEST(Perturbations, NoiseKeepsThePapersRunSafeAndLatencyBreaksTheGuaranteeWhichBoxTwoDSees) {
+  for (const char* safe : {"robots.noise={velocity: 0.05}", "robots.noise={position: 0.02}", "robots.dropout=0.1"}) {
+    const State st = run_paper({safe});
+    EXPECT_EQ(st.contacts_robot_robot + st.contacts_robot_wall, 0) << safe;
+    EXPECT_GT(st.min_robot_distance, 1.0) << safe;
+  }
+  const State late = run_paper({"robots.latency_steps=3"});
+  EXPECT_GT(late.contacts_robot_robot, 0);
+  EXPECT_LT(late.min_robot_distance, 1.0);
+}
+
+TEST(Perturbations, TheControllerSeesThePositionsOfLatencyStepsAgo) {
+  RobotParams r;
+  r.latency_steps = 2;
+  Perturbation p;
+  Eigen::Matrix2Xd pos = Eigen::Matrix2Xd::Zero(2, 1);
+  p.start(r, 1, pos, {Curvilinear{}}, {CurveFrame{}});
+  const std::vector<int> active = {0};
+  for (int step = 0; step < 6; ++step) {
+    pos(0, 0) = step;
+    p.sense(r, pos, active);
+    EXPECT_EQ(p.seen(0, 0), std::max(0, step - 2)) << "step " << step;
+  }
+}
+
+TEST(Perturbations, GaussianDrawsHaveMeanZeroAndUnitVarianceAndChanceItsProbability) {
+  Perturbation p;
+  p.start(RobotParams{}, 7, Eigen::Matrix2Xd::Zero(2, 0), {}, {});
+  double sum = 0.0, squares = 0.0;
+  int hits = 0;
+  const int n = 100000;
+  for (int k = 0; k < n; ++k) {
+    const Vec2 g = p.gaussian();
+    sum += g.x() + g.y();
+    squares += g.squaredNorm();
+    hits += p.chance(0.3);
+  }
+  EXPECT_NEAR(sum / (2 * n), 0.0, 0.01);
+  EXPECT_NEAR(squares / (2 * n), 1.0, 0.02);
+  EXPECT_NEAR(static_cast<double>(hits) / n, 0.3, 0.01);
+}
+
+std::string refusal(const std::string& field) {
+  try {
+    std::string y = test::straight_tube_yaml(10, 2, "    - positions: [[2, 0]]\n");
+    y.replace(y.find("robots:\n"), 8, "robots:\n" + field);
+    test::scene_from(y);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Perturbations, OutOfRangeValuesAreRefusedWhereTheyAreWritten) {
+  EXPECT_EQ(refusal("  dropout: 0.5\n  latency_steps: 10\n  noise: {velocity: 0.1, position: 0.1}\n"), "");
+  EXPECT_NE(refusal("  dropout: 1\n").find("expected a probability below 1"), std::string::npos);
+  EXPECT_NE(refusal("  noise: {velocity: -1}\n").find("velocity"), std::string::npos);
+  EXPECT_NE(refusal("  noise: {speed: 1}\n").find("unknown field 'speed'"), std::string::npos);
+  EXPECT_NE(refusal("  latency_steps: 2.5\n").find("latency_steps"), std::string::npos);
+  EXPECT_NE(refusal("  latency_steps: 100000\n").find("latency_steps"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tubeswarm
