@@ -117,9 +117,16 @@ add_library(tubeswarm_render SHARED
 target_link_libraries(tubeswarm_render PUBLIC tubeswarm_core PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype)
 target_compile_options(tubeswarm_render PRIVATE -Wall -Wextra -Wpedantic)
 
-add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/load_renderer.cpp src/cli/plots.cpp)
+# The trajectory writer (trajectories.h5, Debian's libhdf5): a module loaded only by runs that ask for it, as
+# the renderer is, since HDF5 links 35 libraries (curl, krb5, ...) that every start would otherwise map.
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+add_library(tubeswarm_trajectories SHARED src/trajectories/trajectory_file.cpp src/trajectories/trajectory_module.cpp)
+target_link_libraries(tubeswarm_trajectories PUBLIC tubeswarm_core PRIVATE PkgConfig::HDF5)
+target_compile_options(tubeswarm_trajectories PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/load_module.cpp src/cli/plots.cpp)
 target_link_libraries(tubeswarm PRIVATE tubeswarm_core CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
-add_dependencies(tubeswarm tubeswarm_render)  # not linked: loaded from beside the executable
+add_dependencies(tubeswarm tubeswarm_render tubeswarm_trajectories)  # not linked: loaded from beside the executable
 target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The plotting script beside the executable, so it is found wherever the executable is run from.
 add_custom_command(TARGET tubeswarm POST_BUILD

@@ -198,7 +198,8 @@ namespace {
 
 // What a command writes into its folder; a kill -9 may leave NAME.tmp.PID, video.mp4.partial and its log.
 constexpr const char* kOwnedFiles[] = {"metrics.csv", "contacts.csv", "violations.csv", "stalls.csv",
-                                       "summary.json", "video.mp4", "video.mp4.partial", "video.mp4.ffmpeg.log"};
+                                       "summary.json", "trajectories.h5", "video.mp4", "video.mp4.partial",
+                                       "video.mp4.ffmpeg.log"};
 constexpr const char* kOwnedFolders[] = {"frames", "plots", "flow_adaptive", "baseline"};
 constexpr const char* kMarker = ".tubeswarm";
 constexpr double kBytesPerMetricsRow = 200.0;  // a row of 9 numbers at their shortest round-trip form is below
@@ -281,7 +282,10 @@ OutputFolder::~OutputFolder() {
 }
 
 double expected_output_bytes(const Scene& scene) {
-  return kBytesPerMetricsRow * (static_cast<double>(scene.total_steps() / scene.output.every) + 2.0);
+  const double rows = static_cast<double>(scene.total_steps() / scene.output.every) + 2.0;
+  // trajectories.h5: per robot and row, positions, centres and velocities (2 doubles each), a heading and two flags.
+  const double trajectories = scene.output.trajectories ? rows * scene.robot_count() * (6 * 8.0 + 8.0 + 2.0) : 0.0;
+  return kBytesPerMetricsRow * rows + trajectories;
 }
 
 RunFiles::RunFiles(const std::string& dir, size_t take) : dir_(dir), take_(take) {

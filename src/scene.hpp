@@ -115,6 +115,7 @@ struct ArenaParams {
 struct OutputParams {
   int every = 10;                 // a metrics row every this many steps
   double amd_window_start = 5.0;  // [s] amd_mean averages AMD over rows with t >= this
+  bool trajectories = false;      // also trajectories.h5, every robot at every output step (HDF5)
 };
 
 // What a rendered frame shows under the robots (the `render:` block, docs/scene-format.md).
@@ -147,6 +148,8 @@ struct RenderParams {
 struct Scene {
   std::string name;    // defaults to the file's stem
   std::string source;  // the file it was loaded from
+  std::string text;    // that file's YAML text, as read
+  std::vector<std::string> overrides;  // the --set PATH=VALUE applied over it
   Tube tube;
   Walls walls;  // p_u and p_d sampled: Box2D chains and wall distances
   RobotParams robots;

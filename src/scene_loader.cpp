@@ -301,6 +301,7 @@ void SceneReader::read_simulation(YamlMap& m, Scene& s) {
 void SceneReader::read_output(YamlMap& m, Scene& s) {
   if (auto v = m.get("every")) s.output.every = static_cast<int>(v->integer(1, 1'000'000'000));
   if (auto v = m.get("amd_window_start")) s.output.amd_window_start = v->at_least(0.0);
+  if (auto v = m.get("trajectories")) s.output.trajectories = v->boolean();
   m.finish();
 }
 
@@ -896,7 +897,10 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   YamlSource source{file, {}};
   if (!overrides.empty() && (!root.IsDefined() || root.IsNull())) root = YAML::Node(YAML::NodeType::Map);
   for (const std::string& o : overrides) apply_override(root, o, source);
-  return SceneReader(source, limits).read(root);
+  Scene scene = SceneReader(source, limits).read(root);
+  scene.text = text;
+  scene.overrides = overrides;
+  return scene;
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {

@@ -35,6 +35,7 @@ add_executable(tubeswarm_tests
   signal_test.cpp
   simulation_test.cpp
   swarm_test.cpp
+  trajectory_file_test.cpp
   tube_test.cpp
   walls_test.cpp
   video_encoder_test.cpp

@@ -89,14 +89,9 @@ TEST(Perturbations, GaussianDrawsHaveMeanZeroAndUnitVarianceAndChanceItsProbabil
 }
 
 std::string refusal(const std::string& field) {
-  try {
-    std::string y = test::straight_tube_yaml(10, 2, "    - positions: [[2, 0]]\n");
-    y.replace(y.find("robots:\n"), 8, "robots:\n" + field);
-    test::scene_from(y);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
+  std::string y = test::straight_tube_yaml(10, 2, "    - positions: [[2, 0]]\n");
+  y.replace(y.find("robots:\n"), 8, "robots:\n" + field);
+  return test::scene_refusal(y);
 }
 
 TEST(Perturbations, OutOfRangeValuesAreRefusedWhereTheyAreWritten) {

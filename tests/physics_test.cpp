@@ -168,6 +168,24 @@ TEST(Contacts, TwoRobotsDrivenTogetherTouchAndAreRecorded) {
   EXPECT_GE((world.position(1) - world.position(0)).norm(), 1.0 - 0.01);  // rigid discs do not pass
 }
 
+// Box2D collides the bodies, discs of body_radius, not the safety discs of r_s: two bodies of 0.3 m touch
+// when their centres are 0.6 m apart, though the controller's discs overlap long before.
+TEST(Contacts, BodiesOfTheirOwnRadiusTouchAtTwiceThatRadius) {
+  std::string yaml = test::straight_tube_yaml(10, 2, "    - positions: [[3, 0], [6, 0]]\n");
+  yaml.replace(yaml.find("robots:\n"), 8, "robots:\n  body_radius: 0.3\n");
+  const Scene s = test::scene_from(yaml);
+  PhysicsWorld world(s);
+  double touched_at = -1.0;
+  for (int k = 0; k < 300 && touched_at < 0.0; ++k) {
+    world.drive(0, {Vec2(1.0, 0.0), 0.0});
+    world.drive(1, {Vec2(-1.0, 0.0), 0.0});
+    world.step(0.01, 8, 3);
+    if (!world.contacts().empty()) touched_at = (world.position(1) - world.position(0)).norm();
+    world.clear_contacts();
+  }
+  EXPECT_NEAR(touched_at, 0.6, 0.03);
+}
+
 TEST(Physics, AFreeRobotMovesByItsVelocityTimesTheStep) {
   const Scene s = test::scene_from(test::straight_tube_yaml(10, 2, "    - positions: [[3, 0]]\n"));
   PhysicsWorld world(s);

@@ -198,7 +198,14 @@ TEST(RenderModule, CommandsThatDrawNothingNeverLoadTheRenderer) {
     EXPECT_EQ(loaded.find("libtubeswarm_render"), std::string::npos) << args;
     EXPECT_EQ(loaded.find("libOSMesa"), std::string::npos) << args;
     EXPECT_EQ(loaded.find("libLLVM"), std::string::npos) << args;
+    EXPECT_EQ(loaded.find("libtubeswarm_trajectories"), std::string::npos) << args;
+    EXPECT_EQ(loaded.find("libhdf5"), std::string::npos) << args;
   }
+  const std::string with_trajectories = loaded_libraries("run '" + scene + "' --out '" + (dir / "h5").string() +
+                                                         "' -q --set output.trajectories=true");
+  EXPECT_NE(with_trajectories.find("libtubeswarm_trajectories"), std::string::npos);
+  EXPECT_NE(with_trajectories.find("libhdf5"), std::string::npos);
+  EXPECT_EQ(with_trajectories.find("libOSMesa"), std::string::npos);
   const std::string rendered = loaded_libraries("render '" + scene + "' --out '" + (dir / "render").string() + "' --frames --no-video --no-plots -q");
   EXPECT_NE(rendered.find("libtubeswarm_render"), std::string::npos);
   EXPECT_NE(rendered.find("libOSMesa"), std::string::npos);

@@ -115,15 +115,6 @@ TEST(Unicycle, BodiesTurnInBoxTwoDAndTheStateCarriesTheirHeadings) {
   EXPECT_LT(std::abs(std::remainder(st.heading[0] - tangent, 2 * M_PI)), 0.5) << "and heads along it";
 }
 
-std::string refusal(const std::string& yaml) {
-  try {
-    test::scene_from(yaml);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(RobotModelFields, AreRefusedUnderAnotherModelAndCheckedUnderTheirOwn) {
   const std::string base = test::straight_tube_yaml(10, 2, "    - positions: [[2, 0]]\n");
   auto with = [&](const std::string& fields) {
@@ -131,16 +122,16 @@ TEST(RobotModelFields, AreRefusedUnderAnotherModelAndCheckedUnderTheirOwn) {
     y.replace(y.find("robots:\n"), 8, "robots:\n" + fields);
     return y;
   };
-  EXPECT_EQ(refusal(with("  model: unicycle\n")), "");
-  EXPECT_NE(refusal(with("  lookahead: 0.1\n")).find("'lookahead' is a field of model: unicycle; this scene's model is "
+  EXPECT_EQ(test::scene_refusal(with("  model: unicycle\n")), "");
+  EXPECT_NE(test::scene_refusal(with("  lookahead: 0.1\n")).find("'lookahead' is a field of model: unicycle; this scene's model is "
                                                      "single_integrator"),
             std::string::npos);
-  EXPECT_NE(refusal(with("  model: unicycle\n  max_acceleration: 2\n")).find("field of model: double_integrator"),
+  EXPECT_NE(test::scene_refusal(with("  model: unicycle\n  max_acceleration: 2\n")).find("field of model: double_integrator"),
             std::string::npos);
-  EXPECT_NE(refusal(with("  model: bicycle\n")).find("bicycle"), std::string::npos);
-  EXPECT_NE(refusal(with("  model: unicycle\n  wheel_saturation: squash\n")).find("squash"), std::string::npos);
-  EXPECT_NE(refusal(with("  model: unicycle\n  lookahead: 2\n")).find("expected a lookahead below"), std::string::npos);
-  EXPECT_NE(refusal(with("  body_radius: -1\n")).find("body_radius"), std::string::npos);
+  EXPECT_NE(test::scene_refusal(with("  model: bicycle\n")).find("bicycle"), std::string::npos);
+  EXPECT_NE(test::scene_refusal(with("  model: unicycle\n  wheel_saturation: squash\n")).find("squash"), std::string::npos);
+  EXPECT_NE(test::scene_refusal(with("  model: unicycle\n  lookahead: 2\n")).find("expected a lookahead below"), std::string::npos);
+  EXPECT_NE(test::scene_refusal(with("  body_radius: -1\n")).find("body_radius"), std::string::npos);
 }
 
 }  // namespace

@@ -52,29 +52,20 @@ TEST(RobotariumChecks, FlagPointsAheadCloserThanTheCollisionDistanceAndCentresOf
   EXPECT_EQ(st.robotarium.collision_steps, 1);
 }
 
-std::string refusal(const std::string& yaml) {
-  try {
-    test::scene_from(yaml);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(Arena, MustHoldTheTubeAndTheChecksAtMostFiftyRobots) {
   const std::string tube = "tube:\n  curve:\n    - line: {from: [0, 0], to: [3, 0]}\n  radius: 0.3\n";
   const std::string one = "robots:\n  safety_radius: 0.075\n  avoidance_radius: 0.12\n  placement:\n    - positions: [[0.5, 0]]\n";
-  EXPECT_EQ(refusal(tube + one + "arena: {from: [-1, -1], to: [4, 1]}\n"), "");
-  EXPECT_NE(refusal(tube + one + "arena: {from: [-1, -1], to: [2, 1]}\n").find("outside the arena"), std::string::npos);
-  EXPECT_NE(refusal(tube + one + "arena: {from: [0, 0], to: [0, 1]}\n").find("differs from 'from'"), std::string::npos);
+  EXPECT_EQ(test::scene_refusal(tube + one + "arena: {from: [-1, -1], to: [4, 1]}\n"), "");
+  EXPECT_NE(test::scene_refusal(tube + one + "arena: {from: [-1, -1], to: [2, 1]}\n").find("outside the arena"), std::string::npos);
+  EXPECT_NE(test::scene_refusal(tube + one + "arena: {from: [0, 0], to: [0, 1]}\n").find("differs from 'from'"), std::string::npos);
   const std::string many =
       "robots:\n  safety_radius: 0.075\n  avoidance_radius: 0.12\n  placement:\n"
       "    - grid: {origin: [0.2, -0.1], rows: 2, columns: 13, spacing: 0.2}\n";  // 26 robots
   const std::string big_tube = "tube:\n  curve:\n    - line: {from: [0, 0], to: [8, 0]}\n  radius: 0.3\n";
-  EXPECT_EQ(refusal(big_tube + many + "arena: {from: [-1, -1], to: [9, 1], robotarium_checks: true}\n"), "");
+  EXPECT_EQ(test::scene_refusal(big_tube + many + "arena: {from: [-1, -1], to: [9, 1], robotarium_checks: true}\n"), "");
   std::string more = many;
   more.replace(more.find("columns: 13"), 11, "columns: 26");  // 52 robots
-  EXPECT_NE(refusal(big_tube + more + "arena: {from: [-1, -1], to: [9, 1], robotarium_checks: true}\n")
+  EXPECT_NE(test::scene_refusal(big_tube + more + "arena: {from: [-1, -1], to: [9, 1], robotarium_checks: true}\n")
                 .find("the Robotarium holds at most 50 robots"),
             std::string::npos);
 }

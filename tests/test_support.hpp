@@ -20,6 +20,7 @@ extern char** environ;
 
 #include <gtest/gtest.h>
 
+#include "scene_error.hpp"
 #include "scene_loader.hpp"
 
 namespace tubeswarm::test {
@@ -35,6 +36,16 @@ inline std::string straight_tube_yaml(double length, double radius, const std::s
 }
 
 inline Scene scene_from(const std::string& yaml) { return load_scene_text(yaml, "inline.yaml"); }
+
+// The message scene_from refuses `yaml` with, or "" if it loads.
+inline std::string scene_refusal(const std::string& yaml) {
+  try {
+    scene_from(yaml);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 // The index of the edge of a polyline running along +x that spans x (-1 if none does).
 inline int edge_under(const std::vector<Vec2>& polyline, double x) {

@@ -24,6 +24,7 @@
 #include "programs.hpp"
 #include "render/renderer_module.hpp"
 #include "run.hpp"
+#include "trajectories/trajectory_module.hpp"
 #include "scene_error.hpp"
 #include "scene_loader.hpp"
 #include "simulation.hpp"
@@ -124,7 +125,8 @@ std::string describe(const Scene& s) {
         << " (x = " << p.x() << ", y = " << p.y() << ")\n";
   }
   out << "  robots: " << s.robot_count() << ", r_s = " << s.robots.safety_radius
-      << " m, r_a = " << s.robots.avoidance_radius << " m\n";
+      << " m, r_a = " << s.robots.avoidance_radius << " m, " << to_string(s.robots.model) << ", bodies of radius "
+      << s.robots.body_radius << " m\n";
   out << "  controller: " << to_string(s.controller.type) << ", k1..k4 = " << s.controller.k1 << ", "
       << s.controller.k2 << ", " << s.controller.k3 << ", " << s.controller.k4 << ", h = " << s.controller.h
       << " m, v_max = " << s.controller.v_max << " m/s\n";
@@ -157,6 +159,8 @@ void print_run(const Scene& scene, const State& state, double wall_seconds = -1.
   std::printf("\n");
 }
 
+bool trajectory_writer(const std::vector<const Scene*>& scenes, const TrajectoryModule*& module);
+
 // "t = ... / ... s, N in the tube" on a terminal, at most every kProgressSeconds, cleared at the end.
 class RunProgress : public RunObserver {
  public:
@@ -181,6 +185,8 @@ class RunProgress : public RunObserver {
 
 int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   const Scene scene = load_scene_shown(o.scene, o.all_overrides());
+  const TrajectoryModule* trajectories = nullptr;
+  if (!trajectory_writer({&scene}, trajectories)) return 1;
   const OutputFolder folder(out_dir, expected_output_bytes(scene));
   RunFiles files(out_dir);
   if (!quiet) std::printf("%s (%s): safety preflight\n%s", scene.name.c_str(), scene.source.c_str(),
@@ -189,7 +195,10 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   State state = initial_state(scene);
   StopOnSignal stop;
   RunProgress progress(scene.simulation.duration, !quiet && ::isatty(STDERR_FILENO));
-  const RunOutcome outcome = run(scene, state, {&files, &stop, &progress});
+  std::vector<RunObserver*> observers = {&files, &stop, &progress};
+  std::unique_ptr<RunObserver> trajectory_file;
+  if (trajectories) observers.push_back((trajectory_file = trajectories->open(scene, out_dir, 0)).get());
+  const RunOutcome outcome = run(scene, state, observers);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool completed = outcome == RunOutcome::Completed;
   files.publish(scene, state, wall, completed, stopped_by(outcome));
@@ -309,11 +318,27 @@ const RendererModule* renderer() {
   }
 }
 
+// The trajectory writer if any of the scenes asks for trajectories.h5, loaded before any output is made;
+// false, having said why, if it cannot be.
+bool trajectory_writer(const std::vector<const Scene*>& scenes, const TrajectoryModule*& module) {
+  module = nullptr;
+  bool wanted = false;
+  for (const Scene* s : scenes) wanted = wanted || s->output.trajectories;
+  if (!wanted) return true;
+  try {
+    module = &load_trajectories(std::filesystem::path(self_path()).parent_path().string());
+    return true;
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "tubeswarm: %s\n", e.what());
+    return false;
+  }
+}
+
 // Records the takes into out_dir (video, frames), reporting progress; a rendering failure is reported and
 // returns nullopt.
-std::optional<RecordingReport> record_into(const RendererModule& module, std::vector<Take>& takes,
-                                           std::vector<std::unique_ptr<RunFiles>>& files, const RenderOptions& r,
-                                           bool video, const std::string& out_dir, bool quiet) {
+std::optional<RecordingReport> record_into(const RendererModule& module, const TrajectoryModule* trajectories,
+                                           std::vector<Take>& takes, std::vector<std::unique_ptr<RunFiles>>& files,
+                                           const RenderOptions& r, bool video, const std::string& out_dir, bool quiet) {
   namespace fs = std::filesystem;
   RecordingOptions options;
   if (video) options.video_path = (fs::path(out_dir) / "video.mp4").string();
@@ -326,6 +351,13 @@ std::optional<RecordingReport> record_into(const RendererModule& module, std::ve
   std::vector<RunObserver*> observers;
   for (const auto& f : files) observers.push_back(f.get());
   observers.insert(observers.end(), {&stop, &progress});
+  std::vector<std::unique_ptr<RunObserver>> trajectory_files;
+  if (trajectories)
+    for (size_t k = 0; k < takes.size(); ++k) {
+      const std::string dir = takes.size() == 1 ? out_dir : (std::filesystem::path(out_dir) / takes[k].label).string();
+      trajectory_files.push_back(trajectories->open(*takes[k].scene, dir, k));
+      observers.push_back(trajectory_files.back().get());
+    }
   try {
     return module.record(takes, options, observers);
   } catch (const OutputWriteError&) {
@@ -371,13 +403,14 @@ int render_command(const SceneOptions& o, const RenderOptions& r, const std::str
   const Scene scene = load_scene_shown(o.scene, overrides);
   const bool video = want_video(r);
   const RendererModule* module = renderer();
-  if (!module) return 1;
+  const TrajectoryModule* trajectories = nullptr;
+  if (!module || !trajectory_writer({&scene}, trajectories)) return 1;
   const OutputFolder folder(out_dir, expected_output_bytes(scene));
   std::vector<Take> takes;
   takes.push_back(start_take(scene));
   std::vector<std::unique_ptr<RunFiles>> files;
   files.push_back(std::make_unique<RunFiles>(out_dir));
-  const auto report = record_into(*module, takes, files, r, video, out_dir, quiet);
+  const auto report = record_into(*module, trajectories, takes, files, r, video, out_dir, quiet);
   if (!report) return 1;
   State& state = takes.front().state;
   files[0]->publish(scene, state, report->wall_seconds, takes.front().outcome == RunOutcome::Completed,
@@ -401,7 +434,8 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
   const Scene base_scene = load_scene_shown(o.scene, base);
   const bool video = want_video(r);
   const RendererModule* module = renderer();
-  if (!module) return 1;
+  const TrajectoryModule* trajectories = nullptr;
+  if (!module || !trajectory_writer({&flow_scene, &base_scene}, trajectories)) return 1;
   const OutputFolder folder(out_dir, 2.0 * expected_output_bytes(flow_scene));
   const std::vector<std::pair<const Scene*, std::string>> runs = {{&flow_scene, "flow_adaptive"}, {&base_scene, "baseline"}};
   std::vector<Take> takes;
@@ -411,7 +445,7 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
     takes.push_back(start_take(*scene, name));
     files.push_back(std::make_unique<RunFiles>(out_dir + "/" + name, files.size()));
   }
-  const auto report = record_into(*module, takes, files, r, video, out_dir, quiet);
+  const auto report = record_into(*module, trajectories, takes, files, r, video, out_dir, quiet);
   if (!report) return 1;
   for (size_t k = 0; k < takes.size(); ++k) {
     Take& t = takes[k];

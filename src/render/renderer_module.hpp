@@ -21,7 +21,7 @@ inline constexpr const char* kRendererLibrary = "libtubeswarm_render.so";  // be
 inline constexpr const char* kRendererEntry = "tubeswarm_renderer_module";  // the module's one C symbol
 
 // The module in `folder`, loaded on the first call; throws std::runtime_error naming the file and the
-// dynamic loader's reason if it cannot be loaded. Defined by the executable (src/cli/load_renderer.cpp).
+// dynamic loader's reason if it cannot be loaded. Defined by the executable (src/cli/load_module.cpp).
 const RendererModule& load_renderer(const std::string& folder);
 
 }  // namespace tubeswarm
