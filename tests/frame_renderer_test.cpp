@@ -77,6 +77,16 @@ TEST(FrameRenderer, TheDensityLayersFieldIsTheKernelDensityEstimateOfDensityCpp)
   EXPECT_LE(worst, 0.0) << "a texel off density.cpp's rho_hat by more than the bound";
 }
 
+// A scene with an arena is framed whole, arena included, and its edges are drawn as walls are.
+TEST(FrameRenderer, AnArenaIsFramedAndItsEdgesDrawnLikeWalls) {
+  const Scene scene = load_scene(test::source_path("scenes/robotarium_annular.yaml"), {"render.width=640", "render.height=360"});
+  const Frame f = test::draw_frame(scene, initial_state(scene));
+  const Rgba white = {255, 255, 255, 255};
+  for (const Vec2& edge : {Vec2(-1.6, 0.0), Vec2(1.6, 0.3), Vec2(0.0, 1.0), Vec2(0.5, -1.0)})
+    EXPECT_GT(test::channel_distance(f.at(edge), white), 100) << "the arena's edge at " << edge.transpose();
+  EXPECT_EQ(f.at({-1.5, 0.9}), white) << "inside the arena, outside the tube: background";
+}
+
 TEST(FrameRenderer, TheErrorLayerIsRedWhereDenserThanDesiredBlueWhereSparserAndPlainOutsideTheRegion) {
   const Scene scene = test::scene_from(test::small_render_yaml("layer: error, velocity_arrows: false"));
   const State state = initial_state(scene);

@@ -50,10 +50,19 @@ Bounds tube_bounds(const Walls& walls) {
   return b;
 }
 
+Bounds scene_bounds(const Scene& scene) {
+  Bounds b = tube_bounds(scene.walls);
+  if (scene.arena.present) {
+    b.add(scene.arena.lo);
+    b.add(scene.arena.hi);
+  }
+  return b;
+}
+
 View Camera::view(const Scene& scene, const State& state, const OccupiedRegion& region, const PixelRect& rect,
                   int margin, double frame_seconds) {
   if (mode_ == CameraMode::Fit || state.active.empty()) {
-    if (!started_ || mode_ == CameraMode::Fit) current_ = fit_view(tube_bounds(scene.walls), rect, margin);
+    if (!started_ || mode_ == CameraMode::Fit) current_ = fit_view(scene_bounds(scene), rect, margin);
     started_ = true;
     return current_;
   }

@@ -47,6 +47,8 @@ View fit_view(const Bounds& bounds, const PixelRect& rect, int margin);
 
 // Both walls of the tube, whole.
 Bounds tube_bounds(const Walls& walls);
+// What a whole-scene view shows: the tube, and the arena round it if the scene has one.
+Bounds scene_bounds(const Scene& scene);
 
 class Camera {
  public:

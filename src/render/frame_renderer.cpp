@@ -476,6 +476,10 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
     for (int k = 0; k <= 4; ++k) points.push_back(tube.frame(l + (end - l) * k / 4).point);
     under.polyline(points, kCurveWidth * px, curve);
   }
+  if (scene_.arena.present) {  // the testbed's floor, whose edges are Box2D walls too
+    const Vec2 lo = scene_.arena.lo, hi = scene_.arena.hi;
+    under.polyline({lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}, lo}, kWallWidth * px, kWall);
+  }
   under.polyline(scene_.walls.upper(), kWallWidth * px, kWall);
   under.polyline(scene_.walls.lower(), kWallWidth * px, kWall);
   if (scene_.walls.closed()) {

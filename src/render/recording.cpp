@@ -27,7 +27,7 @@ long frame_count(const Scene& scene) {
 
 std::vector<PixelRect> panel_layout(const Scene& scene, int panels, int width, int height) {
   if (panels <= 1) return {{0, 0, width, height}};
-  const Bounds b = tube_bounds(scene.walls);
+  const Bounds b = scene_bounds(scene);
   const double w = b.hi.x() - b.lo.x(), h = b.hi.y() - b.lo.y();
   const int across = width / panels, down = height / panels;
   const bool stacked = std::min(width / w, down / h) >= std::min(across / w, height / h);
