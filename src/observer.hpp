@@ -22,7 +22,6 @@ struct Take {
   std::string label;  // its name in frames and folders: the controller's, by default
   State state;
   RunOutcome outcome = RunOutcome::Completed;
-  double stepping_seconds = 0.0;  // [s] wall time inside its steps (measures included, observers not)
 };
 
 // What watches a run. Every call sees all takes; a take that has finished is not stepped again.

@@ -1,7 +1,6 @@
 #include "run.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <stdexcept>
 
 #include "interrupt.hpp"
@@ -52,9 +51,7 @@ void run(std::vector<Take>& takes, const std::vector<RunObserver*>& observers, l
     }
     for (Take& t : takes) {
       if (!running(t, until_step)) continue;
-      const auto start = std::chrono::steady_clock::now();
       step_overlapped(*t.scene, t.state);
-      t.stepping_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (t.state.fault.raised) {
         t.outcome = RunOutcome::Fault;
         stop = true;
@@ -68,11 +65,7 @@ void run(std::vector<Take>& takes, const std::vector<RunObserver*>& observers, l
       for (Take& t : takes)
         if (running(t, until_step)) t.outcome = RunOutcome::Stopped;
   }
-  for (Take& t : takes) {
-    const auto start = std::chrono::steady_clock::now();
-    settle(*t.scene, t.state);
-    t.stepping_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
+  for (Take& t : takes) settle(*t.scene, t.state);
   for (RunObserver* o : observers) o->finished(takes);
 }
 
