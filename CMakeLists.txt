@@ -123,11 +123,14 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 add_library(tubeswarm_trajectories SHARED src/trajectories/trajectory_file.cpp src/trajectories/trajectory_module.cpp)
 target_link_libraries(tubeswarm_trajectories PUBLIC tubeswarm_core PRIVATE PkgConfig::HDF5)
 target_compile_options(tubeswarm_trajectories PRIVATE -Wall -Wextra -Wpedantic)
+# The version, from project() above only: --version and trajectories.h5's tubeswarm_version attribute.
+target_compile_definitions(tubeswarm_trajectories PRIVATE TUBESWARM_VERSION="${PROJECT_VERSION}")
 
 add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/load_module.cpp src/cli/plots.cpp)
 target_link_libraries(tubeswarm PRIVATE tubeswarm_core CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 add_dependencies(tubeswarm tubeswarm_render tubeswarm_trajectories)  # not linked: loaded from beside the executable
-target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           TUBESWARM_VERSION="${PROJECT_VERSION}")
 # The plotting script beside the executable, so it is found wherever the executable is run from.
 add_custom_command(TARGET tubeswarm POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/tools/plots.py $<TARGET_FILE_DIR:tubeswarm>/plots.py)

@@ -471,7 +471,7 @@ int main(int argc, char** argv) {
       "tubeswarm: robot swarms through virtual tubes under the flow-adaptive distribution controller\n"
       "(Zhang et al. 2025), on Box2D disc robots whose contacts check the controller's safety.",
       "tubeswarm"};
-  app.set_version_flag("--version", "tubeswarm 0.1.0");
+  app.set_version_flag("--version", "tubeswarm " TUBESWARM_VERSION);
   app.require_subcommand(1);
 
   SceneOptions run_opts;

@@ -17,7 +17,7 @@ namespace tubeswarm {
 
 namespace {
 
-constexpr const char* kVersion = "tubeswarm 0.1.0";
+constexpr const char* kVersion = "tubeswarm " TUBESWARM_VERSION;  // from CMakeLists.txt's project()
 
 // One extendible dataset of shape [rows, robots, width] (width 0: [rows, robots]; robots 0: [rows]),
 // chunked by row, grown by one row at each output step.
