@@ -126,14 +126,30 @@ target_compile_options(tubeswarm_trajectories PRIVATE -Wall -Wextra -Wpedantic)
 # The version, from project() above only: --version and trajectories.h5's tubeswarm_version attribute.
 target_compile_definitions(tubeswarm_trajectories PRIVATE TUBESWARM_VERSION="${PROJECT_VERSION}")
 
-add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/load_module.cpp src/cli/plots.cpp)
-target_link_libraries(tubeswarm PRIVATE tubeswarm_core CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# Sweeps: specs, plans, jobs and their executors (local, Slurm), the tables. Static: only the executable
+# and the tests use it.
+find_package(Boost 1.74 REQUIRED)  # Boost.Math's t and normal quantiles (headers only)
+add_library(tubeswarm_sweep STATIC
+  src/sweep/aggregate.cpp
+  src/sweep/job.cpp
+  src/sweep/local_executor.cpp
+  src/sweep/slurm_executor.cpp
+  src/sweep/statistics.cpp
+  src/sweep/sweep_plan.cpp
+  src/sweep/sweep_spec.cpp
+)
+target_link_libraries(tubeswarm_sweep PUBLIC tubeswarm_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers)
+target_compile_options(tubeswarm_sweep PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/load_module.cpp src/cli/plots.cpp src/cli/sweep.cpp)
+target_link_libraries(tubeswarm PRIVATE tubeswarm_core tubeswarm_sweep CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 add_dependencies(tubeswarm tubeswarm_render tubeswarm_trajectories)  # not linked: loaded from beside the executable
 target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            TUBESWARM_VERSION="${PROJECT_VERSION}")
-# The plotting script beside the executable, so it is found wherever the executable is run from.
+# The plotting scripts beside the executable, so they are found wherever the executable is run from.
 add_custom_command(TARGET tubeswarm POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/tools/plots.py $<TARGET_FILE_DIR:tubeswarm>/plots.py)
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/tools/plots.py $<TARGET_FILE_DIR:tubeswarm>/plots.py
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/tools/sweep_plots.py $<TARGET_FILE_DIR:tubeswarm>/sweep_plots.py)
 target_compile_options(tubeswarm PRIVATE -Wall -Wextra -Wpedantic)
 
 if(TUBESWARM_FUZZ)

@@ -155,6 +155,9 @@ struct Scene {
   RobotParams robots;
   std::vector<Vec2> initial_positions;  // [m] robot centres at t = 0
   std::vector<double> placement_l;      // [m] each robot's l where its placement knows it, else NaN (locate_swarm)
+  // Per robots.placement entry: whether simulation.seed moves its robots (random without a seed of its own,
+  // or jittered). A sweep jitters the others so that its repetitions differ.
+  std::vector<bool> placement_follows_seed;
   ControllerParams controller;
   SimulationParams simulation;
   SafetyParams safety;

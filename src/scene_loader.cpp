@@ -724,6 +724,7 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
     outer.finish();
     std::vector<Vec2> placed;
     std::vector<double> placed_l;  // [m] their l where the placement knows it (random)
+    bool follows_seed = jitter > 0.0;
     if (kind == "positions") {
       if (body.is_sequence())
         check_robot_budget(body, static_cast<double>(body.node().size() + s.robot_count()), limits_.max_robots);
@@ -768,6 +769,7 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
                    fmt(r.l_to) + " m at random: its area of about " + fmt(area) + " m^2 holds at most " +
                    std::to_string(static_cast<long>(fits)) + " (random placement covers at most " + fmt(100 * kRandomCoverage) +
                    " % of it; a grid packs denser)");
+      follows_seed = !m.has("seed");
       r.seed = m.get("seed") ? static_cast<std::uint64_t>(m.get("seed")->integer(0, 1L << 53)) : s.simulation.seed;
       m.finish();
       check_work_per_step(s, static_cast<double>(r.count + s.robot_count()), count);  // before placing them
@@ -781,6 +783,7 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
     // offsets of the others as they were.
     if (jitter > 0.0) jitter_positions(placed, jitter, s.simulation.seed * 1000003u + static_cast<std::uint64_t>(block));
     robot_jitter_.resize(robot_origin_.size(), jitter);
+    s.placement_follows_seed.push_back(follows_seed || jitter > 0.0);
     s.initial_positions.insert(s.initial_positions.end(), placed.begin(), placed.end());
     placed_l.resize(placed.size(), NAN);  // grids and lists: their robots' l is found at the check
     s.placement_l.insert(s.placement_l.end(), placed_l.begin(), placed_l.end());
@@ -842,40 +845,6 @@ void SceneReader::check_initial_swarm(const Scene& s) const {
   }
 }
 
-// Reads at most kMaxSceneBytes + 1 bytes from any kind of file (a device, a FIFO or standard input grow
-// without end), so the cap holds whatever the file is; a stop signal ends a read that waits.
-std::string read_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw SceneError(path, "", "is a folder, not a scene file");
-  const std::string cap = std::to_string(kMaxSceneBytes >> 20) + " MB a scene may be";
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > static_cast<std::uintmax_t>(kMaxSceneBytes))
-    throw SceneError(path, "", "the scene file is " + std::to_string(size >> 20) + " MB, more than the " + cap);
-  struct File {
-    int fd = -1;
-    ~File() {
-      if (fd >= 0) ::close(fd);
-    }
-  } file;
-  while ((file.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC)) < 0 && errno == EINTR)
-    throw_if_interrupted("opening the scene file");
-  if (file.fd < 0) throw SceneError(path, "", std::string("cannot read the scene file: ") + std::strerror(errno));
-  std::string text;
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(file.fd, buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) {
-      throw_if_interrupted("reading the scene file");
-      continue;
-    }
-    if (n < 0) throw SceneError(path, "", std::string("cannot read the scene file: ") + std::strerror(errno));
-    if (n == 0) return text;
-    text.append(buffer, static_cast<size_t>(n));
-    if (text.size() > static_cast<size_t>(kMaxSceneBytes))
-      throw SceneError(path, "", "the scene file holds more than the " + cap + " (reading stopped there)");
-  }
-}
-
 }  // namespace
 
 Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
@@ -903,8 +872,42 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   return scene;
 }
 
+// Reads at most kMaxSceneBytes + 1 bytes from any kind of file (a device, a FIFO or standard input grow
+// without end), so the cap holds whatever the file is; a stop signal ends a read that waits.
+std::string read_yaml_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw SceneError(path, "", "is a folder, not a " + what);
+  const std::string cap = std::to_string(kMaxSceneBytes >> 20) + " MB a " + what + " may be";
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > static_cast<std::uintmax_t>(kMaxSceneBytes))
+    throw SceneError(path, "", "the " + what + " is " + std::to_string(size >> 20) + " MB, more than the " + cap);
+  struct File {
+    int fd = -1;
+    ~File() {
+      if (fd >= 0) ::close(fd);
+    }
+  } file;
+  while ((file.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC)) < 0 && errno == EINTR)
+    throw_if_interrupted(("opening the " + what).c_str());
+  if (file.fd < 0) throw SceneError(path, "", std::string("cannot read the " + what + ": ") + std::strerror(errno));
+  std::string text;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(file.fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) {
+      throw_if_interrupted(("reading the " + what).c_str());
+      continue;
+    }
+    if (n < 0) throw SceneError(path, "", std::string("cannot read the " + what + ": ") + std::strerror(errno));
+    if (n == 0) return text;
+    text.append(buffer, static_cast<size_t>(n));
+    if (text.size() > static_cast<size_t>(kMaxSceneBytes))
+      throw SceneError(path, "", "the " + what + " holds more than the " + cap + " (reading stopped there)");
+  }
+}
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  return load_scene_text(read_file(path), path, overrides);
+  return load_scene_text(read_yaml_file(path, "scene file"), path, overrides);
 }
 
 }  // namespace tubeswarm

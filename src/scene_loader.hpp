@@ -33,6 +33,10 @@ struct SceneLimits {
 // for a command-line flag that sets a field (messages then name FLAG, such as "--duration 0").
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// The text of a YAML file (`what` names it in messages: "scene file", "sweep spec"), read in pieces and cut
+// at kMaxSceneBytes whatever kind of file it is; a stop signal ends a read that waits.
+std::string read_yaml_file(const std::string& path, const std::string& what);
+
 // Loads a scene from YAML text; `file` names it in messages.
 Scene load_scene_text(const std::string& text, const std::string& file,
                       const std::vector<std::string>& overrides = {}, const SceneLimits& limits = {});

@@ -177,6 +177,12 @@ bool YamlMap::has(const std::string& key) const {
   return index_.count(key) != 0;
 }
 
+std::vector<std::string> YamlMap::keys() const {
+  std::vector<std::string> names;
+  for (const auto& [name, node] : keys_) names.push_back(name);
+  return names;
+}
+
 std::optional<YamlValue> YamlMap::get(const std::string& key) {
   if (!has(key)) return std::nullopt;
   used_.insert(key);

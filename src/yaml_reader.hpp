@@ -1,5 +1,6 @@
 // Reading YAML values with their positions, so that every error names file:line:col, the field and what
-// was expected. The scene loader is the only user; nothing else in tubeswarm knows YAML (style.md 5).
+// was expected. The scene and sweep-spec loaders are its only users; nothing else in tubeswarm knows YAML
+// (style.md 5).
 #pragma once
 
 #include <optional>
@@ -65,6 +66,8 @@ class YamlMap {
 
   const YamlValue& value() const { return value_; }
   bool has(const std::string& key) const;
+  // The keys as written, in order: for mappings whose keys are data (a sweep's field paths).
+  std::vector<std::string> keys() const;
   std::optional<YamlValue> get(const std::string& key);
   YamlValue require(const std::string& key, const std::string& expected);
   double number(const std::string& key, double fallback);

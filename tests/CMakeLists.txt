@@ -34,6 +34,10 @@ add_executable(tubeswarm_tests
   scene_loader_test.cpp
   signal_test.cpp
   simulation_test.cpp
+  statistics_test.cpp
+  sweep_cli_test.cpp
+  sweep_plan_test.cpp
+  sweep_spec_test.cpp
   swarm_test.cpp
   trajectory_file_test.cpp
   tube_test.cpp
@@ -44,6 +48,10 @@ add_executable(tubeswarm_tests
 )
 # allocation_test replaces the global operator new, so it is an executable of its own.
 add_executable(allocation_test allocation_test.cpp)
+# slurm_test needs the test cluster, which the fixture below starts: an executable of its own, so that only
+# its tests require the fixture.
+add_executable(slurm_test slurm_test.cpp)
+target_link_libraries(tubeswarm_tests PRIVATE tubeswarm_sweep)
 
 # box2d: for Box2dTimer, which steps a bare b2World.
 target_link_libraries(tubeswarm_tests PRIVATE tubeswarm_render box2d::box2d)
@@ -53,11 +61,26 @@ set(test_environment "")
 if(TUBESWARM_SANITIZE)
   set(test_environment "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
 endif()
-foreach(target tubeswarm_tests allocation_test)
+foreach(target tubeswarm_tests allocation_test slurm_test)
   target_link_libraries(${target} PRIVATE tubeswarm_core GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
   target_compile_definitions(${target} PRIVATE
     TUBESWARM_EXE="$<TARGET_FILE:tubeswarm>"
     TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${target} tubeswarm)
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "${test_environment}")
 endforeach()
+gtest_discover_tests(tubeswarm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "${test_environment}")
+gtest_discover_tests(allocation_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "${test_environment}")
+
+# A real single-node Slurm cluster for slurm_test (tools/slurm_cluster.sh): started before its tests, stopped
+# after them, each build folder its own. If it cannot start, the tests that need it are not run and CTest
+# fails, with the daemons' logs in the setup's output.
+set(slurm_dir ${CMAKE_CURRENT_BINARY_DIR}/slurm-cluster)
+add_test(NAME slurm_cluster_start COMMAND ${PROJECT_SOURCE_DIR}/tools/slurm_cluster.sh start ${slurm_dir})
+add_test(NAME slurm_cluster_stop COMMAND ${PROJECT_SOURCE_DIR}/tools/slurm_cluster.sh stop ${slurm_dir})
+set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster TIMEOUT 60)
+set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster TIMEOUT 60)
+# The cluster's slurm.conf is compiled in (a second ENVIRONMENT entry would not survive gtest_discover_tests'
+# list handling); the tests export it as SLURM_CONF for the commands they start.
+target_compile_definitions(slurm_test PRIVATE TUBESWARM_SLURM_CONF="${slurm_dir}/slurm.conf")
+gtest_discover_tests(slurm_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED slurm_cluster
+                     ENVIRONMENT "${test_environment}")

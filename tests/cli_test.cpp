@@ -218,7 +218,7 @@ TEST(Cli, EndlessFilesAreCutAtTheCap) {
   for (const std::string input : {"/dev/zero", "/dev/urandom"}) {
     const test::CommandResult r = test::run_tubeswarm("validate " + input);
     EXPECT_EQ(r.status, 2) << input;
-    EXPECT_NE(r.output.find(input + ": the scene file holds more than the 64 MB a scene may be"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(input + ": the scene file holds more than the 64 MB a scene file may be"), std::string::npos) << r.output;
   }
   const test::CommandResult r = test::run_shell("yes | " + std::string(TUBESWARM_EXE) + " validate /dev/stdin 2>&1");
   EXPECT_EQ(r.status, 2);

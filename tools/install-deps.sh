@@ -11,6 +11,8 @@ packages=(
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core ffmpeg
   python3 python3-matplotlib
   libhdf5-dev python3-h5py
+  libboost-dev
+  slurm-wlm munge
 )
 
 missing=()

@@ -24,6 +24,8 @@
 
 #include "cli/commands.hpp"
 #include "output.hpp"
+#include "sweep/executor.hpp"
+#include "sweep/sweep_plan.hpp"
 
 extern char** environ;
 
@@ -54,14 +56,6 @@ struct Job {
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::string duration_text(double seconds) {
-  char text[32];
-  const long s = std::lround(seconds);
-  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh %02ldm", s / 3600, s / 60 % 60);
-  else if (s >= 60) std::snprintf(text, sizeof text, "%ldm %02lds", s / 60, s % 60);
-  else std::snprintf(text, sizeof text, "%lds", s);
-  return text;
-}
 
 // The environment of a child: ours, with llvmpipe's rasteriser threads shared out among the jobs.
 std::vector<std::string> child_environment(int threads) {
@@ -203,9 +197,18 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
+std::string duration_text(double seconds) {
+  char text[32];
+  const long s = std::lround(seconds);
+  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh %02ldm", s / 3600, s / 60 % 60);
+  else if (s >= 60) std::snprintf(text, sizeof text, "%ldm %02lds", s / 60, s % 60);
+  else std::snprintf(text, sizeof text, "%lds", s);
+  return text;
+}
+
 std::vector<std::string> scene_folder_names(const std::vector<std::string>& scenes) {
   // Taken from the start: what the batch itself writes beside the folders.
-  std::set<std::string> taken = {"batch.csv", ".tubeswarm"};
+  std::set<std::string> taken = {"batch.csv", ".tubeswarm", "status", "logs", "slurm"};
   std::vector<std::string> names;
   for (const std::string& scene : scenes) {
     std::string stem = fs::path(scene).stem().string();
@@ -219,6 +222,53 @@ std::vector<std::string> scene_folder_names(const std::vector<std::string>& scen
   }
   return names;
 }
+
+namespace {
+
+// The batch on Slurm: each scene's render a job of the array (one scene a task), followed as a sweep's runs
+// are; the same table and batch.csv after.
+int run_batch_on_slurm(const BatchOptions& o, std::vector<Job>& all) {
+  const std::string dir = fs::absolute(o.out_dir).lexically_normal().string();
+  std::vector<tubeswarm::Job> jobs;
+  for (const Job& j : all) {
+    tubeswarm::Job job{j.name, {"render", fs::absolute(j.scene).string(), "--out", dir + "/" + j.name, "--quiet"},
+                       dir + "/" + j.name, ""};
+    job.args.insert(job.args.end(), o.render_args.begin(), o.render_args.end());
+    std::string key;
+    for (const std::string& a : job.args) key += a + "\n";
+    job.inputs = digest(key);
+    jobs.push_back(std::move(job));
+  }
+  ExecutorOptions e;
+  e.exe = self_path();
+  e.dir = dir;
+  e.runs_per_task = 1;  // a render lasts minutes
+  e.slurm_options = o.slurm_options;
+  struct Lines : JobProgress {
+    bool quiet;
+    explicit Lines(bool q) : quiet(q) {}
+    void ended(const tubeswarm::Job& job, const JobStatus& s, bool) override {
+      if (!quiet) std::fprintf(stderr, "%s %s in %.1f s%s%s\n", s.exit == 0 ? "done  " : "FAILED", job.id.c_str(),
+                               s.wall_seconds, s.error.empty() ? "" : ": ", s.error.c_str());
+    }
+    void note(const std::string& line) override {
+      if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
+    }
+  } lines(o.quiet);
+  const ExecutionReport report = run_slurm(jobs, e, lines);
+  for (const std::string& p : report.problems) std::fprintf(stderr, "tubeswarm: %s\n", p.c_str());
+  for (size_t k = 0; k < all.size(); ++k) {
+    const std::optional<JobStatus> s = read_status(dir, jobs[k].id);
+    if (!s) continue;  // never ran: left out of the table, as a local batch's unstarted scenes are
+    all[k].finished = true;
+    all[k].status = s->exit < 0 ? 1 : s->exit;
+    all[k].wall = s->wall_seconds;
+    all[k].error = s->error;
+  }
+  return 0;
+}
+
+}  // namespace
 
 int run_batch(const BatchOptions& o) {
   const OutputFolder folder(o.out_dir, 0.0);  // one batch at a time in a folder
@@ -238,13 +288,14 @@ int run_batch(const BatchOptions& o) {
     all.push_back(std::move(j));
   }
 
-  const bool terminal = !o.quiet && ::isatty(STDERR_FILENO);
+  const bool terminal = !o.quiet && ::isatty(STDERR_FILENO) && o.executor != "slurm";
+  if (o.executor == "slurm") run_batch_on_slurm(o, all);
   const auto start = Clock::now();
   size_t next = 0, done = 0;
   std::vector<size_t> running;
   int forwarded = 0;                 // the stop signal passed on to the running renders
   Clock::time_point forwarded_at;
-  while (done < all.size()) {
+  while (o.executor != "slurm" && done < all.size()) {
     if (stop_signal != 0 && forwarded == 0) {  // each render stops as it would alone: outputs marked incomplete
       forwarded = stop_signal;
       forwarded_at = Clock::now();

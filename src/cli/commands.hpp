@@ -17,6 +17,9 @@ constexpr int kOutputFailed = 4;   // exit status when writing the outputs faile
 
 using tubeswarm::stop_signal;  // interrupt.hpp
 
+// "42s", "3m 05s", "1h 02m": a duration for progress lines.
+std::string duration_text(double seconds);
+
 // This executable's own path (for batch's children) and the folder it is in.
 std::string self_path();
 
@@ -30,6 +33,8 @@ struct BatchOptions {
   int jobs = 0;                             // 0: one per core
   std::vector<std::string> render_args;     // passed to each `tubeswarm render`
   bool quiet = false;
+  std::string executor = "local";           // local, or slurm: one array task per scene (executor.hpp)
+  std::vector<std::string> slurm_options;   // KEY=VALUE: #SBATCH --KEY=VALUE
 };
 
 // The folder in DIR of each scene: its file's stem, made unique with _2, _3, ... and kept apart from what
@@ -39,5 +44,27 @@ std::vector<std::string> scene_folder_names(const std::vector<std::string>& scen
 // Renders every scene in its own `tubeswarm render` process, `jobs` at a time; prints progress and a
 // table; returns the exit status (0 all succeeded, kBatchFailed if any failed).
 int run_batch(const BatchOptions& options);
+
+struct SweepOptions {
+  std::string spec, out_dir;
+  std::string executor = "local";         // local or slurm
+  std::string render = "none";            // none, worst or all
+  int jobs = 0;                           // local: runs at once; 0: one per core
+  int retry = 0;                          // a failed run runs again up to this many times
+  long runs_per_task = 0;                 // slurm: runs per array task; 0: about a minute's worth
+  std::vector<std::string> slurm_options; // KEY=VALUE: #SBATCH --KEY=VALUE
+  bool dry_run = false, quiet = false;
+};
+
+// Runs a sweep spec into out_dir (resuming what is there), writes its tables, plots and report; returns
+// the exit status (0 every run done, kBatchFailed if any failed or did not finish, 128 + signal if stopped).
+int run_sweep(SweepOptions options);
+
+// One array task of a sweep submitted to Slurm (the hidden `tubeswarm sweep-task DIR SUBMISSION TASK`).
+int run_sweep_task(const std::string& dir, int submission, int task);
+
+// Runs `script` (installed beside the executable, else in the source tree's tools/) with Debian's python3
+// and these arguments; false, having said why on stderr, if it could not.
+bool run_python_script(const std::string& script, const std::vector<std::string>& args, bool quiet);
 
 }  // namespace tubeswarm::cli

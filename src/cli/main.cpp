@@ -543,6 +543,40 @@ int main(int argc, char** argv) {
   batch_cmd->add_option("--duration", batch_duration, "Override simulation.duration [s] of every scene");
   add_render_options(*batch_cmd, batch_flags);
   batch_cmd->add_flag("--quiet,-q", batch.quiet, "Print only the table and errors");
+  batch_cmd->add_option("--executor", batch.executor, "local: processes on this machine (default); slurm: a job array, "
+                        "one task per scene (the folder must be shared by the nodes)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  batch_cmd->add_option("--slurm-opt", batch.slurm_options, "slurm: an sbatch option for every task (repeatable)")
+      ->type_name("KEY=VALUE");
+
+  SweepOptions sweep;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "Run a sweep spec (a grid and random points of scene fields, repetitions with their own seeds) "
+               "locally or on Slurm: DIR/sweep.json, DIR/runs/<id>/, DIR/runs.csv, DIR/points.csv, DIR/plots/, "
+               "DIR/report.md (docs/sweeps.md). The same command again resumes it; exit status 1 if a run failed");
+  sweep_cmd->add_option("spec", sweep.spec, "Sweep spec (YAML); see docs/sweeps.md")->required();
+  sweep_cmd->add_option("--out", sweep.out_dir, "Output folder (created if missing; an earlier sweep's is resumed)")->required();
+  sweep_cmd->add_option("--executor", sweep.executor, "local: processes on this machine (default); slurm: a job array")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "local: runs at once (default: one per core)")->check(CLI::Range(1, 256));
+  sweep_cmd->add_option("--render", sweep.render, "none (default), worst: render each point's worst run, all: every run")
+      ->check(CLI::IsMember({"none", "worst", "all"}));
+  sweep_cmd->add_option("--retry", sweep.retry, "Run a failed run again up to N times (default 0)")->check(CLI::Range(0, 100));
+  sweep_cmd->add_option("--runs-per-task", sweep.runs_per_task,
+                        "slurm: runs per array task (default: about a minute's worth, from 20 timed steps)")
+      ->check(CLI::Range(1L, 100000L));
+  sweep_cmd->add_option("--slurm-opt", sweep.slurm_options,
+                        "slurm: an sbatch option for every task, e.g. partition=short, time=00:30:00, account=lab, mem=2G "
+                        "(repeatable)")->type_name("KEY=VALUE");
+  sweep_cmd->add_flag("--dry-run", sweep.dry_run, "Print the manifest (and, for slurm, the sbatch script); run nothing");
+  sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "Print only errors");
+  std::string task_dir;
+  int task_submission = 0, task_number = 0;
+  CLI::App* task_cmd = app.add_subcommand("sweep-task", "One Slurm array task of a sweep (the sbatch script runs it)");
+  task_cmd->group("");
+  task_cmd->add_option("dir", task_dir)->required();
+  task_cmd->add_option("submission", task_submission)->required();
+  task_cmd->add_option("task", task_number)->required();
 
   SceneOptions validate_opts;
   CLI::App* validate_cmd = app.add_subcommand("validate", "Load and check a scene; describe it, or say what is wrong");
@@ -553,7 +587,7 @@ int main(int argc, char** argv) {
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == command;
     if (!known) {
-      std::cerr << "tubeswarm: unknown command '" << command << "'; the commands are run, render, compare, batch, validate and bench "
+      std::cerr << "tubeswarm: unknown command '" << command << "'; the commands are run, render, compare, batch, sweep, validate and bench "
                 << "(tubeswarm --help)\n";
       return kBadInput;
     }
@@ -617,6 +651,8 @@ int main(int argc, char** argv) {
       std::cout << to_json(scene, runs) << "\n";
       return 0;
     }
+    if (*sweep_cmd) return run_sweep(sweep);
+    if (*task_cmd) return run_sweep_task(task_dir, task_submission, task_number);
     if (*validate_cmd) {
       const Scene scene = load_scene_shown(validate_opts.scene, validate_opts.all_overrides());
       std::cout << describe(scene);

@@ -28,11 +28,11 @@ std::string self_path() {
 
 namespace {
 
-// plots.py beside the executable (the build copies it there), else in the source tree it was built from.
-std::string plots_script() {
-  const fs::path beside = fs::path(self_path()).parent_path() / "plots.py";
+// A script beside the executable (the build copies it there), else in the source tree it was built from.
+std::string script_path(const std::string& name) {
+  const fs::path beside = fs::path(self_path()).parent_path() / name;
   if (fs::exists(beside)) return beside.string();
-  return std::string(TUBESWARM_SOURCE_DIR) + "/tools/plots.py";
+  return std::string(TUBESWARM_SOURCE_DIR) + "/tools/" + name;
 }
 
 // TUBESWARM_PYTHON, else Debian's own python3 (which has python3-matplotlib), else python3 on PATH.
@@ -44,14 +44,15 @@ std::string python() {
 
 }  // namespace
 
-bool make_plots(const std::string& plot_dir, const std::vector<std::string>& runs, bool quiet) {
+bool run_python_script(const std::string& script, const std::vector<std::string>& script_args, bool quiet) {
+  (void)quiet;
   const std::string interpreter = python();
   if (interpreter.empty()) {
     std::fprintf(stderr, "tubeswarm: no plots: python3 is not installed (apt-get install python3-matplotlib)\n");
     return false;
   }
-  std::vector<std::string> args = {interpreter, plots_script(), "--out", plot_dir};
-  args.insert(args.end(), runs.begin(), runs.end());
+  std::vector<std::string> args = {interpreter, script_path(script)};
+  args.insert(args.end(), script_args.begin(), script_args.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -69,10 +70,17 @@ bool make_plots(const std::string& plot_dir, const std::vector<std::string>& run
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::fprintf(stderr, "tubeswarm: no plots in %s: %s %s failed (see its message above)\n", plot_dir.c_str(),
-                 interpreter.c_str(), args[1].c_str());
+    std::fprintf(stderr, "tubeswarm: no plots: %s %s failed (see its message above)\n", interpreter.c_str(),
+                 args[1].c_str());
     return false;
   }
+  return true;
+}
+
+bool make_plots(const std::string& plot_dir, const std::vector<std::string>& runs, bool quiet) {
+  std::vector<std::string> args = {"--out", plot_dir};
+  args.insert(args.end(), runs.begin(), runs.end());
+  if (!run_python_script("plots.py", args, quiet)) return false;
   if (!quiet) std::printf("wrote %s/amd%s.png, distances.png, density_error.png\n", plot_dir.c_str(),
                           runs.size() > 1 ? "_comparison" : "");
   return true;

@@ -1,0 +1,401 @@
+// tubeswarm sweep: a spec's runs (sweep_plan.hpp) through an executor (local or Slurm), then the tables,
+// plots and report (aggregate.hpp). Resumable: a run is kept if its status file says it ended well with the
+// same inputs, so the same command again reruns only what failed, stopped or changed.
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <csignal>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "output.hpp"
+#include "programs.hpp"
+#include "run.hpp"
+#include "scene_error.hpp"
+#include "scene_loader.hpp"
+#include "simulation.hpp"
+#include "sweep/aggregate.hpp"
+#include "sweep/executor.hpp"
+#include "sweep/sweep_plan.hpp"
+#include "yaml_reader.hpp"  // printable()
+
+namespace tubeswarm::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kBarWidth = 30;
+constexpr long kCalibrationSteps = 20;      // steps timed to size Slurm tasks
+constexpr double kFixedRunSeconds = 0.05;   // [s] a run's process start, load and outputs (docs/sweeps.md)
+constexpr const char* kLockName = ".tubeswarm-sweep";
+// What a sweep writes in its folder; anything else there is not ours and the folder is refused.
+const std::set<std::string> kSweepNames = {"sweep.json", "runs", "status", "logs", "slurm", "plots", "renders",
+                                           "runs.csv", "points.csv", "report.md", kLockName};
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+
+// The sweep's folder, held by one sweep at a time: a flock on DIR/.tubeswarm-sweep.
+class SweepFolder {
+ public:
+  explicit SweepFolder(const std::string& dir) {
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+      throw SceneError("command line (--out " + dir + ")", "", "is a file: expected a folder for the sweep");
+    if (fs::is_directory(dir, ec))
+      for (const fs::directory_entry& e : fs::directory_iterator(dir))
+        if (!kSweepNames.count(e.path().filename().string()) &&
+            e.path().filename().string().rfind("sweep.json.tmp.", 0) != 0)
+          throw SceneError("command line (--out " + dir + ")", "",
+                           "the folder holds " + e.path().filename().string() +
+                               ", which no sweep wrote: expected a new folder or an earlier sweep's");
+    fs::create_directories(dir);
+    fd_ = ::open((dir + "/" + kLockName).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot write in " + dir + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0)
+      throw SceneError("command line (--out " + dir + ")", "", "another sweep is running in this folder");
+  }
+  ~SweepFolder() { ::close(fd_); }
+  SweepFolder(const SweepFolder&) = delete;
+  SweepFolder& operator=(const SweepFolder&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+Job run_job_of(const SweepSpec& spec, const SweepRun& run, const std::string& dir) {
+  Job job{run.id, {"run", spec.scene, "--out", dir + "/runs/" + run.id, "--quiet"}, dir + "/runs/" + run.id, run.inputs};
+  for (const std::string& o : run.overrides) job.args.insert(job.args.end(), {"--set", o});
+  return job;
+}
+
+Job render_job_of(const SweepSpec& spec, const SweepRun& run, const std::string& dir) {
+  Job job{"render-" + run.id, {"render", spec.scene, "--out", dir + "/renders/" + run.id, "--quiet"},
+          dir + "/renders/" + run.id, digest("render\n" + run.inputs)};
+  for (const std::string& o : run.overrides) job.args.insert(job.args.end(), {"--set", o});
+  return job;
+}
+
+// A bar with done/failed/running and ETA on a terminal; otherwise a line per ended job.
+class SweepProgress : public JobProgress {
+ public:
+  SweepProgress(size_t total, size_t already, bool quiet)
+      : total_(total), done_(already), quiet_(quiet), terminal_(!quiet && ::isatty(STDERR_FILENO)) {}
+  void started(size_t jobs) override { to_run_ = jobs; }
+  void running(size_t jobs) override {
+    running_ = jobs;
+    draw();
+  }
+  void ended(const Job& job, const JobStatus& s, bool again) override {
+    if (s.exit == 0) ++done_, ++ran_;
+    else if (!again) ++failed_;
+    if (quiet_) return;
+    clear();
+    if (s.exit == 0) {
+      std::fprintf(stderr, "done   %s in %.2f s%s\n", job.id.c_str(), s.wall_seconds, outcome(job).c_str());
+    } else {
+      std::fprintf(stderr, "%s %s (exit %d)%s%s\n", again ? "RETRY " : "FAILED", job.id.c_str(), s.exit,
+                   s.error.empty() ? "" : ": ", s.error.c_str());
+    }
+    draw();
+  }
+  void note(const std::string& line) override {
+    if (quiet_) return;
+    clear();
+    std::fprintf(stderr, "%s\n", line.c_str());
+    draw();
+  }
+  void finish() { clear(); }
+
+ private:
+  // ": 4 exits, 0 contacts" from the run's summary.
+  static std::string outcome(const Job& job) {
+    std::ifstream in(job.out_dir + "/summary.json");
+    try {
+      const nlohmann::json j = nlohmann::json::parse(in);
+      const long contacts = j.at("contacts").at("robot_robot").get<long>() + j.at("contacts").at("robot_wall").get<long>();
+      return ": " + std::to_string(j.at("exited").get<long>()) + " exits, " + std::to_string(contacts) + " contacts";
+    } catch (const std::exception&) {
+      return "";
+    }
+  }
+  void clear() {
+    if (terminal_ && drawn_) std::fprintf(stderr, "\r%110s\r", "");
+    drawn_ = false;
+  }
+  void draw() {
+    if (!terminal_) return;
+    const double fraction = total_ > 0 ? static_cast<double>(done_ + failed_) / static_cast<double>(total_) : 1.0;
+    const int filled = static_cast<int>(fraction * kBarWidth);
+    const double elapsed = since(start_);
+    const size_t left = to_run_ > ran_ + failed_ ? to_run_ - ran_ - failed_ : 0;
+    const std::string eta = ran_ + failed_ > 0 ? duration_text(elapsed / static_cast<double>(ran_ + failed_) * static_cast<double>(left)) : "?";
+    std::fprintf(stderr, "\r[%s%s] %zu/%zu done, %zu failed, %zu running, elapsed %s, ETA %s   ",
+                 std::string(filled, '#').c_str(), std::string(kBarWidth - filled, '.').c_str(), done_, total_, failed_,
+                 running_, duration_text(elapsed).c_str(), eta.c_str());
+    drawn_ = true;
+  }
+
+  size_t total_, done_, failed_ = 0, running_ = 0, to_run_ = 0, ran_ = 0;
+  bool quiet_, terminal_, drawn_ = false;
+  Clock::time_point start_ = Clock::now();
+};
+
+// Seconds a run of the spec's first point will take: kCalibrationSteps timed in this process, scaled to the
+// run's steps, plus the fixed cost of a process. Sizes Slurm tasks to about kTaskSeconds.
+double estimate_run_seconds(const SweepSpec& spec, const SweepRun& first) {
+  std::vector<std::string> overrides = first.overrides;
+  const Scene scene = load_scene(spec.scene, overrides);
+  State state = initial_state(scene);
+  const long steps = std::min(kCalibrationSteps, scene.total_steps());
+  const auto start = Clock::now();
+  run(scene, state, {}, steps);
+  return since(start) / static_cast<double>(std::max(1L, steps)) * static_cast<double>(scene.total_steps()) +
+         kFixedRunSeconds;
+}
+
+nlohmann::json manifest(const SweepSpec& spec, const SweepPlan& plan, const SweepOptions& o,
+                        const std::vector<RunOutcomeRow>& outcomes, const std::vector<Job>& renders) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const SweepPoint& p : plan.points) {
+    nlohmann::json values = nlohmann::json::object();
+    for (const SweepValue& v : p.values) values[v.path] = v.value;
+    points.push_back({{"id", p.id}, {"values", values}});
+  }
+  nlohmann::json runs = nlohmann::json::array();
+  for (size_t k = 0; k < plan.runs.size(); ++k) {
+    const SweepRun& r = plan.runs[k];
+    const std::optional<JobStatus> s = read_status(o.out_dir, r.id);
+    nlohmann::json j = {{"id", r.id}, {"point", plan.points[static_cast<size_t>(r.point)].id}, {"repetition", r.repetition},
+                        {"seed", r.seed}, {"overrides", r.overrides}, {"inputs", r.inputs},
+                        {"status", outcomes[k].status}, {"output", "runs/" + r.id}};
+    if (s && s->inputs == r.inputs) {
+      j["exit"] = s->exit;
+      j["wall_seconds"] = s->wall_seconds;
+      j["host"] = s->host;
+      if (!s->error.empty()) j["error"] = s->error;
+    }
+    runs.push_back(j);
+  }
+  nlohmann::json rendered = nlohmann::json::array();
+  for (const Job& r : renders) {
+    const std::optional<JobStatus> s = read_status(o.out_dir, r.id);
+    rendered.push_back({{"id", r.id}, {"output", fs::relative(r.out_dir, o.out_dir).string()},
+                        {"status", job_done(o.out_dir, r) ? "done" : s ? "failed" : "not run"}});
+  }
+  return {{"tubeswarm_version", TUBESWARM_VERSION},
+          {"spec", {{"file", spec.file}, {"digest", plan.spec_digest}, {"text", spec.text}}},
+          {"scene", {{"file", spec.scene}, {"digest", plan.scene_digest}}},
+          {"parameters", spec.parameters()},
+          {"repetitions", spec.repetitions},
+          {"seed", spec.seed},
+          {"jitter", spec.repetitions > 1 && !spec.unseeded_placements.empty() ? spec.jitter : 0.0},
+          {"executor", o.executor},
+          {"points", points},
+          {"runs", runs},
+          {"renders", rendered}};
+}
+
+// Each run's outcome from its status file: done (and its summary there), failed, stopped or not run.
+std::vector<RunOutcomeRow> outcomes_of(const std::vector<Job>& jobs, const std::string& dir) {
+  std::vector<RunOutcomeRow> rows;
+  for (const Job& j : jobs) {
+    const std::optional<JobStatus> s = read_status(dir, j.id);
+    RunOutcomeRow r;
+    if (job_done(dir, j)) r.status = "done";
+    else if (!s || s->inputs != j.inputs) r.status = "not run";
+    else if (s->exit == 128 + SIGINT || s->exit == 128 + SIGTERM) r.status = "stopped";
+    else r.status = "failed";
+    if (s && s->inputs == j.inputs) {
+      r.exit = s->exit;
+      r.error = s->exit == 0 ? "" : s->error;
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// DIR/plots/<metric>_vs_<parameter>.png by tools/sweep_plots.py; the names of the files made.
+std::vector<std::string> sweep_plots(const std::string& dir, bool quiet) {
+  if (!run_python_script("sweep_plots.py", {dir}, quiet)) return {};
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir + "/plots", ec))
+    if (e.path().extension() == ".png") names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string command_line(const SweepOptions& o) {
+  std::string c = "tubeswarm sweep " + o.spec + " --out " + o.out_dir;
+  if (o.executor != "local") c += " --executor " + o.executor;
+  if (o.render != "none") c += " --render " + o.render;
+  return c;
+}
+
+// SLURM_OPT KEY=VALUE: a long sbatch option and its value, on one line.
+void check_slurm_options(const std::vector<std::string>& options) {
+  for (const std::string& kv : options) {
+    const size_t eq = kv.find('=');
+    const std::string key = kv.substr(0, eq);
+    const bool ok = !key.empty() && key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") == std::string::npos &&
+                    kv.find_first_of("\n\r") == std::string::npos &&
+                    key != "array" && key != "output" && key != "error";
+    if (!ok)
+      throw SceneError("command line (--slurm-opt " + printable(kv) + ")", "",
+                       "expected KEY=VALUE for one of sbatch's long options, such as partition=short, time=00:30:00, "
+                       "account=lab or mem=2G (array, output and error are the sweep's own)");
+  }
+}
+
+}  // namespace
+
+int run_sweep(SweepOptions o) {
+  const SweepSpec spec = load_sweep_spec(o.spec);
+  check_slurm_options(o.slurm_options);
+  if (o.executor == "slurm" && !o.dry_run)
+    for (const char* program : {"sbatch", "squeue", "scancel"})
+      if (!find_program(program))
+        throw SceneError("command line (--executor slurm)", "",
+                         std::string(program) + " is not on PATH: run the sweep where Slurm's client commands are "
+                         "(a login node), or use --executor local");
+  o.out_dir = fs::absolute(o.out_dir).lexically_normal().string();
+  while (o.out_dir.size() > 1 && o.out_dir.back() == '/') o.out_dir.pop_back();
+  const SweepPlan plan = plan_sweep(spec, read_yaml_file(spec.scene, "scene file"), TUBESWARM_VERSION);
+  std::vector<Job> jobs;
+  for (const SweepRun& r : plan.runs) jobs.push_back(run_job_of(spec, r, o.out_dir));
+
+  ExecutorOptions e;
+  e.exe = self_path();
+  e.dir = o.out_dir;
+  e.jobs = o.jobs;
+  e.retry = o.retry;
+  e.runs_per_task = o.runs_per_task;
+  e.slurm_options = o.slurm_options;
+  e.dry_run = o.dry_run;
+
+  if (o.dry_run) {  // the plan and, for Slurm, its script; nothing written, nothing run
+    std::printf("%s\n", manifest(spec, plan, o, std::vector<RunOutcomeRow>(plan.runs.size(), {"not run", "", 0}), {}).dump(1).c_str());
+    if (o.executor == "slurm") {
+      if (e.runs_per_task == 0) e.seconds_per_job = estimate_run_seconds(spec, plan.runs.front());
+      JobProgress none;
+      run_slurm(jobs, e, none);
+    }
+    return 0;
+  }
+
+  const SweepFolder folder(o.out_dir);
+  // What an earlier sweep in this folder left that this plan does not have: gone, so the tables are this plan's.
+  std::set<std::string> ids;
+  for (const Job& j : jobs) ids.insert(j.id);
+  std::error_code ec;
+  for (const char* sub : {"runs", "renders"})
+    for (const fs::directory_entry& d : fs::directory_iterator(o.out_dir + "/" + sub, ec))
+      if (!ids.count(d.path().filename().string())) fs::remove_all(d.path());
+  for (const fs::directory_entry& d : fs::directory_iterator(o.out_dir + "/status", ec)) {
+    std::string id = d.path().stem().string();
+    if (id.rfind("render-", 0) == 0) id = id.substr(7);
+    if (!ids.count(id)) fs::remove(d.path());
+  }
+  fs::create_directories(o.out_dir + "/runs");
+
+  std::vector<Job> to_run;
+  for (const Job& j : jobs)
+    if (!job_done(o.out_dir, j)) to_run.push_back(j);
+  const size_t kept = jobs.size() - to_run.size();
+  write_atomically(o.out_dir + "/sweep.json", manifest(spec, plan, o, outcomes_of(jobs, o.out_dir), {}).dump(1) + "\n");
+  if (!o.quiet) {
+    std::fprintf(stderr, "%s: %zu points x %ld repetitions = %zu runs; %zu done before, %zu to run (%s)\n",
+                 spec.file.c_str(), plan.points.size(), spec.repetitions, jobs.size(), kept, to_run.size(),
+                 o.executor == "slurm" ? "on Slurm" : ("local, " + std::to_string(o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))) + " at once").c_str());
+    if (spec.repetitions > 1 && !spec.unseeded_placements.empty())
+      std::fprintf(stderr, "  placements the seed does not move are jittered by up to %g m, so that repetitions differ\n",
+                   spec.jitter);
+  }
+
+  const auto start = Clock::now();
+  SweepProgress progress(jobs.size(), kept, o.quiet);
+  ExecutionReport report;
+  if (!to_run.empty()) {
+    if (o.executor == "slurm" && e.runs_per_task == 0) e.seconds_per_job = estimate_run_seconds(spec, plan.runs.front());
+    report = o.executor == "slurm" ? run_slurm(to_run, e, progress) : run_local(to_run, e, progress);
+  }
+  progress.finish();
+  for (const std::string& p : report.problems) std::fprintf(stderr, "tubeswarm: %s\n", p.c_str());
+
+  std::vector<RunOutcomeRow> outcomes = outcomes_of(jobs, o.out_dir);
+  SweepTables tables = sweep_tables(o.out_dir, spec, plan, outcomes);
+
+  // Renders of the worst run of each point, or of every run.
+  std::vector<Job> renders;
+  if (o.render != "none" && stop_signal == 0) {
+    for (size_t k = 0; k < plan.runs.size(); ++k) {
+      const bool worst = std::find(tables.worst.begin(), tables.worst.end(), plan.runs[k].id) != tables.worst.end();
+      if (outcomes[k].status == "done" && (o.render == "all" || worst)) renders.push_back(render_job_of(spec, plan.runs[k], o.out_dir));
+    }
+    std::vector<Job> pending;
+    for (const Job& r : renders)
+      if (!job_done(o.out_dir, r)) pending.push_back(r);
+    if (!pending.empty()) {
+      fs::create_directories(o.out_dir + "/renders");
+      if (!o.quiet) std::fprintf(stderr, "rendering %zu runs (--render %s)\n", pending.size(), o.render.c_str());
+      SweepProgress render_progress(renders.size(), renders.size() - pending.size(), o.quiet);
+      ExecutorOptions render_options = e;
+      if (o.runs_per_task == 0) render_options.runs_per_task = 1;  // a render takes minutes: one a task
+      const ExecutionReport r = o.executor == "slurm" ? run_slurm(pending, render_options, render_progress)
+                                                      : run_local(pending, render_options, render_progress);
+      render_progress.finish();
+      report.failed += r.failed;
+      for (const std::string& p : r.problems) std::fprintf(stderr, "tubeswarm: %s\n", p.c_str());
+    }
+  }
+
+  write_atomically(o.out_dir + "/runs.csv", tables.runs_csv);
+  write_atomically(o.out_dir + "/points.csv", tables.points_csv);
+  write_atomically(o.out_dir + "/sweep.json", manifest(spec, plan, o, outcomes, renders).dump(1) + "\n");
+  const std::vector<std::string> plots = sweep_plots(o.out_dir, o.quiet);
+  write_atomically(o.out_dir + "/report.md", sweep_report(spec, plan, outcomes, tables, plots, command_line(o)));
+
+  size_t done = 0, failed = 0, open = 0;
+  for (const RunOutcomeRow& r : outcomes) {
+    if (r.status == "done") ++done;
+    else if (r.status == "failed") ++failed;
+    else ++open;
+  }
+  if (!o.quiet) {
+    for (size_t k = 0; k < plan.runs.size(); ++k)
+      if (outcomes[k].status == "failed")
+        std::printf("FAILED %s (exit %d): %s\n", plan.runs[k].id.c_str(), outcomes[k].exit, outcomes[k].error.c_str());
+    std::printf("%zu of %zu runs done (%zu this time, in %s), %zu failed, %zu not finished; wrote %s/runs.csv, "
+                "points.csv, report.md, sweep.json%s\n", done, jobs.size(), done - kept, duration_text(since(start)).c_str(),
+                failed, open, o.out_dir.c_str(), plots.empty() ? "" : " and plots/");
+  }
+  if (stop_signal != 0) {
+    std::fprintf(stderr, "tubeswarm: sweep stopped by %s; %zu runs not finished: the same command again resumes it\n",
+                 stop_signal == SIGINT ? "SIGINT" : "SIGTERM", open);
+    return 128 + stop_signal;
+  }
+  return failed + open > 0 || report.failed > 0 ? kBatchFailed : 0;
+}
+
+int run_sweep_task(const std::string& dir, int submission, int task) {
+  return run_slurm_task(self_path(), dir, submission, task);
+}
+
+}  // namespace tubeswarm::cli

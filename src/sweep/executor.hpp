@@ -1,0 +1,53 @@
+// Executors: what runs a sweep's (or a batch's) jobs. `local` keeps a pool of processes on this machine;
+// `slurm` submits a job array to the cluster's scheduler and follows it. Both leave each job's status
+// file (job.hpp), retry failed jobs, stop cleanly on SIGINT/SIGTERM and report through JobProgress.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "sweep/job.hpp"
+
+namespace tubeswarm {
+
+struct ExecutorOptions {
+  std::string exe;              // tubeswarm itself, which each job runs
+  std::string dir;              // the sweep's folder: status/, logs/, slurm/
+  int jobs = 0;                 // local: processes at once; 0: one per core
+  int retry = 0;                // a failed job runs again up to this many times
+  long runs_per_task = 0;       // slurm: jobs per array task; 0: about kTaskSeconds' worth
+  double seconds_per_job = 0.0; // slurm: the estimate that sizes tasks
+  std::vector<std::string> slurm_options;  // KEY=VALUE, each an #SBATCH --KEY=VALUE line
+  bool dry_run = false;         // slurm: print the script, submit nothing
+  double poll_seconds = 2.0;    // slurm: between looks at squeue
+};
+
+inline constexpr double kTaskSeconds = 60.0;  // [s] how long a Slurm array task should last
+
+// What an executor tells as it goes (the sweep's progress bar and lines).
+class JobProgress {
+ public:
+  virtual ~JobProgress() = default;
+  virtual void started(size_t jobs) { (void)jobs; }
+  virtual void running(size_t jobs) { (void)jobs; }
+  // A job ended; `again` if it will run again (--retry).
+  virtual void ended(const Job& job, const JobStatus& status, bool again) { (void)job, (void)status, (void)again; }
+  virtual void note(const std::string& line) { (void)line; }
+};
+
+struct ExecutionReport {
+  size_t done = 0, failed = 0, not_run = 0;
+  bool stopped = false;                // a stop signal ended it early
+  std::vector<std::string> problems;   // what went wrong beyond a job's own failure (a task that wrote nothing)
+};
+
+// Runs `jobs` (the ones not done yet) and returns when each has ended for good or a stop signal came.
+ExecutionReport run_local(const std::vector<Job>& jobs, const ExecutorOptions& options, JobProgress& progress);
+ExecutionReport run_slurm(const std::vector<Job>& jobs, const ExecutorOptions& options, JobProgress& progress);
+
+// A Slurm array task: the jobs of task `task` of submission `submission` in DIR, one after another
+// (`tubeswarm sweep-task`, which the sbatch script runs). Returns the task's exit status.
+int run_slurm_task(const std::string& exe, const std::string& dir, int submission, int task);
+
+}  // namespace tubeswarm

@@ -1,0 +1,133 @@
+#include "sweep/job.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "interrupt.hpp"
+#include "output.hpp"
+
+extern char** environ;
+
+namespace tubeswarm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string host_name() {
+  char name[256] = {};
+  ::gethostname(name, sizeof name - 1);
+  return name;
+}
+
+}  // namespace
+
+std::string status_path(const std::string& dir, const std::string& id) { return dir + "/status/" + id + ".json"; }
+std::string log_path(const std::string& dir, const std::string& id) { return dir + "/logs/" + id + ".log"; }
+
+std::optional<JobStatus> read_status(const std::string& dir, const std::string& id) {
+  std::ifstream in(status_path(dir, id));
+  if (!in) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    JobStatus s;
+    s.exit = j.at("exit").get<int>();
+    s.wall_seconds = j.at("wall_seconds").get<double>();
+    s.inputs = j.at("inputs").get<std::string>();
+    s.host = j.value("host", "");
+    s.error = j.value("error", "");
+    return s;
+  } catch (const std::exception&) {
+    return std::nullopt;  // not one of ours, or cut short: the job runs again
+  }
+}
+
+bool job_done(const std::string& dir, const Job& job) {
+  const std::optional<JobStatus> s = read_status(dir, job.id);
+  return s && s->exit == 0 && s->inputs == job.inputs && fs::exists(job.out_dir + "/summary.json");
+}
+
+void write_status(const std::string& dir, const std::string& id, const JobStatus& s) {
+  const nlohmann::json j = {{"id", id}, {"exit", s.exit}, {"wall_seconds", s.wall_seconds}, {"inputs", s.inputs},
+                            {"host", s.host}, {"error", s.error}};
+  fs::create_directories(dir + "/status");
+  write_atomically(status_path(dir, id), j.dump(1) + "\n");
+}
+
+void clear_status(const std::string& dir, const std::string& id) {
+  std::error_code ignored;
+  fs::remove(status_path(dir, id), ignored);
+}
+
+pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, int threads) {
+  std::vector<std::string> args = {exe};
+  args.insert(args.end(), job.args.begin(), job.args.end());
+  args.insert(args.end(), {"--threads", std::to_string(threads)});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  fs::create_directories(dir + "/logs");
+  const std::string log = log_path(dir, job.id);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) throw std::runtime_error("cannot start " + exe + ": " + std::strerror(error));
+  return pid;
+}
+
+JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, double wall_seconds) {
+  JobStatus s;
+  s.exit = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : 128 + WTERMSIG(wait_status);
+  s.wall_seconds = wall_seconds;
+  s.inputs = job.inputs;
+  s.host = host_name();
+  const std::string log = log_path(dir, job.id);
+  if (s.exit == 0) {
+    std::error_code ignored;
+    fs::remove(log, ignored);
+  } else {
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty()) s.error = line;
+    if (s.error.empty())
+      s.error = WIFSIGNALED(wait_status) ? std::string("killed by signal ") + strsignal(WTERMSIG(wait_status))
+                                         : "exit status " + std::to_string(s.exit);
+  }
+  write_status(dir, job.id, s);
+  return s;
+}
+
+JobStatus run_job(const std::string& exe, const Job& job, const std::string& dir, int threads) {
+  clear_status(dir, job.id);
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = spawn_job(exe, job, dir, threads);
+  int status = 0;
+  bool passed_on = false;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error(std::string("waiting for a run: ") + std::strerror(errno));
+    if (stop_signal != 0 && !passed_on) {  // the run stops as it would alone, its outputs marked incomplete
+      ::kill(pid, stop_signal);
+      passed_on = true;
+    }
+  }
+  return finish_job(dir, job, status,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+}  // namespace tubeswarm

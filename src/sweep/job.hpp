@@ -1,0 +1,53 @@
+// A job of a sweep or a batch: one `tubeswarm` process (a run or a render) with its output folder, and the
+// status file it leaves when it ends, which is how every executor (local or Slurm) and a resumed sweep
+// know what is done: DIR/status/<id>.json, written atomically once the process has exited.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <sys/types.h>
+
+namespace tubeswarm {
+
+struct Job {
+  std::string id;                 // p000-r00, render-p000-r00, a batch's scene folder
+  std::vector<std::string> args;  // after the executable: run SCENE --out DIR/runs/ID --quiet --set ...
+  std::string out_dir;            // the folder it writes (also in args)
+  std::string inputs;             // digest of what decides its outputs (SweepRun::inputs)
+};
+
+struct JobStatus {
+  int exit = 0;              // the process's exit status; 128 + signal if a signal ended it
+  double wall_seconds = 0.0;
+  std::string inputs;        // the job's inputs when it ran
+  std::string host;          // where it ran
+  std::string error;         // the last line it wrote on stderr, if it failed
+};
+
+// DIR/status/ID.json and DIR/logs/ID.log.
+std::string status_path(const std::string& dir, const std::string& id);
+std::string log_path(const std::string& dir, const std::string& id);
+
+// The job's status in DIR, if it has ended there.
+std::optional<JobStatus> read_status(const std::string& dir, const std::string& id);
+// Whether it ended there with exit status 0 for the same inputs.
+bool job_done(const std::string& dir, const Job& job);
+void write_status(const std::string& dir, const std::string& id, const JobStatus& status);
+// Forgets an ended job (before it runs again).
+void clear_status(const std::string& dir, const std::string& id);
+
+// Starts `exe` with the job's arguments and `--threads N`, its stdout and stderr in DIR/logs/ID.log.
+// Throws std::runtime_error if it cannot be started.
+pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, int threads);
+
+// After the job's process ended with the wait status `wait_status`: its status (the error line read from
+// its log, the log removed if it succeeded), written to DIR/status/ID.json.
+JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, double wall_seconds);
+
+// Runs the job to its end in this process's foreground (a Slurm task's runs, one after another); a stop
+// signal is passed on to it.
+JobStatus run_job(const std::string& exe, const Job& job, const std::string& dir, int threads);
+
+}  // namespace tubeswarm

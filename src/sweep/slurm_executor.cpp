@@ -1,0 +1,366 @@
+// The Slurm executor: a job array of the cluster's own scheduler (sbatch, squeue, scancel), one array task
+// per chunk of jobs, each task `tubeswarm sweep-task DIR SUBMISSION TASK`. The sweep's folder must be on a
+// file system every node sees at the same path: the tasks write their runs and status files into it.
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "interrupt.hpp"
+#include "output.hpp"
+#include "programs.hpp"
+#include "sweep/executor.hpp"
+
+extern char** environ;
+
+namespace tubeswarm {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr long kMaxArrayTasks = 1000;        // Slurm's MaxArraySize is 1001 unless a cluster raises it
+constexpr double kCancelWaitSeconds = 60.0;  // after scancel, for the tasks to leave
+constexpr double kSqueueSilenceSeconds = 300.0;  // squeue failing this long ends the following
+constexpr double kListingGraceSeconds = 30.0;    // a job squeue does not list yet, after sbatch
+const std::set<std::string> kEndedStates = {"COMPLETED", "FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL",
+                                            "OUT_OF_MEMORY", "PREEMPTED", "BOOT_FAIL", "DEADLINE", "REVOKED"};
+
+// Runs a Slurm client command; its standard output, and whether it succeeded. Its stderr is kept for messages.
+struct CommandResult {
+  bool ok = false;
+  std::string out, err;
+};
+
+CommandResult run_command(const std::vector<std::string>& args) {
+  CommandResult r;
+  const std::optional<std::string> program = find_program(args[0]);
+  if (!program) {
+    r.err = args[0] + " is not on PATH";
+    return r;
+  }
+  int out[2], err[2];
+  if (::pipe2(out, O_CLOEXEC) != 0 || ::pipe2(err, O_CLOEXEC) != 0)
+    throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, err[1], STDERR_FILENO);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, program->c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(out[1]);
+  ::close(err[1]);
+  if (error != 0) {
+    ::close(out[0]);
+    ::close(err[0]);
+    r.err = "cannot start " + *program + ": " + std::strerror(error);
+    return r;
+  }
+  // Slurm's clients print little; read stdout, then stderr (neither fills a pipe).
+  char buffer[4096];
+  for (int fd : {out[0], err[0]}) {
+    std::string& into = fd == out[0] ? r.out : r.err;
+    for (ssize_t n; (n = ::read(fd, buffer, sizeof buffer)) != 0;) {
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) break;
+      into.append(buffer, static_cast<size_t>(n));
+    }
+    ::close(fd);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  r.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return r;
+}
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+  return s;
+}
+
+nlohmann::json job_json(const Job& j) {
+  return {{"id", j.id}, {"args", j.args}, {"out_dir", j.out_dir}, {"inputs", j.inputs}};
+}
+
+Job job_from(const nlohmann::json& j) {
+  return {j.at("id").get<std::string>(), j.at("args").get<std::vector<std::string>>(),
+          j.at("out_dir").get<std::string>(), j.at("inputs").get<std::string>()};
+}
+
+std::string submission_file(const std::string& dir, int n) { return dir + "/slurm/submission-" + std::to_string(n) + ".json"; }
+
+// The next free submission number in DIR/slurm.
+int next_submission(const std::string& dir) {
+  int n = 0;
+  while (fs::exists(submission_file(dir, n))) ++n;
+  return n;
+}
+
+std::string sbatch_script(const ExecutorOptions& o, int submission, size_t tasks) {
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# tubeswarm: submission " << submission << " of the sweep in " << o.dir << " (" << tasks << " array tasks;\n"
+    << "# task K runs the jobs listed under tasks[K] in slurm/submission-" << submission << ".json, one after another).\n"
+    << "#SBATCH --array=0-" << tasks - 1 << "\n"
+    << "#SBATCH --output=" << o.dir << "/slurm/task-%A_%a.out\n";
+  // The defaults, unless --slurm-opt gives them.
+  for (const char* line : {"job-name=tubeswarm", "ntasks=1", "cpus-per-task=1"}) {
+    const std::string key = std::string(line).substr(0, std::string(line).find('='));
+    bool given = false;
+    for (const std::string& kv : o.slurm_options) given = given || kv.substr(0, kv.find('=')) == key;
+    if (!given) s << "#SBATCH --" << line << "\n";
+  }
+  for (const std::string& kv : o.slurm_options) {
+    const size_t eq = kv.find('=');
+    s << "#SBATCH --" << kv.substr(0, eq) << (eq == std::string::npos ? "" : "=" + kv.substr(eq + 1)) << "\n";
+  }
+  s << "exec " << shell_quoted(o.exe) << " sweep-task " << shell_quoted(o.dir) << " " << submission
+    << " \"$SLURM_ARRAY_TASK_ID\"\n";
+  return s.str();
+}
+
+// squeue's view of an array: each task's state, by task number (none for a task Slurm has forgotten, long
+// ended); nullopt if squeue failed for another reason than not knowing the job (the error in `error`).
+std::optional<std::map<int, std::string>> task_states(const std::string& job_id, std::string& error) {
+  std::map<int, std::string> states;
+  const CommandResult r = run_command({"squeue", "-h", "-r", "-j", job_id, "--states=all", "-o", "%K %T"});
+  if (!r.ok) {
+    if (r.err.find("Invalid job id") != std::string::npos) return states;
+    error = trimmed(r.err);
+    return std::nullopt;
+  }
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream fields(line);
+    std::string task, state;
+    if (!(fields >> task >> state)) continue;
+    if (task.empty() || task.find_first_not_of("0123456789") != std::string::npos) continue;  // "N/A": the array's pending rest
+    states[std::stoi(task)] = state;
+  }
+  return states;
+}
+
+}  // namespace
+
+ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o, JobProgress& progress) {
+  ExecutionReport report;
+  std::vector<Job> jobs = all;
+  std::map<std::string, int> attempts;
+  progress.started(jobs.size());
+  while (!jobs.empty() && stop_signal == 0) {
+    // Chunks of about kTaskSeconds each, and no more tasks than an array may have.
+    long per_task = o.runs_per_task > 0 ? o.runs_per_task
+                                        : std::max(1L, static_cast<long>(kTaskSeconds / std::max(o.seconds_per_job, 1e-3)));
+    per_task = std::max(per_task, (static_cast<long>(jobs.size()) + kMaxArrayTasks - 1) / kMaxArrayTasks);
+    std::vector<std::vector<Job>> tasks;
+    for (size_t k = 0; k < jobs.size(); k += static_cast<size_t>(per_task))
+      tasks.emplace_back(jobs.begin() + static_cast<long>(k),
+                         jobs.begin() + static_cast<long>(std::min(jobs.size(), k + static_cast<size_t>(per_task))));
+
+    const int submission = o.dry_run ? 0 : next_submission(o.dir);
+    const std::string script = sbatch_script(o, submission, tasks.size());
+    if (o.dry_run) {
+      std::cout << "# " << jobs.size() << " runs in " << tasks.size() << " array tasks of at most " << per_task
+                << " (not submitted: --dry-run)\n" << script;
+      report.not_run = jobs.size();
+      return report;
+    }
+    nlohmann::json description = {{"submission", submission}, {"tasks", nlohmann::json::array()}};
+    for (const auto& t : tasks) {
+      nlohmann::json list = nlohmann::json::array();
+      for (const Job& j : t) list.push_back(job_json(j));
+      description["tasks"].push_back(list);
+    }
+    fs::create_directories(o.dir + "/slurm");
+    write_atomically(submission_file(o.dir, submission), description.dump(1) + "\n");
+    const std::string script_path = o.dir + "/slurm/submission-" + std::to_string(submission) + ".sbatch";
+    write_atomically(script_path, script);
+    for (const Job& j : jobs) clear_status(o.dir, j.id);
+
+    const CommandResult submitted = run_command({"sbatch", "--parsable", script_path});
+    if (!submitted.ok)
+      throw std::runtime_error("sbatch refused " + script_path + ": " + trimmed(submitted.err.empty() ? submitted.out : submitted.err));
+    const std::string job_id = trimmed(submitted.out.substr(0, submitted.out.find(';')));  // "ID;cluster" on federations
+    progress.note("submitted Slurm job " + job_id + ": " + std::to_string(jobs.size()) + " runs in " +
+                  std::to_string(tasks.size()) + " array tasks (squeue -j " + job_id + ")");
+
+    // Follow it: each job's status file as it appears, each task's state from squeue.
+    std::set<std::string> reported;
+    const Clock::time_point submitted_at = Clock::now();
+    Clock::time_point last_answer = submitted_at;
+    bool cancelled = false;
+    Clock::time_point cancelled_at;
+    for (;;) {
+      if (stop_signal != 0 && !cancelled) {
+        run_command({"scancel", job_id});  // a stopped sweep leaves nothing running on the cluster
+        cancelled = true;
+        cancelled_at = Clock::now();
+      }
+      std::string squeue_error;
+      const std::optional<std::map<int, std::string>> seen = task_states(job_id, squeue_error);
+      if (!seen) {  // the controller may be restarting: keep asking, for a while
+        if (since(last_answer) > kSqueueSilenceSeconds) {
+          report.problems.push_back("squeue has failed for " + std::to_string(static_cast<int>(kSqueueSilenceSeconds)) +
+                                    " s (" + squeue_error + "); Slurm job " + job_id + " may still be running: "
+                                    "run the same sweep again later to collect and resume it");
+          jobs.clear();
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * o.poll_seconds)));
+        continue;
+      }
+      last_answer = Clock::now();
+      const std::map<int, std::string>& states = *seen;
+      size_t running = 0;
+      bool all_ended = true;
+      for (size_t t = 0; t < tasks.size(); ++t) {
+        const auto it = states.find(static_cast<int>(t));
+        if (it == states.end()) continue;  // forgotten by Slurm: ended long ago
+        if (it->second == "RUNNING") ++running;
+        all_ended = all_ended && kEndedStates.count(it->second) != 0;
+      }
+      for (const auto& t : tasks)
+        for (const Job& j : t)
+          if (!reported.count(j.id))
+            if (const std::optional<JobStatus> s = read_status(o.dir, j.id)) {
+              reported.insert(j.id);
+              const bool again = s->exit != 0 && attempts[j.id] < o.retry;
+              progress.ended(j, *s, again);
+            }
+      progress.running(running);
+      // A job not yet listed right after sbatch is not one that ended.
+      if (states.empty() && since(submitted_at) < kListingGraceSeconds) all_ended = false;
+      if (all_ended) {
+        // Collect: every job done, failed with a status, or never run by a task that ended.
+        std::vector<Job> retry;
+        for (size_t t = 0; t < tasks.size(); ++t) {
+          const auto it = states.find(static_cast<int>(t));
+          const std::string state = it == states.end() ? "ENDED" : it->second;
+          for (const Job& j : tasks[t]) {
+            const std::optional<JobStatus> s = read_status(o.dir, j.id);
+            if (s && s->exit == 0) {
+              ++report.done;
+              continue;
+            }
+            if (!s) {
+              JobStatus lost;
+              lost.exit = -1;
+              lost.inputs = j.inputs;
+              lost.error = "array task " + job_id + "_" + std::to_string(t) + " ended (" + state +
+                           ") before this run finished; its log: " + o.dir + "/slurm/task-" + job_id + "_" +
+                           std::to_string(t) + ".out";
+              write_status(o.dir, j.id, lost);  // the table shows why it did not finish
+              const bool again = stop_signal == 0 && attempts[j.id] < o.retry;
+              progress.ended(j, lost, again);
+            }
+            if (stop_signal == 0 && attempts[j.id]++ < o.retry) retry.push_back(j);
+            else ++report.failed;
+          }
+          if (state != "COMPLETED" && state != "ENDED") {
+            bool wrote = false;
+            for (const Job& j : tasks[t]) wrote = wrote || read_status(o.dir, j.id).has_value();
+            if (!wrote)
+              report.problems.push_back("array task " + job_id + "_" + std::to_string(t) + " ended " + state +
+                                        " without finishing a run: if it was not cancelled, check that " + o.dir +
+                                        " is on a file system every node shares (" + o.dir + "/slurm/task-" + job_id +
+                                        "_" + std::to_string(t) + ".out says more)");
+          }
+        }
+        jobs = std::move(retry);
+        break;
+      }
+      if (cancelled && since(cancelled_at) > kCancelWaitSeconds) {
+        report.problems.push_back("Slurm job " + job_id + " did not end within " +
+                                  std::to_string(static_cast<int>(kCancelWaitSeconds)) + " s of scancel");
+        report.not_run += jobs.size() - reported.size();
+        jobs.clear();
+        break;
+      }
+      // Sleep in short steps, so that a stop signal is acted on at once.
+      for (double slept = 0.0; slept < o.poll_seconds && (stop_signal == 0 || cancelled); slept += 0.1)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+  report.not_run += jobs.size();
+  report.stopped = stop_signal != 0;
+  return report;
+}
+
+int run_slurm_task(const std::string& exe, const std::string& dir, int submission, int task) {
+  // The folder must be writable from this node: say so plainly if it is not.
+  try {
+    const std::string probe = dir + "/status/.probe." + std::to_string(::getpid());
+    fs::create_directories(dir + "/status");
+    write_atomically(probe, "");
+    fs::remove(probe);
+  } catch (const std::exception& e) {
+    char host[256] = {};
+    ::gethostname(host, sizeof host - 1);
+    std::fprintf(stderr,
+                 "tubeswarm sweep-task: cannot write in %s from node %s (%s): the sweep's folder must be on a file "
+                 "system that every node shares, at the same path\n", dir.c_str(), host, e.what());
+    return 1;
+  }
+  std::ifstream in(submission_file(dir, submission));
+  if (!in) {
+    std::fprintf(stderr, "tubeswarm sweep-task: no %s: the sweep's folder must be on a file system that every node "
+                 "shares, at the same path\n", submission_file(dir, submission).c_str());
+    return 1;
+  }
+  const nlohmann::json description = nlohmann::json::parse(in);
+  const nlohmann::json& tasks = description.at("tasks");
+  if (task < 0 || static_cast<size_t>(task) >= tasks.size()) {
+    std::fprintf(stderr, "tubeswarm sweep-task: submission %d has %zu tasks, not %d\n", submission, tasks.size(), task);
+    return 1;
+  }
+  int threads = 1;
+  if (const char* cpus = std::getenv("SLURM_CPUS_PER_TASK")) threads = std::max(1, std::atoi(cpus));
+  int worst = 0;
+  for (const nlohmann::json& j : tasks[static_cast<size_t>(task)]) {
+    if (stop_signal != 0) break;
+    const Job job = job_from(j);
+    const JobStatus s = run_job(exe, job, dir, threads);
+    std::printf("%s: exit %d in %.2f s%s%s\n", job.id.c_str(), s.exit, s.wall_seconds, s.error.empty() ? "" : ": ",
+                s.error.c_str());
+    std::fflush(stdout);
+    worst = std::max(worst, s.exit);
+  }
+  if (stop_signal != 0) return 128 + stop_signal;
+  return worst == 0 ? 0 : 1;
+}
+
+}  // namespace tubeswarm

@@ -1,0 +1,231 @@
+// `tubeswarm sweep` with the local executor, as a user runs it; the Slurm executor's tests, which need the
+// test cluster, are in slurm_test.cpp.
+#include <csignal>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sweep_support.hpp"
+
+namespace tubeswarm {
+namespace {
+
+namespace fs = std::filesystem;
+using test::read_file;
+using test::run_tubeswarm;
+
+std::string sweep(const fs::path& spec, const fs::path& out, const std::string& extra = "") {
+  return "sweep '" + spec.string() + "' --out '" + out.string() + "' " + extra;
+}
+
+TEST(SweepCommand, WritesTheManifestTablesPlotsAndReport) {
+  const auto dir = test::temp_dir("sweep");
+  const auto r = run_tubeswarm(sweep(test::small_spec(dir), dir / "out"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json m = nlohmann::json::parse(read_file(dir / "out/sweep.json"));
+  ASSERT_EQ(m["runs"].size(), 12u);
+  EXPECT_EQ(m["parameters"], (nlohmann::json{"controller.k4", "controller.h"}));
+  EXPECT_EQ(m["runs"][0]["status"], "done");
+  EXPECT_EQ(m["runs"][0]["output"], "runs/p000-r00");
+  EXPECT_EQ(m["spec"]["digest"].get<std::string>().size(), 16u);
+  EXPECT_TRUE(fs::exists(dir / "out/runs/p003-r02/summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "out/runs/p003-r02/metrics.csv"));
+  const auto runs = test::csv_rows(read_file(dir / "out/runs.csv"));
+  ASSERT_EQ(runs.size(), 13u);  // the header and a row per run
+  const auto points = test::csv_rows(read_file(dir / "out/points.csv"));
+  ASSERT_EQ(points.size(), 5u);
+  EXPECT_EQ(points[0][0], "point");
+  EXPECT_EQ(points[0][1], "controller.k4");
+  EXPECT_EQ(points[1][3], "3");  // runs of the point
+  // The repetitions of a point differ (the jittered grid), so its minimum distance has a spread.
+  size_t sd = 0;
+  for (size_t k = 0; k < points[0].size(); ++k)
+    if (points[0][k] == "min_robot_distance_sd") sd = k;
+  ASSERT_GT(sd, 0u);
+  EXPECT_GT(std::stod(points[1][sd]), 0.0);
+  EXPECT_TRUE(fs::exists(dir / "out/plots/amd_mean_vs_controller_k4.png"));
+  EXPECT_TRUE(fs::exists(dir / "out/plots/p_contact_vs_controller_h.png"));
+  const std::string report = read_file(dir / "out/report.md");
+  EXPECT_NE(report.find("| p003 | 4 | 2 | 3/3 |"), std::string::npos) << report;
+  fs::remove_all(dir);
+}
+
+TEST(SweepCommand, TheTablesDoNotDependOnTheJobCount) {
+  const auto dir = test::temp_dir("sweep_jobs");
+  const std::string spec = test::small_spec(dir);
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "one", "--jobs 1 -q")).status, 0);
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "two", "--jobs 2 -q")).status, 0);
+  EXPECT_EQ(test::runs_without_wall_times(dir / "one"), test::runs_without_wall_times(dir / "two"));
+  EXPECT_EQ(read_file(dir / "one/points.csv"), read_file(dir / "two/points.csv"));
+  fs::remove_all(dir);
+}
+
+TEST(SweepCommand, ResumingKeepsDoneRunsAndRunsWhatChanged) {
+  const auto dir = test::temp_dir("sweep_resume");
+  const std::string spec = test::small_spec(dir);
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "out")).status, 0);
+  const std::string points = read_file(dir / "out/points.csv");
+  auto again = run_tubeswarm(sweep(spec, dir / "out"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("12 done before, 0 to run"), std::string::npos) << again.output;
+  EXPECT_EQ(read_file(dir / "out/points.csv"), points);
+  // A run whose status is gone, and one whose output is gone, run again; the others are kept.
+  fs::remove(dir / "out/status/p001-r01.json");
+  fs::remove(dir / "out/runs/p002-r00/summary.json");
+  again = run_tubeswarm(sweep(spec, dir / "out"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("10 done before, 2 to run"), std::string::npos) << again.output;
+  EXPECT_EQ(read_file(dir / "out/points.csv"), points);
+  // A changed spec: the new points run, the kept ones do not, and a point taken out leaves the tables.
+  test::write_file(dir / "spec.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+                                         "\nset: {simulation.duration: 2}\ngrid:\n  controller.k4: [0, 4, 8]\n"
+                                         "  controller.h: [1, 2]\nrepetitions: 3\nseed: 7\n");
+  again = run_tubeswarm(sweep(spec, dir / "out"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("6 points x 3 repetitions = 18 runs; 12 done before, 6 to run"), std::string::npos)
+      << again.output;
+  EXPECT_EQ(test::csv_rows(read_file(dir / "out/points.csv")).size(), 7u);
+  fs::remove_all(dir);
+}
+
+TEST(SweepCommand, AFailedRunIsShownRetriedAndLosesNoOther) {
+  const auto dir = test::temp_dir("sweep_fail");
+  // Each value is valid with the other axis's first value; one combination (r_a below r_s) is not.
+  const std::string spec = test::write_file(dir / "spec.yaml",
+      "scene: " + test::source_path("scenes/paper_narrow.yaml") + "\nset: {simulation.duration: 1}\n"
+      "grid:\n  robots.safety_radius: [0.5, 0.6]\n  robots.avoidance_radius: [0.7, 0.55]\nrepetitions: 2\n");
+  const auto r = run_tubeswarm(sweep(spec, dir / "out", "--retry 1"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("RETRY  p003-r00 (exit 2)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("FAILED p003-r00 (exit 2)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("6 of 8 runs done"), std::string::npos) << r.output;
+  const auto runs = test::csv_rows(read_file(dir / "out/runs.csv"));
+  ASSERT_EQ(runs.size(), 9u);
+  EXPECT_EQ(runs[7][6], "failed");
+  EXPECT_EQ(runs[7][7], "2");
+  EXPECT_NE(runs[7][8].find("avoidance_radius"), std::string::npos) << runs[7][8];
+  EXPECT_EQ(runs[1][6], "done");
+  EXPECT_NE(read_file(dir / "out/report.md").find("## Failed runs"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out/logs/p003-r00.log"));  // a failed run's log is kept
+  EXPECT_FALSE(fs::exists(dir / "out/logs/p000-r00.log"));
+  fs::remove_all(dir);
+}
+
+TEST(SweepCommand, CtrlCStopsCleanlyAndTheSameCommandFinishesTheSweep) {
+  const auto dir = test::temp_dir("sweep_stop");
+  const std::string spec = test::write_file(dir / "spec.yaml",
+      "scene: " + test::source_path("scenes/paper_narrow.yaml") + "\ngrid: {controller.k4: [2, 4]}\nrepetitions: 20\n");
+  const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--jobs", "1", "-q"});
+  ASSERT_GT(pid, 0);
+  for (int k = 0; k < 3000 && !fs::exists(dir / "out/status/p000-r02.json"); ++k) ::usleep(10'000);
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(test::wait_exit(pid, 30), 128 + SIGINT);
+  const nlohmann::json m = nlohmann::json::parse(read_file(dir / "out/sweep.json"));
+  size_t done = 0;
+  for (const auto& run : m["runs"]) done += run["status"] == "done";
+  EXPECT_GE(done, 3u);
+  EXPECT_LT(done, 40u);
+  for (const auto& e : fs::recursive_directory_iterator(dir / "out"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  const auto r = run_tubeswarm(sweep(spec, dir / "out", "-q"));
+  EXPECT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "whole", "-q")).status, 0);
+  EXPECT_EQ(test::runs_without_wall_times(dir / "out"), test::runs_without_wall_times(dir / "whole"));
+  fs::remove_all(dir);
+}
+
+TEST(SweepCommand, ABadSpecRunsNothingAndWritesNothing) {
+  const auto dir = test::temp_dir("sweep_bad");
+  const std::string spec = test::write_file(dir / "spec.yaml",
+      "scene: " + test::source_path("scenes/paper_narrow.yaml") + "\ngrid:\n  controller.k4: [1, -2]\n");
+  const auto r = run_tubeswarm(sweep(spec, dir / "out"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(spec + ":3:22: controller.k4:"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  const auto opt = run_tubeswarm(sweep(spec, dir / "out", "--slurm-opt 'array=0-9'"));
+  EXPECT_EQ(opt.status, 2);
+  fs::remove_all(dir);
+}
+
+TEST(SweepCommand, RefusesAFolderHoldingWhatNoSweepWrote) {
+  const auto dir = test::temp_dir("sweep_folder");
+  fs::create_directories(dir / "out");
+  test::write_file(dir / "out/thesis.tex", "mine");
+  const auto r = run_tubeswarm(sweep(test::small_spec(dir), dir / "out"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("the folder holds thesis.tex, which no sweep wrote"), std::string::npos) << r.output;
+  EXPECT_EQ(read_file(dir / "out/thesis.tex"), "mine");
+  fs::remove_all(dir);
+}
+
+TEST(SweepCommand, DryRunPrintsTheManifestAndTheSlurmScriptAndRunsNothing) {
+  const auto dir = test::temp_dir("sweep_dry");
+  const auto r = run_tubeswarm(sweep(test::small_spec(dir), dir / "out",
+                                     "--executor slurm --dry-run --runs-per-task 5 --slurm-opt partition=short "
+                                     "--slurm-opt time=00:10:00 --slurm-opt cpus-per-task=2"));
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("\"p003-r02\""), std::string::npos);
+  EXPECT_NE(r.output.find("#SBATCH --array=0-2\n"), std::string::npos) << r.output;  // 12 runs, 5 a task
+  EXPECT_NE(r.output.find("#SBATCH --partition=short\n"), std::string::npos);
+  EXPECT_NE(r.output.find("#SBATCH --time=00:10:00\n"), std::string::npos);
+  EXPECT_NE(r.output.find("#SBATCH --cpus-per-task=2\n"), std::string::npos);  // given: not the default's
+  EXPECT_EQ(r.output.find("#SBATCH --cpus-per-task=1\n"), std::string::npos);
+  EXPECT_NE(r.output.find("#SBATCH --ntasks=1\n"), std::string::npos);
+  EXPECT_NE(r.output.find(" sweep-task "), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(SweepCommand, RenderWorstRendersEachPointsWorstRun) {
+  ASSERT_EQ(test::run_shell("command -v ffmpeg >/dev/null").status, 0) << "ffmpeg is not installed";
+  const auto dir = test::temp_dir("sweep_render");
+  const std::string spec = test::write_file(dir / "spec.yaml",
+      "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+      "\nset: {simulation.duration: 1, render.width: 160, render.height: 96, render.fps: 5, render.samples: 1}\n"
+      "grid: {controller.k4: [0, 4]}\nrepetitions: 2\n");
+  const auto r = run_tubeswarm(sweep(spec, dir / "out", "--render worst"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  size_t videos = 0;
+  for (const auto& e : fs::directory_iterator(dir / "out/renders")) videos += fs::exists(e.path() / "video.mp4");
+  EXPECT_EQ(videos, 2u);
+  const nlohmann::json m = nlohmann::json::parse(read_file(dir / "out/sweep.json"));
+  EXPECT_EQ(m["renders"].size(), 2u);
+  fs::remove_all(dir);
+}
+
+// The paper's claim as docs/sweeps.md measures it, on fewer repetitions: AMD rises with k4 beyond the
+// repetitions' spread, and the jittered paper scene gives its four exits at k4 = 4 every time.
+TEST(SweepScenario, AmdAndExitsRiseWithTheDistributionTerm) {
+  const auto dir = test::temp_dir("sweep_k4");
+  const std::string spec = test::write_file(dir / "spec.yaml",
+      "scene: " + test::source_path("scenes/paper_narrow.yaml") + "\ngrid: {controller.k4: [0, 2, 4]}\nrepetitions: 4\n");
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "out", "-q")).status, 0);
+  const auto rows = test::csv_rows(read_file(dir / "out/points.csv"));
+  ASSERT_EQ(rows.size(), 4u);
+  auto column = [&](const std::string& name) {
+    for (size_t k = 0; k < rows[0].size(); ++k)
+      if (rows[0][k] == name) return k;
+    ADD_FAILURE() << "no column " << name;
+    return size_t{0};
+  };
+  const size_t lo = column("amd_mean_ci95_lo"), hi = column("amd_mean_ci95_hi"), exits = column("exits_mean");
+  for (size_t p = 1; p + 1 < rows.size(); ++p)
+    EXPECT_LT(std::stod(rows[p][hi]), std::stod(rows[p + 1][lo])) << "AMD intervals of k4 = " << rows[p][1] << " and " << rows[p + 1][1];
+  EXPECT_EQ(std::stod(rows[1][exits]), 0.0);
+  EXPECT_LT(std::stod(rows[2][exits]), 4.0);
+  EXPECT_EQ(std::stod(rows[3][exits]), 4.0);
+  fs::remove_all(dir);
+}
+
+TEST(SweepTask, ATaskThatCannotWriteTheFolderSaysTheFolderMustBeShared) {
+  const auto dir = test::temp_dir("sweep_task");
+  test::write_file(dir / "status", "not a folder");
+  const auto r = run_tubeswarm("sweep-task '" + dir.string() + "' 0 0");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("must be on a file system that every node shares"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tubeswarm
