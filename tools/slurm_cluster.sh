@@ -10,7 +10,7 @@ set -euo pipefail
 
 action=${1:?usage: slurm_cluster.sh start|stop DIR [PORT]}
 dir=${2:?usage: slurm_cluster.sh start|stop DIR [PORT]}
-port=${3:-16817}  # slurmctld's; slurmd takes the next. Away from the defaults (6817, 6818).
+port=${3:-}  # slurmctld's; slurmd takes the next. Default: the first free pair from 16817, away from Slurm's 6817.
 
 stop_daemons() {
   for name in slurmd slurmctld munged; do
@@ -71,6 +71,11 @@ cp "$dir/munge/munged.pid" "$dir/run/munged.pid"
 munge --socket="$munge_socket" -n | unmunge --socket="$munge_socket" >/dev/null \
   || fail "munge -n | unmunge failed"
 
+listening() { (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }
+if [ -z "$port" ]; then  # another cluster (another build folder's tests) may hold the first pair
+  port=16817
+  while listening "$port" || listening $((port + 1)); do port=$((port + 2)); done
+fi
 host=$(hostname -s)
 cpus=$(nproc)
 cat >"$dir/slurm.conf" <<EOF
