@@ -108,6 +108,7 @@ add_library(tubeswarm_render SHARED
   src/render/frame_renderer.cpp
   src/render/gl_context.cpp
   src/render/image.cpp
+  src/render/preview.cpp
   src/render/recording.cpp
   src/render/renderer_module.cpp
   src/render/shader_program.cpp

@@ -274,7 +274,18 @@ OutputFolder::OutputFolder(const std::string& dir, double bytes_needed) {
   }
   const std::string me = std::to_string(::getpid());
   if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) < 0) { /* the pid is a courtesy */ }
-  for (const fs::path& p : stale) fs::remove_all(p, ec);
+  for (const fs::path& p : stale) {
+    replaced_.push_back(p.filename().string());
+    fs::remove_all(p, ec);
+  }
+  std::sort(replaced_.begin(), replaced_.end());
+}
+
+std::string replaced_note(const OutputFolder& folder, const std::string& dir) {
+  if (folder.replaced().empty()) return "";
+  std::string list;
+  for (const std::string& name : folder.replaced()) list += (list.empty() ? "" : ", ") + name;
+  return "tubeswarm: replacing the earlier outputs in " + dir + ": " + list + "\n";
 }
 
 OutputFolder::~OutputFolder() {

@@ -45,9 +45,16 @@ class OutputFolder {
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
 
+  // What an earlier command had written there and this one cleared (the command line says so).
+  const std::vector<std::string>& replaced() const { return replaced_; }
+
  private:
   int lock_fd_ = -1;
+  std::vector<std::string> replaced_;
 };
+
+// "replacing the earlier outputs in DIR: summary.json, metrics.csv, ..." for a folder that held some, else "".
+std::string replaced_note(const OutputFolder& folder, const std::string& dir);
 
 // The bytes metrics.csv will take at most, for OutputFolder's free-space check.
 double expected_output_bytes(const Scene& scene);

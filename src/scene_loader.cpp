@@ -26,6 +26,7 @@ constexpr long kMaxLatencySteps = 10000;
 constexpr double kMaxLatencyBytes = 1e9;  // the positions kept for robots.latency_steps
 
 constexpr double kJoinTolerance = 1e-6;        // [m] gap allowed where two pieces meet
+constexpr double kEndsMeetTolerance = 1e-3;    // [m] an open curve ending this near its start was meant closed
 constexpr double kJoinAngleTolerance = 1e-4;   // [rad] tangent jump allowed where two pieces meet
 constexpr double kExpressionStep = 0.01;       // [m] sampling step of width expressions
 constexpr long kMaxExpressionSamples = 1'000'000;
@@ -115,6 +116,7 @@ class SceneReader {
   std::vector<CurvePiece> read_parametric(YamlMap& m);
   Vec2 start_point(YamlMap& m, const CurveEnd& end, const std::string& piece);
   WidthProfile read_width(const YamlValue& v, const Curve& curve);
+  WidthProfile read_width_pieces(const YamlValue& v, const Curve& curve);
   double read_position(const YamlValue& v, const Curve& curve);
   Vec2 read_point(const YamlValue& v, const Curve& curve);
   void read_placement(const YamlValue& v, Scene& s);
@@ -413,7 +415,13 @@ Tube SceneReader::read_tube(const YamlValue& v, const RobotParams& robots, Walls
              fmt(robots.safety_radius) + " m");
   }
   walls = Walls(tube);
-  if (const auto why = regularity_violation(tube, walls)) v.fail(*why);
+  if (const auto why = regularity_violation(tube, walls)) {
+    // An open curve whose ends meet (an ellipse left open) crosses itself at C(0) = C(L): say what it meant.
+    const Vec2 start = curve.frame(0.0).point, end = curve.frame(curve.length()).point;
+    if (!closed && (start - end).norm() <= kEndsMeetTolerance)
+      v.fail(*why + "; the curve ends where it starts, " + fmt(start) + ": for a ring, add closed: true to the tube");
+    v.fail(*why);
+  }
   return tube;
 }
 
@@ -605,7 +613,7 @@ std::vector<CurvePiece> SceneReader::read_parametric(YamlMap& m) {
   const long segments = m.get("segments") ? m.get("segments")->integer(1, kMaxPieces) : kDefaultParametricSegments;
   auto compile = [](const YamlValue& v) {
     try {
-      return Expression(v.text(), "s", {{"pi", std::numbers::pi}});
+      return Expression(v.text(), "s", {{"pi", std::numbers::pi}, {"e", std::numbers::e}});
     } catch (const ExpressionError& e) {
       v.fail(std::string("bad expression: ") + e.what(), expression_column(v, e));
     }
@@ -660,16 +668,57 @@ Vec2 SceneReader::read_point(const YamlValue& v, const Curve& curve) {
   return curve.point(l) + offset;
 }
 
+// Named pieces: each goes from the width the previous one ended at to its own, by its shape, up to `to`
+// (the last one up to the exit by default); the first is constant and sets the width at the entrance.
+WidthProfile SceneReader::read_width_pieces(const YamlValue& v, const Curve& curve) {
+  const std::vector<std::pair<std::string, WidthShape>> names = {
+      {"constant", WidthShape::Constant}, {"linear", WidthShape::Linear}, {"cosine", WidthShape::Cosine},
+      {"smoothstep", WidthShape::Smoothstep}, {"smootherstep", WidthShape::Smootherstep}};
+  std::vector<std::string> kinds;
+  for (const auto& [name, shape] : names) kinds.push_back(name);
+  std::vector<double> at = {0.0}, r;
+  std::vector<WidthShape> shapes;
+  const std::vector<YamlValue> items = bounded_items(v, 1);
+  for (size_t k = 0; k < items.size(); ++k) {
+    YamlMap piece(items[k]);
+    const std::string name = piece.one_of(kinds, "width piece");
+    const YamlValue value = *piece.get(name);
+    const double width = bounded_length(value);
+    if (!(width > 0.0)) value.fail("a width must be positive, got " + value.shown());
+    const WidthShape shape = std::find_if(names.begin(), names.end(), [&](const auto& n) { return n.first == name; })->second;
+    if (k == 0) {
+      if (shape != WidthShape::Constant)
+        items[k].fail("the first piece must be constant: {constant: R, to: ...} sets the width at the entrance, "
+                      "and each later piece goes from the width before it to its own");
+      r.push_back(width);  // at l = 0: the constant first piece's width
+    } else if (shape == WidthShape::Constant && std::abs(width - r.back()) > kJoinTolerance) {
+      value.fail("a constant piece keeps the width it starts with, " + fmt(r.back()) + " m, not " + fmt(width) +
+                 " m: use linear, cosine, smoothstep or smootherstep to change it");
+    }
+    const std::optional<YamlValue> to = piece.get("to");
+    const double end = to ? read_position(*to, curve) : curve.length();
+    if (!to && k + 1 < items.size()) items[k].fail("missing field 'to' (where this piece ends: l in metres, or {x: ...}); only the last piece may leave it out, to end at the exit");
+    piece.finish();
+    if (!(end > at.back()))
+      (to ? *to : items[k]).fail("pieces must move along the tube: this one ends at l = " + fmt(end) + " m, not after l = " + fmt(at.back()) + " m");
+    at.push_back(end);
+    r.push_back(width);
+    shapes.push_back(shape);
+  }
+  return WidthProfile::shaped(std::move(at), std::move(r), std::move(shapes));
+}
+
 WidthProfile SceneReader::read_width(const YamlValue& v, const Curve& curve) {
   if (v.is_scalar()) return WidthProfile::constant(bounded_length(v));
   YamlMap m(v);
-  const std::string kind = m.one_of({"piecewise", "table", "expression"}, "width form");
+  const std::string kind = m.one_of({"piecewise", "table", "expression", "pieces"}, "width form");
   const YamlValue body = *m.get(kind);
   m.finish();
+  if (kind == "pieces") return read_width_pieces(body, curve);
   if (kind == "expression") {
     Expression r = [&] {
       try {
-        return Expression(body.text(), "l", {{"L", curve.length()}, {"pi", std::numbers::pi}});
+        return Expression(body.text(), "l", {{"L", curve.length()}, {"pi", std::numbers::pi}, {"e", std::numbers::e}});
       } catch (const ExpressionError& e) {
         body.fail(std::string("bad expression: ") + e.what(), expression_column(body, e));
       }
@@ -734,15 +783,28 @@ void SceneReader::read_placement(const YamlValue& v, Scene& s) {
       }
     } else if (kind == "grid") {
       YamlMap m(body);
+      m.reject_unknown({"origin", "centre", "rows", "columns", "spacing"});
       GridBlock g;
-      g.origin = read_point(m.require("origin", "the first robot's centre [x, y]"), s.tube.curve());
+      // Columns run along +x and rows along +y from the origin, the robot of column 0, row 0 (the block's
+      // lowest x and y); or the block is placed by its centre.
+      if (m.has("origin") && m.has("centre"))
+        m.get("centre")->fail("give either origin (the first robot's centre) or centre (the block's), not both");
+      const std::optional<YamlValue> centre = m.get("centre");
+      const YamlValue at = centre ? *centre : m.require("origin", "the first robot's centre [x, y], or the block's centre as centre: [x, y]");
+      const Vec2 given = read_point(at, s.tube.curve());
       g.rows = m.require("rows", "robots along y").integer(1, kMaxRobots);
       g.columns = m.require("columns", "robots along x").integer(1, kMaxRobots);
 
       const YamlValue sp = m.require("spacing", "[dx, dy] in metres, or one number for both");
+      if (sp.is_sequence() && sp.node().size() != 2)
+        sp.fail("expected a number (the same spacing along x and y) or a pair [dx, dy] in metres, got a list of " +
+                std::to_string(sp.node().size()));
       g.spacing = sp.is_scalar() ? Vec2(bounded_length(sp), bounded_length(sp)) : bounded_point(sp);
       if (!(g.spacing.x() > 0.0 && g.spacing.y() > 0.0)) sp.fail("spacings must be positive");
       m.finish();
+      g.origin = centre ? Vec2(given - 0.5 * Vec2(g.spacing.x() * static_cast<double>(g.columns - 1),
+                                                  g.spacing.y() * static_cast<double>(g.rows - 1)))
+                        : given;
       const double total = static_cast<double>(g.rows) * static_cast<double>(g.columns) + s.robot_count();
       check_robot_budget(body, total, limits_.max_robots);
       placed = grid_positions(g);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace tubeswarm {
 
@@ -60,6 +61,15 @@ WidthProfile WidthProfile::table(std::vector<double> at, std::vector<double> r) 
   return w;
 }
 
+WidthProfile WidthProfile::shaped(std::vector<double> at, std::vector<double> r, std::vector<WidthShape> shapes) {
+  WidthProfile w;
+  w.kind_ = Kind::Shaped;
+  w.at_ = std::move(at);
+  w.r_ = std::move(r);
+  w.shapes_ = std::move(shapes);
+  return w;
+}
+
 WidthProfile WidthProfile::sampled(double l0, double step, std::vector<double> r,
                                    std::vector<double> dr) {
   WidthProfile w;
@@ -86,6 +96,22 @@ Jet WidthProfile::at(double l) const {
   if (kind_ == Kind::Piecewise) {
     const auto& [a, b, c, d] = step_[k];
     return {((a * l + b) * l + c) * l + d, (3.0 * a * l + 2.0 * b) * l + c};
+  }
+  if (kind_ == Kind::Shaped) {
+    const double h = at_[k + 1] - at_[k], t = (l - at_[k]) / h, jump = r_[k + 1] - r_[k];
+    double s = 0.0, ds = 0.0;  // s(t) and ds/dt
+    switch (shapes_[k]) {
+      case WidthShape::Constant: break;
+      case WidthShape::Linear: s = t, ds = 1.0; break;
+      case WidthShape::Cosine:
+        s = 0.5 * (1.0 - std::cos(std::numbers::pi * t)), ds = 0.5 * std::numbers::pi * std::sin(std::numbers::pi * t);
+        break;
+      case WidthShape::Smoothstep: s = t * t * (3.0 - 2.0 * t), ds = 6.0 * t * (1.0 - t); break;
+      case WidthShape::Smootherstep:
+        s = t * t * t * (t * (6.0 * t - 15.0) + 10.0), ds = 30.0 * t * t * (t - 1.0) * (t - 1.0);
+        break;
+    }
+    return {r_[k] + jump * s, jump * ds / h};
   }
   const double l0 = at_[k], l1 = at_[k + 1], r0 = r_[k], r1 = r_[k + 1];
   const double h = l1 - l0, u = (l - l0) / h;

@@ -1,5 +1,7 @@
 #include "yaml_reader.hpp"
 
+#include "expression.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -80,8 +82,18 @@ double YamlValue::number() const {
   }();
   if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
     fail("expected a finite number, got " + shown());
-  if (ec != std::errc() || end != s.data() + s.size() || s.empty())
-    fail("expected a number, got " + shown());
+  if (s.empty()) fail("expected a number, got " + shown());
+  if (ec != std::errc() || end != s.data() + s.size()) {
+    // Not a number as written: a constant expression (2*pi, 1/3, sqrt(2)), evaluated once here.
+    try {
+      v = constant_expression(s);
+    } catch (const ExpressionError& e) {
+      const bool word = std::all_of(s.begin(), s.end(), [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; });
+      if (word) fail("expected a number (or a constant expression such as 2*pi), got " + shown());
+      fail("expected a number or a constant expression such as 2*pi (docs/scene-format.md, Expressions), got " +
+           shown() + ": " + e.what(), std::clamp(e.position, 0, static_cast<int>(s.size())));
+    }
+  }
   if (!std::isfinite(v)) fail("expected a finite number, got " + shown());
   return v;
 }
@@ -191,6 +203,10 @@ std::optional<YamlValue> YamlMap::get(const std::string& key) {
 
 YamlValue YamlMap::require(const std::string& key, const std::string& expected) {
   if (auto v = get(key)) return *v;
+  // A field given under a misspelt name is an unknown field, not a missing one: say so where it is.
+  for (const auto& [name, node] : keys_)
+    if (!queried_.count(name) && did_you_mean(name, {key}))
+      value_.child(node, name).fail("unknown field " + quoted(name) + " (did you mean " + quoted(key) + "?)");
   value_.fail("missing field " + quoted(key) + " (" + expected + ")");
 }
 

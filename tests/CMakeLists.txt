@@ -13,7 +13,9 @@ add_executable(tubeswarm_tests
   curve_test.cpp
   density_test.cpp
   determinism_test.cpp
+  expression_test.cpp
   font_test.cpp
+  gallery_test.cpp
   frame_renderer_test.cpp
   image_test.cpp
   metrics_test.cpp
@@ -25,6 +27,7 @@ add_executable(tubeswarm_tests
   robot_model_test.cpp
   robotarium_test.cpp
   preflight_test.cpp
+  preview_test.cpp
   programs_test.cpp
   render_cli_test.cpp
   safety_scenario_test.cpp

@@ -237,5 +237,21 @@ TEST(Cli, AFileNameThatIsNotUtf8IsRefusedBeforeTheRun) {
   fs::remove_all(dir);
 }
 
+// An output folder holding an earlier run's files is reused, and the command says what it replaced.
+TEST(Cli, ReusingAnOutputFolderSaysWhatItReplaces) {
+  const fs::path dir = test::temp_dir("reuse");
+  const std::string run = "run " + test::source_path("scenes/paper_narrow.yaml") + " --duration 1 --out '" + (dir / "out").string() + "'";
+  const auto first = test::run_tubeswarm(run);
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_EQ(first.output.find("replacing"), std::string::npos);
+  const auto second = test::run_tubeswarm(run);
+  ASSERT_EQ(second.status, 0) << second.output;
+  EXPECT_NE(second.output.find("tubeswarm: replacing the earlier outputs in " + (dir / "out").string() +
+                               ": contacts.csv, metrics.csv, stalls.csv, summary.json, violations.csv"),
+            std::string::npos) << second.output;
+  EXPECT_EQ(test::run_tubeswarm(run + " -q").output, "");
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace tubeswarm

@@ -67,6 +67,35 @@ TEST(SceneLoader, JitterMovesEachBlockByItsOwnSeededOffsets) {
   EXPECT_EQ(a.initial_positions[2], Vec2(8, 0)) << "the second block has no jitter";
 }
 
+TEST(SceneLoader, NumbersMayBeConstantExpressions) {
+  const Scene s = scene_from(R"yaml(
+tube:
+  closed: true
+  curve:
+    - parametric: {x: "5*cos(s)", y: "3*sin(s)", s: [0, 2*pi]}
+  radius: 2/3 + 1/3
+robots:
+  safety_radius: 1/4
+  placement: [{positions: [[5, 0]]}]
+controller: {k4: sqrt(16)}
+)yaml");
+  EXPECT_DOUBLE_EQ(s.robots.safety_radius, 0.25);
+  EXPECT_DOUBLE_EQ(s.controller.k4, 4.0);
+  EXPECT_NEAR(s.tube.r_u(1.0).value, 1.0, 1e-15);
+  EXPECT_TRUE(s.tube.closed());
+}
+
+TEST(SceneLoader, AGridIsPlacedByItsOriginOrByItsCentre) {
+  const std::string tube = "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: 3\nrobots:\n  placement:\n";
+  const Scene by_origin = scene_from(tube + "    - grid: {origin: [2, -1], rows: 3, columns: 2, spacing: [1.5, 1]}\n");
+  const Scene by_centre = scene_from(tube + "    - grid: {centre: [2.75, 0], rows: 3, columns: 2, spacing: [1.5, 1]}\n");
+  ASSERT_EQ(by_centre.robot_count(), 6);
+  for (int i = 0; i < 6; ++i) EXPECT_TRUE(by_origin.initial_positions[static_cast<size_t>(i)].isApprox(by_centre.initial_positions[static_cast<size_t>(i)]));
+  // Columns along +x, rows along +y: robot 1 is the first column's second row.
+  EXPECT_TRUE(by_origin.initial_positions[1].isApprox(Vec2(2.0, 0.0)));
+  EXPECT_TRUE(by_origin.initial_positions[3].isApprox(Vec2(3.5, -1.0)));  // the second column's first row
+}
+
 TEST(SceneLoader, SetOverridesAnyFieldWithAYamlValue) {
   const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"),
                              {"controller.k4=2.5", "controller.type=baseline", "robots.placement.0.grid.rows=3"});

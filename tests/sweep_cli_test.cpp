@@ -115,7 +115,8 @@ TEST(SweepCommand, AFailedRunIsShownRetriedAndLosesNoOther) {
 TEST(SweepCommand, CtrlCStopsCleanlyAndTheSameCommandFinishesTheSweep) {
   const auto dir = test::temp_dir("sweep_stop");
   const std::string spec = test::write_file(dir / "spec.yaml",
-      "scene: " + test::source_path("scenes/paper_narrow.yaml") + "\ngrid: {controller.k4: [2, 4]}\nrepetitions: 20\n");
+      "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+      "\nset: {simulation.duration: 10}\ngrid: {controller.k4: [2, 4]}\nrepetitions: 8\n");
   const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--jobs", "1", "-q"});
   ASSERT_GT(pid, 0);
   for (int k = 0; k < 3000 && !fs::exists(dir / "out/status/p000-r02.json"); ++k) ::usleep(10'000);
@@ -125,7 +126,7 @@ TEST(SweepCommand, CtrlCStopsCleanlyAndTheSameCommandFinishesTheSweep) {
   size_t done = 0;
   for (const auto& run : m["runs"]) done += run["status"] == "done";
   EXPECT_GE(done, 3u);
-  EXPECT_LT(done, 40u);
+  EXPECT_LT(done, 16u);
   for (const auto& e : fs::recursive_directory_iterator(dir / "out"))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
   const auto r = run_tubeswarm(sweep(spec, dir / "out", "-q"));

@@ -48,5 +48,27 @@ TEST(Width, SampledHermiteReproducesASmoothFunction) {
   }
 }
 
+TEST(Width, NamedPiecesFollowTheirShapesAndTheirSlopes) {
+  // 3 m to 10, then down to 1 m by each shape in turn over 10 m, back up, ...
+  const WidthProfile w = WidthProfile::shaped({0, 10, 20, 30, 40, 50}, {3, 3, 1, 3, 1, 3},
+                                              {WidthShape::Constant, WidthShape::Cosine, WidthShape::Linear,
+                                               WidthShape::Smoothstep, WidthShape::Smootherstep});
+  EXPECT_DOUBLE_EQ(w.at(5).value, 3.0);
+  EXPECT_DOUBLE_EQ(w.at(15).value, 2.0);                             // every shape passes its midpoint at t = 1/2
+  EXPECT_NEAR(w.at(12.5).value, 3.0 - 2.0 * 0.5 * (1 - std::cos(M_PI / 4)), 1e-12);  // (1 - cos(pi t)) / 2
+  EXPECT_NEAR(w.at(22.5).value, 1.5, 1e-12);                         // linear
+  EXPECT_NEAR(w.at(32.5).value, 3.0 - 2.0 * (3 * 0.0625 - 2 * 0.015625), 1e-12);  // 3t^2 - 2t^3 at t = 1/4
+  EXPECT_NEAR(w.at(42.5).value, 1.0 + 2.0 * (6 * std::pow(0.25, 5) - 15 * std::pow(0.25, 4) + 10 * std::pow(0.25, 3)), 1e-12);
+  EXPECT_DOUBLE_EQ(w.at(60).value, 3.0);
+  for (double l : {12.5, 17.0, 22.5, 32.5, 47.0}) {
+    const double h = 1e-6;
+    EXPECT_NEAR(w.at(l).slope, (w.at(l + h).value - w.at(l - h).value) / (2 * h), 1e-6) << "at l = " << l;
+  }
+  // Zero slope where cosine, smoothstep and smootherstep pieces meet their neighbours; linear's jumps.
+  EXPECT_NEAR(w.at(10.0 + 1e-9).slope, 0.0, 1e-6);
+  EXPECT_NEAR(w.at(40.0 - 1e-9).slope, 0.0, 1e-6);
+  EXPECT_DOUBLE_EQ(w.at(25).slope, 0.2);
+}
+
 }  // namespace
 }  // namespace tubeswarm

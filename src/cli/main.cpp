@@ -81,6 +81,33 @@ long whole_number(const std::string& flag, const std::string& text, long lo, lon
   return v;
 }
 
+// Checks of flags that are not scene fields, in the words scene fields' errors use (CLI11's own say "Value 0
+// not in range 1 to 64"); CLI11 prefixes the flag, and main() words the whole as "command line (--flag): ...".
+CLI::Validator whole_number_in(long lo, long hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        long v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
+          return "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + text + "'";
+        return "";
+      },
+      "N in " + std::to_string(lo) + ".." + std::to_string(hi));
+}
+
+CLI::Validator one_of(const std::vector<std::string>& choices) {
+  std::string list;
+  for (size_t k = 0; k < choices.size(); ++k)
+    list += (k == 0 ? "" : k + 1 == choices.size() ? " or " : ", ") + choices[k];
+  return CLI::Validator(
+      [choices, list](std::string& text) -> std::string {
+        for (const std::string& c : choices)
+          if (text == c) return "";
+        return "expected " + list + ", got '" + text + "'";
+      },
+      list);
+}
+
 // A flag that sets a scene field becomes an override the scene loader checks as it checks the file, and
 // names as the flag: "--width -2" is refused as render.width would be, never dropped.
 std::string flag_override(const std::string& flag, const std::string& path, const std::string& value) {
@@ -188,6 +215,7 @@ int run_command(const SceneOptions& o, const std::string& out_dir, bool quiet) {
   const TrajectoryModule* trajectories = nullptr;
   if (!trajectory_writer({&scene}, trajectories)) return 1;
   const OutputFolder folder(out_dir, expected_output_bytes(scene));
+  if (!quiet) std::fputs(replaced_note(folder, out_dir).c_str(), stderr);
   RunFiles files(out_dir);
   if (!quiet) std::printf("%s (%s): safety preflight\n%s", scene.name.c_str(), scene.source.c_str(),
                           describe(safety_preflight(scene), scene).c_str());
@@ -406,6 +434,7 @@ int render_command(const SceneOptions& o, const RenderOptions& r, const std::str
   const TrajectoryModule* trajectories = nullptr;
   if (!module || !trajectory_writer({&scene}, trajectories)) return 1;
   const OutputFolder folder(out_dir, expected_output_bytes(scene));
+  if (!quiet) std::fputs(replaced_note(folder, out_dir).c_str(), stderr);
   std::vector<Take> takes;
   takes.push_back(start_take(scene));
   std::vector<std::unique_ptr<RunFiles>> files;
@@ -437,6 +466,7 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
   const TrajectoryModule* trajectories = nullptr;
   if (!module || !trajectory_writer({&flow_scene, &base_scene}, trajectories)) return 1;
   const OutputFolder folder(out_dir, 2.0 * expected_output_bytes(flow_scene));
+  if (!quiet) std::fputs(replaced_note(folder, out_dir).c_str(), stderr);
   const std::vector<std::pair<const Scene*, std::string>> runs = {{&flow_scene, "flow_adaptive"}, {&base_scene, "baseline"}};
   std::vector<Take> takes;
   std::vector<std::unique_ptr<RunFiles>> files;
@@ -462,6 +492,25 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
   return recording_status(*report, takes, out_dir);
 }
 
+
+// tubeswarm preview / validate --preview: the picture of a scene before it runs (render/preview.hpp).
+int preview_command(const Scene& scene, const std::string& out, const PreviewOptions& given, bool quiet) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(out, ec))
+    throw SceneError("command line (--preview/--out " + out + ")", "", "is a folder: expected the PNG file to write, such as " + out + "/preview.png");
+  const fs::path parent = fs::absolute(out).parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw SceneError("command line (--preview/--out " + out + ")", "", "no folder " + parent.string() + " to write the PNG into");
+  const RendererModule* module = renderer();
+  if (!module) return 1;
+  PreviewOptions o = given;
+  o.path = out;
+  const PreviewReport report = module->preview(scene, o);
+  if (!quiet) std::printf("wrote %s (%dx%d px) in %.2f s\n", out.c_str(), o.width, o.height, report.seconds);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -481,7 +530,7 @@ int main(int argc, char** argv) {
   add_scene_options(*run_cmd, run_opts);
   run_cmd->add_option("--out", out_dir, "Output folder (created if missing)")->required();
   run_cmd->add_option("--controller", run_opts.controller, "Override controller.type")
-      ->check(CLI::IsMember({"flow_adaptive", "baseline"}));
+      ->check(one_of({"flow_adaptive", "baseline"}));
   run_cmd->add_option("--duration", run_opts.duration, "Override simulation.duration [s]");
   run_cmd->add_flag("--quiet,-q", quiet, "Print nothing but errors");
   run_cmd->add_option("--threads", run_opts.threads, "Threads for the per-robot stages (0: every core; results do not depend on it)");
@@ -508,12 +557,12 @@ int main(int argc, char** argv) {
   add_scene_options(*render_cmd, render_opts);
   render_cmd->add_option("--out", render_out, "Output folder (created if missing)")->required();
   render_cmd->add_option("--controller", render_opts.controller, "Override controller.type")
-      ->check(CLI::IsMember({"flow_adaptive", "baseline"}));
+      ->check(one_of({"flow_adaptive", "baseline"}));
   render_cmd->add_option("--duration", render_opts.duration, "Override simulation.duration [s]");
   render_cmd->add_option("--threads", render_opts.threads, "Threads for the per-robot stages (0: every core)");
   add_render_options(*render_cmd, render_flags);
   render_cmd->add_flag("--quiet,-q", render_quiet, "Print nothing but errors");
-  render_cmd->add_option("--progress-fd", render_flags.progress_fd, "Write 't duration' progress lines to this file descriptor")
+  render_cmd->add_option("--progress-fd", render_flags.progress_fd, "Write 't duration' progress lines to this file descriptor")->check(whole_number_in(0, 1 << 20))
       ->group("");  // for batch's children
 
   SceneOptions compare_opts;
@@ -538,14 +587,14 @@ int main(int argc, char** argv) {
                "table (also DIR/batch.csv); exit status 1 if any scene failed");
   batch_cmd->add_option("scenes", batch.scenes, "Scene files (YAML)")->required();
   batch_cmd->add_option("--out", batch.out_dir, "Output folder (created if missing)")->required();
-  batch_cmd->add_option("--jobs,-j", batch.jobs, "Scenes rendered at once (default: one per core)")->check(CLI::Range(1, 64));
+  batch_cmd->add_option("--jobs,-j", batch.jobs, "Scenes rendered at once (default: one per core)")->check(whole_number_in(1, 64));
   batch_cmd->add_option("--set", batch_overrides, "Override a field of every scene (repeatable)")->type_name("PATH=VALUE");
   batch_cmd->add_option("--duration", batch_duration, "Override simulation.duration [s] of every scene");
   add_render_options(*batch_cmd, batch_flags);
   batch_cmd->add_flag("--quiet,-q", batch.quiet, "Print only the table and errors");
   batch_cmd->add_option("--executor", batch.executor, "local: processes on this machine (default); slurm: a job array, "
                         "one task per scene (the folder must be shared by the nodes)")
-      ->check(CLI::IsMember({"local", "slurm"}));
+      ->check(one_of({"local", "slurm"}));
   batch_cmd->add_option("--slurm-opt", batch.slurm_options, "slurm: an sbatch option for every task (repeatable)")
       ->type_name("KEY=VALUE");
 
@@ -557,14 +606,14 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("spec", sweep.spec, "Sweep spec (YAML); see docs/sweeps.md")->required();
   sweep_cmd->add_option("--out", sweep.out_dir, "Output folder (created if missing; an earlier sweep's is resumed)")->required();
   sweep_cmd->add_option("--executor", sweep.executor, "local: processes on this machine (default); slurm: a job array")
-      ->check(CLI::IsMember({"local", "slurm"}));
-  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "local: runs at once (default: one per core)")->check(CLI::Range(1, 256));
+      ->check(one_of({"local", "slurm"}));
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "local: runs at once (default: one per core)")->check(whole_number_in(1, 256));
   sweep_cmd->add_option("--render", sweep.render, "none (default), worst: render each point's worst run, all: every run")
-      ->check(CLI::IsMember({"none", "worst", "all"}));
-  sweep_cmd->add_option("--retry", sweep.retry, "Run a failed run again up to N times (default 0)")->check(CLI::Range(0, 100));
+      ->check(one_of({"none", "worst", "all"}));
+  sweep_cmd->add_option("--retry", sweep.retry, "Run a failed run again up to N times (default 0)")->check(whole_number_in(0, 100));
   sweep_cmd->add_option("--runs-per-task", sweep.runs_per_task,
                         "slurm: runs per array task (default: about a minute's worth, from 20 timed steps)")
-      ->check(CLI::Range(1L, 100000L));
+      ->check(whole_number_in(1, 100000));
   sweep_cmd->add_option("--slurm-opt", sweep.slurm_options,
                         "slurm: an sbatch option for every task, e.g. partition=short, time=00:30:00, account=lab, mem=2G "
                         "(repeatable)")->type_name("KEY=VALUE");
@@ -575,19 +624,38 @@ int main(int argc, char** argv) {
   CLI::App* task_cmd = app.add_subcommand("sweep-task", "One Slurm array task of a sweep (the sbatch script runs it)");
   task_cmd->group("");
   task_cmd->add_option("dir", task_dir)->required();
-  task_cmd->add_option("submission", task_submission)->required();
-  task_cmd->add_option("task", task_number)->required();
+  task_cmd->add_option("submission", task_submission)->required()->check(whole_number_in(0, 1 << 20));
+  task_cmd->add_option("task", task_number)->required()->check(whole_number_in(0, 1 << 20));
 
   SceneOptions validate_opts;
+  std::string validate_preview;
   CLI::App* validate_cmd = app.add_subcommand("validate", "Load and check a scene; describe it, or say what is wrong");
   add_scene_options(*validate_cmd, validate_opts);
+  validate_cmd->add_option("--preview", validate_preview, "After the checks, draw the scene's preview into this PNG (as `preview`)");
+
+  SceneOptions preview_opts;
+  std::string preview_out;
+  bool preview_quiet = false;
+  PreviewOptions preview_flags;
+  CLI::App* preview_cmd = app.add_subcommand(
+      "preview", "Draw one PNG of what a scene will run, without running it: the tube, walls, curve, narrow sections, "
+                 "entrance and exit, the robots at t = 0, a plot of r_u(l) and r_d(l) with r_s and 2 r_s, "
+                 "Assumption 1's margin and the safety preflight's findings");
+  add_scene_options(*preview_cmd, preview_opts);
+  preview_cmd->add_option("--out", preview_out, "The PNG file to write")->required();
+  preview_cmd->add_flag("--labels", preview_flags.labels, "Each robot's id at its centre");
+  preview_cmd->add_option("--width", preview_flags.width, "Picture width [px] (default 1600)")
+      ->check(whole_number_in(kMinFrameSize, kMaxFrameWidth));
+  preview_cmd->add_option("--height", preview_flags.height, "Picture height [px] (default 1000)")
+      ->check(whole_number_in(kMinFrameSize, kMaxFrameHeight));
+  preview_cmd->add_flag("--quiet,-q", preview_quiet, "Print nothing but errors");
 
   if (argc > 1 && argv[1][0] != '-') {  // name an unknown command, rather than CLI11's "A subcommand is required"
     const std::string command = argv[1];
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == command;
     if (!known) {
-      std::cerr << "tubeswarm: unknown command '" << command << "'; the commands are run, render, compare, batch, sweep, validate and bench "
+      std::cerr << "tubeswarm: unknown command '" << command << "'; the commands are run, render, compare, batch, sweep, validate, preview and bench "
                 << "(tubeswarm --help)\n";
       return kBadInput;
     }
@@ -601,7 +669,20 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // As other bad input is worded: "command line (--jobs): expected ...", with where --help is.
+    std::string what = e.what();
+    std::string flag;
+    if (what.rfind("--", 0) == 0 && what.find(": ") != std::string::npos) {
+      flag = what.substr(0, what.find(": "));
+      what = what.substr(flag.size() + 2);
+    }
+    if (what.rfind(": ", 0) == 0) what.erase(0, 2);  // a hidden option's empty name
+    const std::string unexpected = "The following argument was not expected: ";
+    if (what.rfind(unexpected, 0) == 0) what = "unknown option or extra argument '" + what.substr(unexpected.size()) + "'";
+    std::string command = "tubeswarm";
+    for (const CLI::App* sub : app.get_subcommands()) command += " " + sub->get_name();
+    std::cerr << "tubeswarm: command line" << (flag.empty() ? "" : " (" + flag + ")") << ": " << what << " ("
+              << command << " --help)\n";
     return kBadInput;
   }
 
@@ -655,8 +736,13 @@ int main(int argc, char** argv) {
     if (*task_cmd) return run_sweep_task(task_dir, task_submission, task_number);
     if (*validate_cmd) {
       const Scene scene = load_scene_shown(validate_opts.scene, validate_opts.all_overrides());
-      std::cout << describe(scene);
+      std::cout << describe(scene) << std::flush;
+      if (!validate_preview.empty()) return preview_command(scene, validate_preview, PreviewOptions{}, false);
       return 0;
+    }
+    if (*preview_cmd) {
+      const Scene scene = load_scene_shown(preview_opts.scene, preview_opts.all_overrides());
+      return preview_command(scene, preview_out, preview_flags, preview_quiet);
     }
   } catch (const SceneError& e) {
     std::cerr << "tubeswarm: " << e.what() << "\n";

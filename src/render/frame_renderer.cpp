@@ -431,6 +431,7 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
   for (int i : state.active) robot_l_.push_back(tube.project(state.pos.col(i), state.coord[i].l).l);
   const OccupiedRegion region = occupied_region(tube, robot_l_);
   const View view = camera.view(scene_, state, region, view_area(rect), view_margin(rect), 1.0 / r.fps);
+  last_view_ = view;
   const double px = 1.0 / view.pixels_per_metre;  // [m] one pixel
   const Mat3 world = view.world_to_clip(width_, height_);
 
@@ -552,17 +553,18 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
   check_gl("drawing a panel");
 }
 
+struct FrameRenderer::Text {
+  std::string text;
+  float x, y;  // baseline start [px]
+  Colour ink;
+};
+
 void FrameRenderer::draw_hud(const State& state, const std::string& label, const View& view, const PixelRect& rect) {
   Gpu& g = *gpu_;
   const RenderParams& r = scene_.render;
   const Mat3 pixels = pixel_to_clip(width_, height_);
   const float line = font_.line_height();
   const float pad = std::round(0.6f * static_cast<float>(font_.pixel_size()));
-  struct Text {
-    std::string text;
-    float x, y;  // baseline start [px]
-    Colour ink;
-  };
   std::vector<Text> texts;
   auto right_aligned = [&](const std::string& s, float right, float y, const Colour& ink) {
     texts.push_back({s, right - font_.measure(s), y, ink});
@@ -675,6 +677,12 @@ void FrameRenderer::draw_hud(const State& state, const std::string& label, const
   }
   g.draw_batch(hud, pixels);
 
+  draw_texts(texts);
+}
+
+void FrameRenderer::draw_texts(const std::vector<Text>& texts) {
+  Gpu& g = *gpu_;
+  const Mat3 pixels = pixel_to_clip(width_, height_);
   // Text, one draw per ink.
   g.text.use();
   g.text.set_mat3("to_clip", pixels.data());
@@ -695,6 +703,23 @@ void FrameRenderer::draw_hud(const State& state, const std::string& label, const
                  g.text_vertices.data(), GL_STREAM_DRAW);
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(g.text_vertices.size() / 4));
   }
+}
+
+void FrameRenderer::draw_overlay(const Overlay& overlay) {
+  Gpu& g = *gpu_;
+  glDisable(GL_SCISSOR_TEST);
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  Batch& b = g.hud;
+  b.clear();
+  for (const Overlay::Line& line : overlay.lines)
+    b.polyline(line.pixels, line.width, {line.colour.r, line.colour.g, line.colour.b, line.colour.a});
+  g.draw_batch(b, pixel_to_clip(width_, height_));
+  std::vector<Text> texts;
+  for (const Overlay::Text& t : overlay.texts)
+    texts.push_back({t.text, t.centred ? t.x - 0.5f * font_.measure(t.text) : t.x, t.y,
+                     {t.colour.r, t.colour.g, t.colour.b, t.colour.a}});
+  draw_texts(texts);
 }
 
 const Image& FrameRenderer::end_frame() {

@@ -20,6 +20,26 @@
 
 namespace tubeswarm {
 
+// Drawing in frame pixels over the panels (the preview's plot): lines and text in any colour.
+struct OverlayColour {
+  float r, g, b, a = 1.0f;
+};
+struct Overlay {
+  struct Line {
+    std::vector<Vec2> pixels;  // [px] a polyline, y down from the frame's top
+    float width = 1.0f;        // [px]
+    OverlayColour colour{0, 0, 0, 1};
+  };
+  struct Text {
+    std::string text;
+    float x = 0, y = 0;        // [px] the baseline's start, or its middle if centred
+    OverlayColour colour{0, 0, 0, 1};
+    bool centred = false;
+  };
+  std::vector<Line> lines;
+  std::vector<Text> texts;
+};
+
 struct FrameTimes {
   long frames = 0;
   double render = 0.0;    // [s] drawing, up to the resolved frame
@@ -47,6 +67,12 @@ class FrameRenderer {
   void begin_frame();
   // Draws `state` of the scene into `rect` of the frame; `label` names the controller in the HUD.
   void draw_panel(const State& state, const std::string& label, Camera& camera, const PixelRect& rect);
+  // Draws lines and text in frame pixels over what is drawn so far.
+  void draw_overlay(const Overlay& overlay);
+  // The view of the last panel drawn.
+  const View& last_view() const { return last_view_; }
+  int font_size() const { return font_.pixel_size(); }
+  float text_width(const std::string& text) const { return font_.measure(text); }
   // Resolves the anti-aliasing and reads the frame back, top row first.
   const Image& end_frame();
 
@@ -71,6 +97,8 @@ class FrameRenderer {
   void splat_density(const State& state, const View& view, const PixelRect& rect);
   void draw_interior(const OccupiedRegion& region, bool empty, const View& view);
   void draw_hud(const State& state, const std::string& label, const View& view, const PixelRect& rect);
+  struct Text;
+  void draw_texts(const std::vector<Text>& texts);
 
   const Scene& scene_;
   int width_, height_;
@@ -82,6 +110,7 @@ class FrameRenderer {
   std::vector<NarrowSection> narrow_;  // shaded light blue
   FrameTimes times_;
   double density_scale_ = 1.0;
+  View last_view_;
   std::chrono::steady_clock::time_point frame_start_;
 };
 

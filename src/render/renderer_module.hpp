@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "render/preview.hpp"
 #include "render/recording.hpp"
 
 namespace tubeswarm {
@@ -15,6 +16,7 @@ struct RendererModule {
   RecordingReport (*record)(std::vector<Take>& takes, const RecordingOptions& options,
                             const std::vector<RunObserver*>& observers);
   std::string (*render_json)(const RecordingReport& report);
+  PreviewReport (*preview)(const Scene& scene, const PreviewOptions& options);
 };
 
 inline constexpr const char* kRendererLibrary = "libtubeswarm_render.so";  // beside the executable
