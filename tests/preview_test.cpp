@@ -74,9 +74,11 @@ TEST(Preview, TheCommandWritesThePngAndRefusesAFolder) {
   EXPECT_TRUE(fs::exists(dir / "b.png"));
   r = test::run_tubeswarm("preview " + scene + " --out '" + dir.string() + "'");
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("is a folder: expected the PNG file to write"), std::string::npos) << r.output;
-  r = test::run_tubeswarm("preview " + scene + " --out /no/such/folder/p.png");
+  EXPECT_NE(r.output.find("command line (--out " + dir.string() + "): is a folder: expected the PNG file to write"),
+            std::string::npos) << r.output;
+  r = test::run_tubeswarm("validate " + scene + " --preview /no/such/folder/p.png");
   EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("command line (--preview /no/such/folder/p.png): no folder /no/such/folder"), std::string::npos) << r.output;
   r = test::run_tubeswarm("preview " + scene + " --out x.png --width 0");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("command line (--width): expected a whole number from 32 to 7680, got '0'"), std::string::npos) << r.output;

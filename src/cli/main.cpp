@@ -494,14 +494,15 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
 
 
 // tubeswarm preview / validate --preview: the picture of a scene before it runs (render/preview.hpp).
-int preview_command(const Scene& scene, const std::string& out, const PreviewOptions& given, bool quiet) {
+int preview_command(const Scene& scene, const std::string& flag, const std::string& out, const PreviewOptions& given,
+                    bool quiet) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(out, ec))
-    throw SceneError("command line (--preview/--out " + out + ")", "", "is a folder: expected the PNG file to write, such as " + out + "/preview.png");
+    throw SceneError("command line (" + flag + " " + out + ")", "", "is a folder: expected the PNG file to write, such as " + out + "/preview.png");
   const fs::path parent = fs::absolute(out).parent_path();
   if (!fs::is_directory(parent, ec))
-    throw SceneError("command line (--preview/--out " + out + ")", "", "no folder " + parent.string() + " to write the PNG into");
+    throw SceneError("command line (" + flag + " " + out + ")", "", "no folder " + parent.string() + " to write the PNG into");
   const RendererModule* module = renderer();
   if (!module) return 1;
   PreviewOptions o = given;
@@ -737,12 +738,12 @@ int main(int argc, char** argv) {
     if (*validate_cmd) {
       const Scene scene = load_scene_shown(validate_opts.scene, validate_opts.all_overrides());
       std::cout << describe(scene) << std::flush;
-      if (!validate_preview.empty()) return preview_command(scene, validate_preview, PreviewOptions{}, false);
+      if (!validate_preview.empty()) return preview_command(scene, "--preview", validate_preview, PreviewOptions{}, false);
       return 0;
     }
     if (*preview_cmd) {
       const Scene scene = load_scene_shown(preview_opts.scene, preview_opts.all_overrides());
-      return preview_command(scene, preview_out, preview_flags, preview_quiet);
+      return preview_command(scene, "--out", preview_out, preview_flags, preview_quiet);
     }
   } catch (const SceneError& e) {
     std::cerr << "tubeswarm: " << e.what() << "\n";
