@@ -48,7 +48,13 @@ add_library(tubeswarm_core SHARED
   src/bench.cpp
   src/contact_recorder.cpp
   src/contacts.cpp
+  src/consensus.cpp
   src/controller.cpp
+  src/controllers/baseline.cpp
+  src/controllers/controller_factory.cpp
+  src/controllers/decentralized.cpp
+  src/controllers/flow_adaptive.cpp
+  src/controllers/plugin.cpp
   src/curve.cpp
   src/density.cpp
   src/expression.cpp
@@ -78,7 +84,7 @@ add_library(tubeswarm_core SHARED
 target_include_directories(tubeswarm_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tubeswarm_core
   PUBLIC Eigen3::Eigen $<$<TARGET_EXISTS:OpenMP::OpenMP_CXX>:OpenMP::OpenMP_CXX>
-  PRIVATE box2d::box2d yaml-cpp PkgConfig::LIBYAML muparser::muparser nlohmann_json::nlohmann_json)
+  PRIVATE box2d::box2d yaml-cpp PkgConfig::LIBYAML muparser::muparser nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # -fno-semantic-interposition: calls within the library bind directly, as they would in a static one.
 # -ftls-model=initial-exec: its thread_local scratch is reached without a __tls_get_addr call (2 % of the
 # paper's run); sound because the library is always loaded with the executable, never dlopen'ed.
@@ -142,7 +148,8 @@ add_library(tubeswarm_sweep STATIC
 target_link_libraries(tubeswarm_sweep PUBLIC tubeswarm_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers)
 target_compile_options(tubeswarm_sweep PRIVATE -Wall -Wextra -Wpedantic)
 
-add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/load_module.cpp src/cli/plots.cpp src/cli/sweep.cpp)
+add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/load_module.cpp src/cli/plots.cpp src/cli/sanitizer_options.cpp
+                         src/cli/sweep.cpp)
 target_link_libraries(tubeswarm PRIVATE tubeswarm_core tubeswarm_sweep CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 add_dependencies(tubeswarm tubeswarm_render tubeswarm_trajectories)  # not linked: loaded from beside the executable
 target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,6 +1,7 @@
 // The metrics of model.md section 7, one row per output step.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -16,13 +17,24 @@ struct MetricsRow {
   double density_l2_error = 0.0;    // ||rho_hat - rho_d||_L2(R_O)
   long contacts_robot_robot = 0;    // contacts begun up to t
   long contacts_robot_wall = 0;
+  // A controller that estimates (decentralized): its robots' estimates of the step's control against the
+  // centralized values at the same positions, over the robots it controlled (NaN at t = 0).
+  bool estimates = false;           // the columns below are written
+  double l_b_error_mean = NAN, l_b_error_max = NAN;        // [m] |l_b,i - l_b|
+  double l_f_error_mean = NAN, l_f_error_max = NAN;        // [m] |l_f,i - l_f|
+  double rho_hat_error_mean = NAN, rho_hat_error_max = NAN;  // [1/m^2] |rho_hat_i - rho_hat(p_i)|
+  double n_estimate_mean = NAN, n_estimate_min = NAN, n_estimate_max = NAN;  // N_i
+  double graph_components = NAN;    // connected components of the communication graph
+  double n_true = NAN;              // the robots the controller saw (not a column: in_tube at its step)
 };
 
 // Appends the shortest text that reads back to the same double (byte-identical and lossless), or nan.
 void append_number(std::string& out, double v);
 
-// The header of metrics.csv, in column order.
+// The header of metrics.csv, in column order; a controller that estimates adds kEstimateColumns.
 extern const char* const kMetricsColumns;
+extern const char* const kEstimateColumns;
+std::string metrics_columns(bool estimates);
 
 // metrics.csv as text: the header, then one line per row; undefined values (no pair of robots) as nan.
 std::string metrics_csv(const std::vector<MetricsRow>& rows);
@@ -39,6 +51,11 @@ struct MetricsTotals {
   double amd_sum = 0.0;  // [m] over the rows with t >= the AMD window's start and a defined AMD,
   long amd_rows = 0;     //     in row order: the same sum amd_mean makes
   MetricsRow last;       // the latest row (valid when rows > 0)
+  // Over the rows with estimates defined (summary.json's "estimates").
+  long estimate_rows = 0;
+  double l_b_error_sum = 0.0, l_f_error_sum = 0.0, rho_hat_error_sum = 0.0, n_error_sum = 0.0;
+  double l_b_error_max = 0.0, l_f_error_max = 0.0, rho_hat_error_max = 0.0;
+  double components_max = 0.0;
 
   void add(const MetricsRow& row, double amd_from);
   double amd_mean() const;

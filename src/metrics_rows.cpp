@@ -1,6 +1,7 @@
 #include "metrics_rows.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include "density.hpp"
@@ -10,6 +11,45 @@ namespace tubeswarm {
 bool output_step(const Scene& scene, const State& state) {
   return state.step % scene.output.every == 0 || state.step == scene.total_steps();
 }
+
+namespace {
+
+// The estimates of the last control stage against the centralized values it computed from the same
+// positions (estimate_density): state.occupied and state.rho_hat, for the robots the controller saw.
+void estimate_errors(const State& state, MetricsRow& row) {
+  row.estimates = true;
+  if (state.estimate_step < 0 || state.control_in.empty()) return;  // t = 0: no control yet
+  double lb_sum = 0, lb_max = 0, lf_sum = 0, lf_max = 0, rho_sum = 0, rho_max = 0, n_sum = 0;
+  double n_min = INFINITY, n_max = -INFINITY;
+  for (const api::RobotInput& in : state.control_in) {  // in index order
+    const api::Estimate& e = state.estimate[in.id];
+    const double lb = std::abs(e.l_b - state.occupied.l_b), lf = std::abs(e.l_f - state.occupied.l_f);
+    const double rho = std::abs(e.rho_hat - state.rho_hat[in.id]);
+    lb_sum += lb;
+    lf_sum += lf;
+    rho_sum += rho;
+    n_sum += e.n;
+    lb_max = std::max(lb_max, lb);
+    lf_max = std::max(lf_max, lf);
+    rho_max = std::max(rho_max, rho);
+    n_min = std::min(n_min, e.n);
+    n_max = std::max(n_max, e.n);
+  }
+  const double n = static_cast<double>(state.control_in.size());
+  row.l_b_error_mean = lb_sum / n;
+  row.l_b_error_max = lb_max;
+  row.l_f_error_mean = lf_sum / n;
+  row.l_f_error_max = lf_max;
+  row.rho_hat_error_mean = rho_sum / n;
+  row.rho_hat_error_max = rho_max;
+  row.n_estimate_mean = n_sum / n;
+  row.n_estimate_min = n_min;
+  row.n_estimate_max = n_max;
+  row.graph_components = state.graph_components;
+  row.n_true = n;
+}
+
+}  // namespace
 
 MetricsRow metrics_row(const Scene& scene, State& state) {
   const State::Distances& d = state.distances;
@@ -29,6 +69,7 @@ MetricsRow metrics_row(const Scene& scene, State& state) {
       density_l2_error(scene.tube, region, state.active, h, state.density_grid, state.threads, state.scratch_error);
   row.contacts_robot_robot = state.contacts_robot_robot;
   row.contacts_robot_wall = state.contacts_robot_wall;
+  if (state.controller_needs.estimates) estimate_errors(state, row);
   return row;
 }
 

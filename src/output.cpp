@@ -172,6 +172,27 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["amd_window_start"] = scene.output.amd_window_start;
   j["density_l2_error_final"] =
       state.metrics_totals.rows == 0 ? nlohmann::json() : finite_or_null(state.metrics_totals.last.density_l2_error);
+  if (state.controller_needs.estimates) {
+    const MetricsTotals& m = state.metrics_totals;
+    const double rows = static_cast<double>(m.estimate_rows);
+    auto mean = [&](double sum) { return m.estimate_rows > 0 ? nlohmann::json(sum / rows) : nlohmann::json(); };
+    j["estimates"] = {{"rows", m.estimate_rows},
+                      {"l_b_error_mean", mean(m.l_b_error_sum)},
+                      {"l_b_error_max", m.l_b_error_max},
+                      {"l_f_error_mean", mean(m.l_f_error_sum)},
+                      {"l_f_error_max", m.l_f_error_max},
+                      {"rho_hat_error_mean", mean(m.rho_hat_error_sum)},
+                      {"rho_hat_error_max", m.rho_hat_error_max},
+                      {"n_error_mean", mean(m.n_error_sum)},
+                      {"graph_components_max", m.components_max}};
+  }
+  if (scene.controller.type == ControllerType::Decentralized) {
+    const ControllerParams& c = scene.controller;
+    j["decentralized"] = {{"sensing_radius", c.sensing_radius}, {"comm_radius", c.comm_radius},
+                          {"hop_steps", c.hop_steps},           {"message_loss", c.message_loss},
+                          {"known_n", c.known_n},               {"report_lifetime", c.report_lifetime}};
+  }
+  if (scene.controller.type == ControllerType::Plugin) j["plugin"] = scene.controller.plugin_path;
   j["tube"] = {{"length", scene.tube.length()}, {"area", scene.tube.area()}, {"closed", scene.tube.closed()}};
   if (scene.arena.robotarium_checks) {
     const RobotariumFlags& f = state.robotarium;
@@ -301,7 +322,8 @@ double expected_output_bytes(const Scene& scene) {
 
 RunFiles::RunFiles(const std::string& dir, size_t take) : dir_(dir), take_(take) {
   const std::string pid = std::to_string(::getpid());
-  for (auto [stream, name, header] : {std::tuple{&metrics_, "metrics.csv", kMetricsColumns},
+  // metrics.csv's header waits for the first drain: its columns depend on the controller (metrics.hpp).
+  for (auto [stream, name, header] : {std::tuple{&metrics_, "metrics.csv", ""},
                                       std::tuple{&contacts_, "contacts.csv", kContactColumns},
                                       std::tuple{&violations_, "violations.csv", kViolationColumns},
                                       std::tuple{&stalls_, "stalls.csv", kStallColumns}}) {
@@ -313,7 +335,7 @@ RunFiles::RunFiles(const std::string& dir, size_t take) : dir_(dir), take_(take)
       discard();
       throw std::runtime_error("cannot write " + stream->path + ": " + why);
     }
-    append(*stream, std::string(header) + "\n");
+    if (*header) append(*stream, std::string(header) + "\n");
   }
 }
 
@@ -341,6 +363,10 @@ void RunFiles::append(Stream& s, const std::string& text) {
 }
 
 void RunFiles::drain(State& state) {
+  if (!metrics_header_) {
+    append(metrics_, metrics_columns(state.controller_needs.estimates) + "\n");
+    metrics_header_ = true;
+  }
   if (!state.rows.empty()) append(metrics_, metrics_csv_rows(state.rows));
   if (!state.contact_events.empty()) append(contacts_, contacts_csv_rows(state.contact_events));
   state.rows.clear();

@@ -95,6 +95,7 @@ class RunFiles : public RunObserver {
   size_t take_;
   Stream metrics_, contacts_, violations_, stalls_;
   bool published_ = false;
+  bool metrics_header_ = false;
 };
 
 // Writes every output of a finished state into `dir` at once (RunFiles, drained and published).

@@ -18,7 +18,13 @@ const char* to_string(RobotModel model) {
 const char* to_string(WheelSaturation saturation) { return saturation == WheelSaturation::Scale ? "scale" : "clip"; }
 
 const char* to_string(ControllerType type) {
-  return type == ControllerType::FlowAdaptive ? "flow_adaptive" : "baseline";
+  switch (type) {
+    case ControllerType::FlowAdaptive: return "flow_adaptive";
+    case ControllerType::Baseline: return "baseline";
+    case ControllerType::Decentralized: return "decentralized";
+    case ControllerType::Plugin: return "plugin";
+  }
+  return "?";
 }
 
 const char* to_string(TubeKeeping keeping) { return keeping == TubeKeeping::Section ? "section" : "euclidean"; }

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -14,7 +16,11 @@ namespace tubeswarm {
 enum class ControllerType {
   FlowAdaptive,  // v_i = sat(u123 + u4, v_max), the paper's controller
   Baseline,      // w_i = sat(u123, v_max), the paper's comparison
+  Decentralized, // v_i from each robot's own estimates of rho_hat and R_O (local sensing, messages)
+  Plugin,        // a user's controller from a shared library (controller_api.hpp)
 };
+
+class PluginLibrary;  // controllers/plugin.hpp
 
 // How u4 is scaled down to meet the theorem's condition (1), |u4| <= |u123| (docs/safety.md).
 enum class U4Scaling {
@@ -84,6 +90,17 @@ struct ControllerParams {
   // left out is at most exp(-kde_cutoff^2 / 2) of the kernel mass: 1.3e-14 at the default, below the
   // rounding of the sums, so runs match the exact sum's (docs/performance.md).
   double kde_cutoff = 8.0;
+  // decentralized (docs/decentralized.md): what each robot senses and hears.
+  double sensing_radius = 0.0;   // [m] neighbours' positions within this (the loader resolves 0 to 4 h)
+  double comm_radius = 0.0;      // [m] messages reach robots within this (0: 4 h)
+  int hop_steps = 1;             // steps a message takes per hop (0: the whole component within the step)
+  double message_loss = 0.0;     // probability that one message, one way, is lost (seeded)
+  bool known_n = false;          // N given a priori, else counted from the reports
+  double report_lifetime = 0.5;  // [s] a report older than this (and than a step) is forgotten: out of reach, or gone
+  // plugin
+  std::string plugin_path;                                   // as resolved from the scene's folder
+  std::shared_ptr<const PluginLibrary> plugin;               // loaded and checked by the scene loader
+  std::vector<std::pair<std::string, double>> plugin_params;  // controller.params, in the scene's order
 };
 
 struct SimulationParams {
@@ -143,6 +160,8 @@ struct RenderParams {
   RobotLabels labels = RobotLabels::None;  // ids: each robot's index at its centre (with the HUD's text)
   double density_scale = 0.0;      // [1/m^2] top of the density colour bar; 0: 1.25 x the largest rho_hat at t = 0
   double error_scale = 1.0;        // the error colour bar spans -error_scale .. +error_scale
+  bool graph = false;              // the controller's communication links (decentralized)
+  bool estimates = false;          // robots filled by their own rho_hat estimate, on the density colour bar
 };
 
 struct Scene {

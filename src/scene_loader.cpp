@@ -10,6 +10,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "consensus.hpp"
+#include "controllers/plugin.hpp"
 #include "density.hpp"
 #include "expression.hpp"
 #include "interrupt.hpp"
@@ -23,7 +25,8 @@ namespace {
 
 constexpr int kRobotariumRobots = 50;  // the testbed's most (../shared/docs/robotarium.md)
 constexpr long kMaxLatencySteps = 10000;
-constexpr double kMaxLatencyBytes = 1e9;  // the positions kept for robots.latency_steps
+constexpr double kMaxLatencyBytes = 1e9;    // the positions kept for robots.latency_steps
+constexpr double kMaxConsensusBytes = 2e9;  // the decentralized controller's report tables
 
 constexpr double kJoinTolerance = 1e-6;        // [m] gap allowed where two pieces meet
 constexpr double kEndsMeetTolerance = 1e-3;    // [m] an open curve ending this near its start was meant closed
@@ -131,6 +134,9 @@ class SceneReader {
   std::vector<double> robot_jitter_;     // [m] the jitter of that entry
   std::optional<YamlValue> latency_;     // robots.latency_steps, checked once the robots are placed
   std::optional<YamlValue> bandwidth_;   // controller.h or kde_cutoff as given, where the work is blamed
+  std::optional<YamlValue> controller_type_;  // controller.type as given
+  std::optional<YamlValue> comm_radius_, report_lifetime_, plugin_, params_;  // checked once the robots are placed
+  void check_controller(const Scene& s) const;
 };
 
 Scene SceneReader::read(const YAML::Node& root) {
@@ -203,15 +209,60 @@ Scene SceneReader::read(const YAML::Node& root) {
     arena_v->fail("the Robotarium holds at most " + std::to_string(kRobotariumRobots) + " robots; this scene places " +
                   std::to_string(s.robot_count()) + ": expected robotarium_checks: false or fewer robots");
   check_initial_swarm(s);
+  check_controller(s);
   check_work_per_step(s, s.robot_count(), robots.require("placement", ""));
   return s;
 }
 
 void SceneReader::read_controller(YamlMap& m, Scene& s) {
   ControllerParams& c = s.controller;
-  if (auto v = m.get("type"))
-    c.type = v->choice({"flow_adaptive", "baseline"}) == "baseline" ? ControllerType::Baseline
-                                                                    : ControllerType::FlowAdaptive;
+  if (auto v = m.get("type")) {
+    const std::string type = v->choice({"flow_adaptive", "baseline", "decentralized", "plugin"});
+    c.type = type == "baseline"        ? ControllerType::Baseline
+             : type == "decentralized" ? ControllerType::Decentralized
+             : type == "plugin"        ? ControllerType::Plugin
+                                       : ControllerType::FlowAdaptive;
+    controller_type_ = *v;
+  }
+  // Fields one controller reads are refused under another: set and silently unread, they would mislead.
+  auto only_for = [&](const char* key, ControllerType type) -> std::optional<YamlValue> {
+    std::optional<YamlValue> v = m.get(key);
+    if (v && c.type != type)
+      v->fail(std::string("is read only by controller.type: ") + to_string(type) + ", and this scene's controller is " +
+              to_string(c.type) + ": expected type: " + to_string(type) + " or no " + key);
+    return v;
+  };
+  if (auto v = only_for("sensing_radius", ControllerType::Decentralized)) c.sensing_radius = v->positive();
+  if ((comm_radius_ = only_for("comm_radius", ControllerType::Decentralized))) c.comm_radius = comm_radius_->positive();
+  if (auto v = only_for("hop_steps", ControllerType::Decentralized)) c.hop_steps = static_cast<int>(v->integer(0, 1000));
+  if (auto v = only_for("message_loss", ControllerType::Decentralized)) {
+    c.message_loss = v->at_least(0.0);
+    if (c.message_loss >= 1.0)
+      v->fail("expected a probability below 1 (at 1 no message ever arrives), got " + v->shown());
+  }
+  if (auto v = only_for("known_n", ControllerType::Decentralized)) c.known_n = v->boolean();
+  if ((report_lifetime_ = only_for("report_lifetime", ControllerType::Decentralized)))
+    c.report_lifetime = report_lifetime_->positive();
+  if ((plugin_ = only_for("plugin", ControllerType::Plugin))) {
+    std::filesystem::path path = plugin_->text();
+    if (path.is_relative() && !source_.file.empty()) path = std::filesystem::path(source_.file).parent_path() / path;
+    c.plugin_path = path.lexically_normal().string();
+    try {
+      c.plugin = PluginLibrary::load(c.plugin_path);
+    } catch (const PluginError& e) {
+      plugin_->fail(e.what());
+    }
+  } else if (c.type == ControllerType::Plugin) {
+    (controller_type_ ? *controller_type_ : m.value())
+        .fail("plugin needs controller.plugin: the path of a shared library built against "
+              "src/controller_api.hpp (docs/controllers.md)");
+  }
+  if (auto v = (params_ = only_for("params", ControllerType::Plugin))) {
+    if (!v->is_map()) v->fail("expected a mapping of names to numbers, such as {v_limit: 2.5}, got " + v->shown());
+    YamlMap params(*v);
+    for (const std::string& key : params.keys()) c.plugin_params.emplace_back(key, params.get(key)->number());
+    params.finish();
+  }
   c.k1 = m.positive("k1", c.k1);
   c.k2 = m.positive("k2", c.k2);
   c.k3 = m.positive("k3", c.k3);
@@ -246,6 +297,10 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
   }
   if (auto v = m.get("tube_keeping"))
     c.tube_keeping = v->choice({"section", "euclidean"}) == "section" ? TubeKeeping::Section : TubeKeeping::Euclidean;
+  if (c.type == ControllerType::Decentralized) {  // unless given: four bandwidths, the middle of 2 h .. 8 h
+    if (c.sensing_radius == 0.0) c.sensing_radius = 4.0 * c.h;
+    if (c.comm_radius == 0.0) c.comm_radius = 4.0 * c.h;
+  }
   m.finish();
 }
 
@@ -332,6 +387,8 @@ void SceneReader::read_render(YamlMap& m, Scene& s) {
   if (auto v = m.get("labels")) r.labels = v->choice({"none", "ids"}) == "ids" ? RobotLabels::Ids : RobotLabels::None;
   if (auto v = m.get("density_scale")) r.density_scale = v->positive();
   if (auto v = m.get("error_scale")) r.error_scale = v->positive();
+  if (auto v = m.get("graph")) r.graph = v->boolean();
+  if (auto v = m.get("estimates")) r.estimates = v->boolean();
   m.finish();
 }
 
@@ -859,8 +916,10 @@ void SceneReader::check_work_per_step(const Scene& s, double robots, const YamlV
   // of radius R than discs of radius r_s pack into it (0.907 of its area).
   const double n = robots, h = s.controller.h, rs = s.robots.safety_radius;
   auto within = [&](double radius) { return std::min(n, 0.907 * (radius / rs) * (radius / rs) + 1.0); };
-  const double kde = s.controller.type == ControllerType::Baseline ? 0.0
-                     : n * (s.controller.kde_cutoff > 0.0 ? within(s.controller.kde_cutoff * h) : n);
+  const ControllerParams& c = s.controller;
+  const double kde = c.type == ControllerType::Baseline        ? 0.0
+                     : c.type == ControllerType::Decentralized ? n * within(c.sensing_radius)
+                                                               : n * (c.kde_cutoff > 0.0 ? within(c.kde_cutoff * h) : n);
   double widest = 0.0;
   for (double l : s.tube.samples(s.tube.length() / 1000.0))
     widest = std::max(widest, s.tube.r_u(l).value + s.tube.r_d(l).value);
@@ -877,6 +936,39 @@ void SceneReader::check_work_per_step(const Scene& s, double robots, const YamlV
   else
     why << "expected fewer robots, a kde_cutoff (the KDE sums over every robot when exact) or a smaller h";
   (bandwidth_ ? *bandwidth_ : at).fail(why.str());
+}
+
+void SceneReader::check_controller(const Scene& s) const {
+  const ControllerParams& c = s.controller;
+  if (c.type == ControllerType::Plugin) {
+    try {  // the plugin's own checks of the scene, before any output exists
+      make_plugin_controller(s);
+    } catch (const PluginError& e) {
+      (params_ ? *params_ : *plugin_).fail(e.what());
+    }
+    return;
+  }
+  if (c.type != ControllerType::Decentralized) return;
+  const YamlValue& at = *controller_type_;
+  if (report_lifetime_ && c.report_lifetime < s.simulation.dt)
+    report_lifetime_->fail("expected at least one step (dt = " + fmt(s.simulation.dt) + " s), got " +
+                           report_lifetime_->shown());
+  // Each robot keeps a report of every robot, and hop_steps steps of tables are in flight.
+  const double n = s.robot_count(), bytes = consensus_bytes(n, c.hop_steps);
+  if (bytes > kMaxConsensusBytes)
+    at.fail("decentralized: each of the " + std::to_string(s.robot_count()) + " robots keeps a report of every robot, " +
+std::to_string(c.hop_steps) + (c.hop_steps == 1 ? " step" : " steps") + " of them in flight: " + fmt(bytes / 1e9) + " GB, more than the " +
+            fmt(kMaxConsensusBytes / 1e9) + " GB allowed: expected fewer robots or fewer hop_steps");
+  // Each robot merges each neighbour's table (N reports) every step; no more robots fit within comm_radius
+  // than safety discs pack into it.
+  const double rs = s.robots.safety_radius, reach = c.comm_radius / rs;
+  const double merges = n * std::min(n, 0.907 * reach * reach + 1.0) * n;
+  if (merges > kMaxKernelEvaluations)
+    (comm_radius_ ? *comm_radius_ : at)
+        .fail("decentralized: " + std::to_string(s.robot_count()) + " robots merging the tables of their neighbours " +
+              "within comm_radius = " + fmt(c.comm_radius) + " m take up to " + fmt(merges) +
+              " report merges a step, more than the " + fmt(kMaxKernelEvaluations) +
+              " a step may take: expected fewer robots or a smaller comm_radius");
 }
 
 void SceneReader::check_initial_swarm(const Scene& s) const {

@@ -6,7 +6,10 @@
 #include <optional>
 #include <thread>
 
+#include "consensus.hpp"
 #include "controller.hpp"
+#include "controllers/api_vectors.hpp"
+#include "controllers/controller_factory.hpp"
 #include "swarm.hpp"
 #include "parallel.hpp"
 #include "robot_model.hpp"
@@ -86,6 +89,9 @@ State initial_state(const Scene& scene) {
   s.projected_step = 0;
   s.perturbation.start(scene.robots, scene.simulation.seed, s.pos, s.coord, s.frame);
   s.physics = std::make_unique<PhysicsWorld>(scene, s.heading);
+  s.controller = make_controller(scene, s.threads);
+  s.controller_needs = s.controller->needs();
+  s.estimate.assign(n, api::Estimate{NAN, NAN, NAN, NAN});
   s.stalls.reset(n);
   s.breaching.assign(n, 0);
   measure_distances(scene, s);
@@ -109,7 +115,8 @@ void estimate_density(const Scene& scene, State& state) {
   state.active_l(state.scratch_l);
   state.occupied = occupied_region(scene.tube, state.scratch_l);
   const ControllerParams& c = scene.controller;
-  if (c.type == ControllerType::Baseline) return;  // w_i has no u4: nothing reads the density
+  // w_i has no u4: nothing reads the density, unless the controller's own estimates are to be judged by it.
+  if (!state.controller_needs.density && !state.controller_needs.estimates) return;
   KernelNeighbours neighbours;
   if (c.kde_cutoff > 0.0) {
     neighbours.radius = c.kde_cutoff * c.h;
@@ -129,7 +136,11 @@ void compute_control(const Scene& scene, State& state) {
   const RobotParams& r = scene.robots;
   const double reach = r.safety_radius + r.avoidance_radius;  // neighbour set N_m,i
   state.grid.build(state.pos, state.active, reach);
-  parallel_for(state.threads, state.active.size(), [&](size_t k) {
+  const size_t n = state.active.size();
+  const api::Needs needs = state.controller_needs;
+  state.control_in.resize(n);
+  // The safe-navigation terms are the tool's, whatever the controller: what it reads (controller_api.hpp).
+  parallel_for(state.threads, n, [&](size_t k) {
     const int i = state.active[k];
     const CurveFrame& frame = state.frame[i];
     Vec2 u_avoid = Vec2::Zero();
@@ -139,16 +150,57 @@ void compute_control(const Scene& scene, State& state) {
     const Vec2 u_tube = c.tube_keeping == TubeKeeping::Section
                             ? u_keep(c, r, scene.tube, frame, state.coord[i])
                             : u_keep_euclidean(c, r, scene.tube, scene.walls, frame, state.coord[i], state.pos.col(i));
-    const Vec2 u123 = u_line(c, frame) + u_avoid + u_tube;
+    const Vec2 u1 = u_line(c, frame);
+    const Vec2 u123 = u1 + u_avoid + u_tube;
     state.u123.col(i) = u123;
-    if (c.type == ControllerType::FlowAdaptive) {
-      const Vec2 u4 = u_density(c, state.rho_hat[i], state.grad_rho_hat.col(i), state.grad_rho_d.col(i), u123);
-      state.u4.col(i) = u4;
-      state.vel.col(i) = saturate(u123 + u4, c.v_max);  // v_i, eq. (controller)
-    } else {
-      state.vel.col(i) = saturate(u123, c.v_max);  // w_i, the baseline
+    api::RobotInput& in = state.control_in[k];
+    in.id = i;
+    in.p = to_api(state.pos.col(i));
+    in.l = state.coord[i].l;
+    in.lambda = state.coord[i].lambda;
+    in.tangent = to_api(frame.tangent);
+    in.normal = to_api(frame.normal);
+    in.curvature = frame.curvature;
+    in.u_line = to_api(u1);
+    in.u_avoid = to_api(u_avoid);
+    in.u_keep = to_api(u_tube);
+    in.u_safe = to_api(u123);
+    in.last_command = to_api(state.vel.col(i));
+    if (needs.density) {
+      in.rho_hat = state.rho_hat[i];
+      in.grad_rho_hat = to_api(state.grad_rho_hat.col(i));
+      in.grad_rho_d = to_api(state.grad_rho_d.col(i));
     }
   });
+  // The controller combines them into v_i.
+  state.control_command.assign(n, api::Vector{});
+  state.control_u4.assign(n, api::Vector{});
+  state.control_estimate.assign(needs.estimates ? n : 0, api::Estimate{});
+  state.links.clear();
+  api::StepInput in{state.step, state.time, state.control_in.data(), static_cast<int>(n), state.occupied.l_b,
+                    state.occupied.l_f, state.occupied.A};
+  api::StepOutput out;
+  out.command = state.control_command.data();
+  out.u4 = state.control_u4.data();
+  out.estimate = needs.estimates ? state.control_estimate.data() : nullptr;
+  out.sink = &state.links;
+  out.link = [](void* sink, int a, int b) { static_cast<std::vector<std::pair<int, int>>*>(sink)->emplace_back(a, b); };
+  state.controller->control(in, out);
+  for (size_t k = 0; k < n; ++k) {
+    const int i = state.active[k];
+    state.vel.col(i) = to_vec2(state.control_command[k]);
+    state.u4.col(i) = to_vec2(state.control_u4[k]);
+    if (needs.estimates) state.estimate[i] = state.control_estimate[k];
+  }
+  if (needs.estimates) {
+    std::erase_if(state.links, [&](const std::pair<int, int>& e) {  // only links between robots in the tube
+      return std::max(e.first, e.second) >= scene.robot_count() || std::min(e.first, e.second) < 0 ||
+             !std::binary_search(state.active.begin(), state.active.end(), e.first) ||
+             !std::binary_search(state.active.begin(), state.active.end(), e.second);
+    });
+    state.graph_components = connected_components(scene.robot_count(), state.active, state.links);
+    state.estimate_step = state.step;
+  }
 }
 
 void apply_control(const Scene& scene, State& state) {

@@ -5,11 +5,13 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "contacts.hpp"
+#include "controller_api.hpp"
 #include "density.hpp"
 #include "metrics.hpp"
 #include "neighbors.hpp"
@@ -49,6 +51,20 @@ struct State {
   Eigen::Matrix2Xd grad_rho_d;        // [1/m^3] 2 x N
   Eigen::Matrix2Xd u123;              // [m/s] 2 x N, safe navigation term
   Eigen::Matrix2Xd u4;                // [m/s] 2 x N, scaled distribution regulation term
+  // The controller behind the seam (controllers/controller_factory.hpp) and what crosses it each step, one
+  // slot per robot in the tube.
+  std::unique_ptr<api::Controller> controller;
+  api::Needs controller_needs;
+  std::vector<api::RobotInput> control_in;
+  std::vector<api::Vector> control_command, control_u4;
+  std::vector<api::Estimate> control_estimate;
+  // A controller that estimates: what each robot believes (NaN before its first step; robots that left keep
+  // their last), the links it used this step, the communication graph's components over the robots in the
+  // tube, and the step they describe.
+  std::vector<api::Estimate> estimate;
+  std::vector<std::pair<int, int>> links;
+  int graph_components = 0;
+  long estimate_step = -1;
   NeighborGrid grid;                  // over `pos` of the active robots, cells of r_s + r_a
   NeighborGrid density_grid;          // the same robots, cells of half the KDE's cutoff radius
 

@@ -9,7 +9,9 @@ add_executable(tubeswarm_tests
   camera_test.cpp
   cli_test.cpp
   colour_map_test.cpp
+  consensus_test.cpp
   controller_test.cpp
+  decentralized_test.cpp
   curve_test.cpp
   density_test.cpp
   determinism_test.cpp
@@ -54,6 +56,9 @@ add_executable(allocation_test allocation_test.cpp)
 # slurm_test needs the test cluster, which the fixture below starts: an executable of its own, so that only
 # its tests require the fixture.
 add_executable(slurm_test slurm_test.cpp)
+# plugin_test loads controller plugins: the example of docs/examples/plugin_controller, built on its own by the
+# fixture below as a user would build it, and the test plugins of tests/plugins.
+add_executable(plugin_test plugin_test.cpp)
 target_link_libraries(tubeswarm_tests PRIVATE tubeswarm_sweep)
 
 # box2d: for Box2dTimer, which steps a bare b2World.
@@ -64,7 +69,7 @@ set(test_environment "")
 if(TUBESWARM_SANITIZE)
   set(test_environment "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
 endif()
-foreach(target tubeswarm_tests allocation_test slurm_test)
+foreach(target tubeswarm_tests allocation_test slurm_test plugin_test)
   target_link_libraries(${target} PRIVATE tubeswarm_core GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
   target_compile_definitions(${target} PRIVATE
     TUBESWARM_EXE="$<TARGET_FILE:tubeswarm>"
@@ -86,4 +91,20 @@ set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluste
 # list handling); the tests export it as SLURM_CONF for the commands they start.
 target_compile_definitions(slurm_test PRIVATE TUBESWARM_SLURM_CONF="${slurm_dir}/slurm.conf")
 gtest_discover_tests(slurm_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED slurm_cluster
+                     ENVIRONMENT "${test_environment}")
+
+# Controller plugins (src/controller_api.hpp): three test plugins, built here, and the documented example,
+# built by its own CMakeLists.txt with this build's compiler, the way its README says.
+foreach(plugin copy_baseline wrong_version no_entry)
+  add_library(test_plugin_${plugin} MODULE plugins/${plugin}.cpp)
+  target_include_directories(test_plugin_${plugin} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  add_dependencies(plugin_test test_plugin_${plugin})
+  target_compile_definitions(plugin_test PRIVATE TEST_PLUGIN_${plugin}="$<TARGET_FILE:test_plugin_${plugin}>")
+endforeach()
+set(plugin_example_dir ${CMAKE_CURRENT_BINARY_DIR}/plugin_controller)
+add_test(NAME plugin_example_build
+         COMMAND sh -c "${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}/docs/examples/plugin_controller -B ${plugin_example_dir} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} > ${plugin_example_dir}.log 2>&1 && ${CMAKE_COMMAND} --build ${plugin_example_dir} >> ${plugin_example_dir}.log 2>&1 || { cat ${plugin_example_dir}.log; exit 1; }")
+set_tests_properties(plugin_example_build PROPERTIES FIXTURES_SETUP plugin_example TIMEOUT 120)
+target_compile_definitions(plugin_test PRIVATE EXAMPLE_PLUGIN="${plugin_example_dir}/libsoft_saturation.so")
+gtest_discover_tests(plugin_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED plugin_example
                      ENVIRONMENT "${test_environment}")

@@ -129,6 +129,28 @@ TEST(FrameRenderer, ARobotInBreachOfTheEnvelopeIsOrangeAndIdsAreLabelled) {
   EXPECT_GT(dark, 3) << "no label ink at the robot's centre";
 }
 
+TEST(FrameRenderer, TheCommunicationGraphIsDrawnAndRobotsTakeTheColourOfTheirOwnEstimate) {
+  const Scene scene = test::scene_from(test::small_render_yaml(
+      "layer: none, velocity_arrows: false, graph: true, estimates: true, density_scale: 0.1"));
+  State state = initial_state(scene);
+  // A link from the block's corner robot 0 to the lone robot 9, and two robots' own estimates.
+  state.links = {{0, 9}};
+  state.estimate[0].rho_hat = 0.1;   // the top of the colour bar
+  state.estimate[1].rho_hat = 0.0;   // its bottom
+  const Frame f = test::draw_frame(scene, state, 0.1);
+  const Vec2 middle = 0.5 * (state.pos.col(0) + state.pos.col(9));
+  EXPECT_GT(test::channel_distance(f.at(middle), kTubeFillColour), 20) << "no link drawn between robots 0 and 9";
+  EXPECT_LE(test::channel_distance(f.at(middle + Vec2(0.0, 1.0)), kTubeFillColour), 2) << "beside the link";
+  const std::vector<Rgba> map = colour_table(ColourMap::Density);
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(0) + Vec2(0.0, 0.3)), map.back()), 3);
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(1) + Vec2(0.0, 0.3)), map.front()), 3);
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(2) + Vec2(0.0, 0.3)), kRobotColour), 3) << "no estimate: plain";
+  // Without render.graph the same state shows no link.
+  const Scene plain = test::scene_from(test::small_render_yaml("layer: none, velocity_arrows: false"));
+  const Frame g = test::draw_frame(plain, state, 0.1);
+  EXPECT_LE(test::channel_distance(g.at(middle), kTubeFillColour), 2);
+}
+
 TEST(FrameRenderer, ARobotTouchingAnotherIsDrawnInTheWarningColour) {
   // The controller keeps robots apart, so Box2D is driven directly: two robots pushed into each other.
   const Scene scene = test::scene_from(test::straight_tube_yaml(

@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench.hpp"
+#include "controllers/plugin.hpp"
 #include "cli/commands.hpp"
 #include "output.hpp"
 #include "preflight.hpp"
@@ -157,6 +158,12 @@ std::string describe(const Scene& s) {
   out << "  controller: " << to_string(s.controller.type) << ", k1..k4 = " << s.controller.k1 << ", "
       << s.controller.k2 << ", " << s.controller.k3 << ", " << s.controller.k4 << ", h = " << s.controller.h
       << " m, v_max = " << s.controller.v_max << " m/s\n";
+  if (s.controller.type == ControllerType::Decentralized)
+    out << "    sensing within " << s.controller.sensing_radius << " m, messages within " << s.controller.comm_radius
+        << " m, " << s.controller.hop_steps << " step(s) a hop, " << s.controller.message_loss << " of them lost, N "
+        << (s.controller.known_n ? "known" : "counted") << ", reports kept " << s.controller.report_lifetime << " s\n";
+  if (s.controller.type == ControllerType::Plugin)
+    out << "    plugin " << s.controller.plugin->entry().name << " from " << s.controller.plugin_path << "\n";
   out << "  simulation: " << s.simulation.duration << " s at dt = " << s.simulation.dt << " s (" << s.total_steps()
       << " steps), metrics every " << s.output.every << " steps\n";
   out << describe(safety_preflight(s), s);
@@ -531,7 +538,7 @@ int main(int argc, char** argv) {
   add_scene_options(*run_cmd, run_opts);
   run_cmd->add_option("--out", out_dir, "Output folder (created if missing)")->required();
   run_cmd->add_option("--controller", run_opts.controller, "Override controller.type")
-      ->check(one_of({"flow_adaptive", "baseline"}));
+      ->check(one_of({"flow_adaptive", "baseline", "decentralized", "plugin"}));
   run_cmd->add_option("--duration", run_opts.duration, "Override simulation.duration [s]");
   run_cmd->add_flag("--quiet,-q", quiet, "Print nothing but errors");
   run_cmd->add_option("--threads", run_opts.threads, "Threads for the per-robot stages (0: every core; results do not depend on it)");
@@ -558,7 +565,7 @@ int main(int argc, char** argv) {
   add_scene_options(*render_cmd, render_opts);
   render_cmd->add_option("--out", render_out, "Output folder (created if missing)")->required();
   render_cmd->add_option("--controller", render_opts.controller, "Override controller.type")
-      ->check(one_of({"flow_adaptive", "baseline"}));
+      ->check(one_of({"flow_adaptive", "baseline", "decentralized", "plugin"}));
   render_cmd->add_option("--duration", render_opts.duration, "Override simulation.duration [s]");
   render_cmd->add_option("--threads", render_opts.threads, "Threads for the per-robot stages (0: every core)");
   add_render_options(*render_cmd, render_flags);

@@ -38,6 +38,8 @@ constexpr Colour kArrowOnPlain{0.1f, 0.1f, 0.12f};
 constexpr Colour kInk{0.1f, 0.11f, 0.13f};
 constexpr Colour kWarningInk{0.8f, 0.1f, 0.1f};
 constexpr Colour kSeparator{0.75f, 0.77f, 0.8f};
+constexpr Colour kGraphOnField{1.0f, 1.0f, 1.0f, 0.55f};  // communication links (render.graph)
+constexpr Colour kGraphOnPlain{0.2f, 0.35f, 0.75f, 0.55f};
 
 constexpr double kFieldTexel = 0.25;   // [h] the density field's texel: the Gaussian is smooth at that spacing
 constexpr int kFieldMinTexels = 16;
@@ -190,6 +192,7 @@ FrameRenderer::FrameRenderer(const Scene& scene, int width, int height, const st
       gpu_(std::make_unique<Gpu>()),
       image_(width, height),
       narrow_(scene.tube.narrow_sections(scene.robots.safety_radius)) {
+  if (scene.render.estimates) estimate_fill_ = colour_table(ColourMap::Density);
   Gpu& g = *gpu_;
   g.shape = ShaderProgram("shape.vert", "shape.frag");
   g.disc = ShaderProgram("disc.vert", "disc.frag");
@@ -483,6 +486,10 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
   }
   under.polyline(scene_.walls.upper(), kWallWidth * px, kWall);
   under.polyline(scene_.walls.lower(), kWallWidth * px, kWall);
+  if (r.graph) {  // the links the controller used in its last step, between the controlled points
+    const Colour link = r.layer == DensityLayer::Density ? kGraphOnField : kGraphOnPlain;
+    for (auto [a, b] : state.links) under.segment(state.pos.col(a), state.pos.col(b), kArrowWidth * px, link);
+  }
   if (scene_.walls.closed()) {
     under.segment(scene_.walls.upper().back(), scene_.walls.upper().front(), kWallWidth * px, kWall);
     under.segment(scene_.walls.lower().back(), scene_.walls.lower().front(), kWallWidth * px, kWall);
@@ -514,7 +521,12 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
     }
     const bool touching = state.physics && state.physics->touching(i);
     const bool breaching = static_cast<size_t>(i) < state.breaching.size() && state.breaching[i];
-    const Rgba fill = to_rgba8(touching ? kTouching : breaching ? kBreaching : kRobot);
+    Rgba fill = to_rgba8(touching ? kTouching : breaching ? kBreaching : kRobot);
+    if (!touching && !breaching && !estimate_fill_.empty() && static_cast<size_t>(i) < state.estimate.size() &&
+        std::isfinite(state.estimate[i].rho_hat)) {  // its own rho_hat_i on the density bar's scale
+      const double at = std::clamp(state.estimate[i].rho_hat / density_scale_, 0.0, 1.0);
+      fill = estimate_fill_[static_cast<size_t>(std::lround(at * (estimate_fill_.size() - 1)))];
+    }
     std::memcpy(&g.instances[k * kInstanceStride + 2 * sizeof(float)], fill.data(), 4);
     if (!r.velocity_arrows) continue;
     // Length proportional to speed: 2 r_s at v_max.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "render/camera.hpp"
+#include "render/colour_map.hpp"
 #include "render/font.hpp"
 #include "render/gl_context.hpp"
 #include "render/image.hpp"
@@ -108,6 +109,7 @@ class FrameRenderer {
   Image image_;
   std::vector<double> robot_l_;  // [m] l of the robots in the tube, for R_O
   std::vector<NarrowSection> narrow_;  // shaded light blue
+  std::vector<Rgba> estimate_fill_;    // render.estimates: the density colour map, robots filled by rho_hat_i
   FrameTimes times_;
   double density_scale_ = 1.0;
   View last_view_;

@@ -1,0 +1,13 @@
+// The paper's comparison behind the seam: w_i = sat(u123, v_max), no distribution term.
+#pragma once
+
+#include <memory>
+
+#include "controller_api.hpp"
+#include "scene.hpp"
+
+namespace tubeswarm {
+
+std::unique_ptr<api::Controller> make_baseline(const ControllerParams& params);
+
+}  // namespace tubeswarm

@@ -1,0 +1,35 @@
+#include "controllers/flow_adaptive.hpp"
+
+#include "controller.hpp"
+#include "controllers/api_vectors.hpp"
+
+namespace tubeswarm {
+
+namespace {
+
+class FlowAdaptive final : public api::Controller {
+ public:
+  explicit FlowAdaptive(const ControllerParams& c) : c_(c) {}
+  api::Needs needs() const override { return {.density = true}; }
+
+  void control(const api::StepInput& in, api::StepOutput& out) override {
+    for (int k = 0; k < in.count; ++k) {
+      const api::RobotInput& r = in.robots[k];
+      const Vec2 u123 = to_vec2(r.u_safe);
+      const Vec2 u4 = u_density(c_, r.rho_hat, to_vec2(r.grad_rho_hat), to_vec2(r.grad_rho_d), u123);
+      out.u4[k] = to_api(u4);
+      out.command[k] = to_api(saturate(u123 + u4, c_.v_max));  // v_i, eq. (controller)
+    }
+  }
+
+ private:
+  ControllerParams c_;
+};
+
+}  // namespace
+
+std::unique_ptr<api::Controller> make_flow_adaptive(const ControllerParams& params) {
+  return std::make_unique<FlowAdaptive>(params);
+}
+
+}  // namespace tubeswarm

@@ -1,0 +1,13 @@
+// The paper's controller behind the seam: v_i = sat(u123 + u4, v_max) (model.md section 5).
+#pragma once
+
+#include <memory>
+
+#include "controller_api.hpp"
+#include "scene.hpp"
+
+namespace tubeswarm {
+
+std::unique_ptr<api::Controller> make_flow_adaptive(const ControllerParams& params);
+
+}  // namespace tubeswarm
