@@ -2,18 +2,9 @@
 
 #include <algorithm>
 
+#include "splitmix.hpp"
+
 namespace tubeswarm {
-
-namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
 
 int connected_components(int n, const std::vector<int>& nodes, const std::vector<std::pair<int, int>>& links) {
   std::vector<int> parent(static_cast<size_t>(n));

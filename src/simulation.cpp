@@ -186,12 +186,12 @@ void compute_control(const Scene& scene, State& state) {
   out.sink = &state.links;
   out.link = [](void* sink, int a, int b) { static_cast<std::vector<std::pair<int, int>>*>(sink)->emplace_back(a, b); };
   state.controller->control(in, out);
-  for (size_t k = 0; k < n; ++k) {
+  parallel_for(state.threads, n, [&](size_t k) {
     const int i = state.active[k];
     state.vel.col(i) = to_vec2(state.control_command[k]);
     state.u4.col(i) = to_vec2(state.control_u4[k]);
     if (needs.estimates) state.estimate[i] = state.control_estimate[k];
-  }
+  });
   if (needs.estimates) {
     std::erase_if(state.links, [&](const std::pair<int, int>& e) {  // only links between robots in the tube
       return std::max(e.first, e.second) >= scene.robot_count() || std::min(e.first, e.second) < 0 ||

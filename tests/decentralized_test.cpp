@@ -1,8 +1,11 @@
 // The decentralized controller (src/controllers/decentralized.cpp) on the paper's main scenario: with
 // radii that cover the swarm and no delay it is the flow-adaptive controller; with lossy messages and short
 // radii it stays safe (u2 and u3 do not depend on communication); its estimates reach metrics.csv.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
+#include "metrics_rows.hpp"
 #include "run.hpp"
 #include "scene_loader.hpp"
 #include "simulation.hpp"
@@ -97,6 +100,59 @@ TEST(Decentralized, TheEstimatesAreThoseOfTheReportsTheRobotsHeard) {
       EXPECT_GT(e.rho_hat, 0.0);
     }
   }
+}
+
+TEST(Decentralized, TwoGroupsOutOfReachEachCountOnlyThemselves) {
+  // Six robots near the entrance, four 20 m ahead, 6 m radii: two components, and each robot's N_i, R_O,i
+  // are its own group's.
+  const Scene scene = test::scene_from(test::straight_tube_yaml(
+      60, 3,
+      "    - grid: {origin: [2, -1], rows: 2, columns: 3, spacing: [1.5, 1.5]}\n"
+      "    - grid: {origin: [25, -1], rows: 2, columns: 2, spacing: [1.5, 1.5]}\n",
+      "controller: {type: decentralized, k1: 0.2, hop_steps: 0, sensing_radius: 6, comm_radius: 6}\n"
+      "simulation: {duration: 1}\n"));
+  State s = initial_state(scene);
+  step(scene, s);
+  EXPECT_EQ(s.graph_components, 2);
+  double l_b_error_sum = 0.0;
+  for (const api::RobotInput& in : s.control_in) {
+    const api::Estimate& e = s.estimate[in.id];
+    const bool rear = in.id < 6;
+    EXPECT_EQ(e.n, rear ? 6.0 : 4.0) << "robot " << in.id;
+    EXPECT_LT(rear ? e.l_f : -e.l_b, rear ? 6.0 : -24.0) << "robot " << in.id << ": R_O = " << e.l_b << " .. " << e.l_f;
+    // Its own kernels (the other group's weigh exp(-20^2 / 8) = 2e-22 of one) over its own N_i, not N = 10.
+    EXPECT_NEAR(e.rho_hat, s.rho_hat[in.id] * 10.0 / e.n, 1e-12 * s.rho_hat[in.id]) << "robot " << in.id;
+    l_b_error_sum += std::abs(e.l_b - s.occupied.l_b);
+  }
+  // The metrics judge them against the whole swarm's: R_O's ends off by the other group's extent.
+  const MetricsRow row = metrics_row(scene, s);
+  EXPECT_EQ(row.graph_components, 2);
+  EXPECT_EQ(row.n_estimate_min, 4);
+  EXPECT_EQ(row.n_estimate_max, 6);
+  EXPECT_DOUBLE_EQ(row.n_estimate_mean, (6 * 6.0 + 4 * 4.0) / 10);
+  EXPECT_DOUBLE_EQ(row.l_b_error_mean, l_b_error_sum / 10);
+  EXPECT_GT(row.l_b_error_max, 20.0);
+  EXPECT_GT(row.l_f_error_max, 20.0);
+  EXPECT_GT(row.rho_hat_error_max, 0.0);  // N_i < N: each group's rho_hat_i is too high
+}
+
+TEST(Decentralized, WithRadiiThatCoverTheSwarmTheEstimateColumnsAreZero) {
+  std::vector<std::string> now = kCoverAll;
+  now.push_back("controller.hop_steps=0");
+  const Scene scene = load_scene(paper(), now);
+  State s = initial_state(scene);
+  run(scene, s, {}, 500);
+  ASSERT_GT(s.rows.size(), 10u);
+  for (size_t k = 1; k < s.rows.size(); ++k) {  // row 0, at t = 0, precedes any control
+    const MetricsRow& r = s.rows[k];
+    EXPECT_EQ(r.l_b_error_max, 0.0) << "t = " << r.t;
+    EXPECT_EQ(r.l_f_error_max, 0.0) << "t = " << r.t;
+    EXPECT_LT(r.rho_hat_error_max, 1e-15) << "t = " << r.t;
+    EXPECT_EQ(r.n_estimate_min, 25);
+    EXPECT_EQ(r.n_estimate_max, 25);
+    EXPECT_EQ(r.graph_components, 1);
+  }
+  EXPECT_TRUE(std::isnan(s.rows.front().l_b_error_mean));
 }
 
 TEST(Decentralized, AStepLongerThanTheDefaultReportLifetimeKeepsReportsForAStep) {

@@ -2,6 +2,7 @@
 
 #include "controller.hpp"
 #include "controllers/api_vectors.hpp"
+#include "parallel.hpp"
 
 namespace tubeswarm {
 
@@ -9,21 +10,23 @@ namespace {
 
 class Baseline final : public api::Controller {
  public:
-  explicit Baseline(double v_max) : v_max_(v_max) {}
+  Baseline(double v_max, int threads) : v_max_(v_max), threads_(threads) {}
   api::Needs needs() const override { return {}; }  // w_i reads no density
 
   void control(const api::StepInput& in, api::StepOutput& out) override {
-    for (int k = 0; k < in.count; ++k) out.command[k] = to_api(saturate(to_vec2(in.robots[k].u_safe), v_max_));
+    parallel_for(threads_, static_cast<size_t>(in.count),
+                 [&](size_t k) { out.command[k] = to_api(saturate(to_vec2(in.robots[k].u_safe), v_max_)); });
   }
 
  private:
   double v_max_;
+  int threads_;
 };
 
 }  // namespace
 
-std::unique_ptr<api::Controller> make_baseline(const ControllerParams& params) {
-  return std::make_unique<Baseline>(params.v_max);
+std::unique_ptr<api::Controller> make_baseline(const ControllerParams& params, int threads) {
+  return std::make_unique<Baseline>(params.v_max, threads);
 }
 
 }  // namespace tubeswarm

@@ -8,6 +8,7 @@
 
 namespace tubeswarm {
 
-std::unique_ptr<api::Controller> make_baseline(const ControllerParams& params);
+// Its robots' commands on up to `threads` threads (each robot's its own: the same on any count).
+std::unique_ptr<api::Controller> make_baseline(const ControllerParams& params, int threads);
 
 }  // namespace tubeswarm

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cstdio>
 
+#include "splitmix.hpp"
+
 namespace tubeswarm {
 
 namespace {
@@ -16,14 +18,6 @@ std::uint64_t fnv1a(const std::string& text) {
   std::uint64_t h = kFnvOffset;
   for (unsigned char c : text) h = (h ^ c) * kFnvPrime;
   return h;
-}
-
-// SplitMix64's finaliser: every input bit moves every output bit.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
 }
 
 std::string padded(long value, long count, int min_width) {
@@ -52,8 +46,8 @@ std::string digest(const std::string& text) {
 std::uint64_t run_seed(std::uint64_t spec_seed, const SweepPoint& point, long repetition) {
   std::string key;
   for (const SweepValue& v : point.values) key += v.path + "=" + v.value + "\n";
-  const std::uint64_t h = mix(mix(spec_seed) ^ fnv1a(key)) ^ static_cast<std::uint64_t>(repetition);
-  return mix(h) & kSeedMask;
+  const std::uint64_t h = splitmix64(splitmix64(spec_seed) ^ fnv1a(key)) ^ static_cast<std::uint64_t>(repetition);
+  return splitmix64(h) & kSeedMask;
 }
 
 SweepPlan plan_sweep(const SweepSpec& spec, const std::string& scene_text, const std::string& version) {
@@ -80,9 +74,9 @@ SweepPlan plan_sweep(const SweepSpec& spec, const std::string& scene_text, const
   // fields keep the scene's values there, as the ranges' fields do at the grid points.
   for (long j = 0; j < spec.random_count; ++j) {
     std::vector<SweepValue> values;
-    std::uint64_t state = mix(mix(spec.seed ^ kRandomPointsStream) + static_cast<std::uint64_t>(j));
+    std::uint64_t state = splitmix64(splitmix64(spec.seed ^ kRandomPointsStream) + static_cast<std::uint64_t>(j));
     for (const SweepRange& r : spec.ranges) {
-      state = mix(state);
+      state = splitmix64(state);
       const double u = static_cast<double>(state >> 11) * 0x1.0p-53;  // [0, 1)
       values.push_back({r.path, shortest(r.lo + u * (r.hi - r.lo)), r.location});
     }
