@@ -74,6 +74,7 @@ add_library(tubeswarm_core SHARED
   src/programs.cpp
   src/regularity.cpp
   src/safety.cpp
+  src/safety_filter.cpp
   src/simulation.cpp
   src/swarm.cpp
   src/tube.cpp

@@ -1,7 +1,8 @@
 # A straight tube 42 m long whose half-width follows a cosine from 8 m down to 0.8 m at l = 20 m, stays
 # 0.8 m to l = 22 m and mirrors back; 25 robots in a 5 x 5 grid placed exactly symmetric about the curve.
 # Under the former default u4_scaling: exact, u4 cancelled u123 in the neck and Box2D saw hundreds of
-# contacts (docs/safety.md): this scene is the regression test of the safe default.
+# contacts; the mirrored pairs deadlock the Euclidean barrier without the safety filter (docs/safety.md):
+# this scene is the regression test of the safe and efficient default.
 name: cosine_neck
 description: straight tube with a cosine neck of half-width 0.8 m; symmetric 5 x 5 grid
 

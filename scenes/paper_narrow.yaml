@@ -38,7 +38,6 @@ controller:
   eps_s: 1e-6
   eps_t: 1e-6
   v_max: 3               # [m/s]
-  tube_keeping: section  # the paper's u3, on d_t along C(l) (the default, euclidean, differs: docs/safety.md)
   u4_scaling: capped     # |u4| <= u4_cap |u123|, the default; or exact (condition (1) at its edge) or steps (the reference's scan)
   u4_cap: 0.7            # c_max, the default (docs/safety.md); used by the capped scaling only
   kde_cutoff: exact      # the KDE sums over all robots, as the paper does

@@ -26,9 +26,8 @@ robots:
 
 controller:
   type: flow_adaptive
-  # The paper's barrier, as the figures of docs/performance.md were measured; its funnel's steep walls let
-  # robots touch them (docs/safety.md): --set controller.tube_keeping=euclidean keeps them off.
-  tube_keeping: section
+  # The paper's section barrier (the default) lets robots touch the funnel's steep walls; the safety filter
+  # (the default, docs/safety.md) keeps them off: --set safety.filter=none shows the difference.
   h: 1             # [m] a bandwidth of about one robot spacing
   kde_cutoff: 8    # bandwidths; what is left out weighs at most exp(-32) = 1.3e-14 of the kernel mass
 

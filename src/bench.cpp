@@ -118,6 +118,7 @@ BenchResult bench_scene(const Scene& scene, long steps, const std::vector<RunObs
   r.projection = t.projection;
   r.density = t.density;
   r.control = t.control;
+  r.filter = t.filter;
   r.physics = t.physics;
   r.contacts = t.contacts;
   r.metrics = t.metrics;
@@ -166,7 +167,7 @@ std::string to_json(const Scene& scene, const std::vector<BenchResult>& runs) {
   j["wall_seconds"] = r.wall_seconds;
   j["robot_steps_per_second"] = r.wall_seconds > 0.0 ? r.robot_steps / r.wall_seconds : 0.0;
   j["step_milliseconds"] = 1e3 * r.wall_seconds / static_cast<double>(r.steps);
-  j["stage_seconds"] = {{"projection", r.projection}, {"density", r.density}, {"control", r.control},
+  j["stage_seconds"] = {{"projection", r.projection}, {"density", r.density}, {"control", r.control}, {"filter", r.filter},
                         {"physics", r.physics},       {"contacts", r.contacts}, {"metrics", r.metrics},
                         {"safety", r.safety}};
   j["box2d_only_seconds"] = r.box2d_only_seconds;

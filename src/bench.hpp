@@ -24,7 +24,7 @@ struct BenchResult {
   long peak_rss_bytes = 0;          // after the run, before the Box2D-only replay
   int exited = 0;
   long contacts_robot_robot = 0, contacts_robot_wall = 0;
-  double projection = 0.0, density = 0.0, control = 0.0, physics = 0.0, contacts = 0.0, metrics = 0.0, safety = 0.0;
+  double projection = 0.0, density = 0.0, control = 0.0, filter = 0.0, physics = 0.0, contacts = 0.0, metrics = 0.0, safety = 0.0;
 };
 
 // What Box2D received at each step of a run, to step the same bodies again with no controller.

@@ -8,7 +8,7 @@ namespace tubeswarm {
 
 const char* const kMetricsColumns =
     "t,in_tube,exited,amd,min_robot_distance,min_wall_distance,density_l2_error,"
-    "contacts_robot_robot,contacts_robot_wall";
+    "contacts_robot_robot,contacts_robot_wall,exit_rate,filtered,filter_change_max,filter_infeasible";
 const char* const kEstimateColumns =
     "l_b_error_mean,l_b_error_max,l_f_error_mean,l_f_error_max,rho_hat_error_mean,rho_hat_error_max,"
     "n_estimate_mean,n_estimate_min,n_estimate_max,graph_components";
@@ -47,7 +47,11 @@ std::string metrics_csv_rows(const std::vector<MetricsRow>& rows) {
     put(out, r.min_wall_distance);
     out += ',';
     put(out, r.density_l2_error);
-    out += ',' + std::to_string(r.contacts_robot_robot) + ',' + std::to_string(r.contacts_robot_wall);
+    out += ',' + std::to_string(r.contacts_robot_robot) + ',' + std::to_string(r.contacts_robot_wall) + ',';
+    put(out, r.exit_rate);
+    out += ',' + std::to_string(r.filtered) + ',';
+    put(out, r.filter_change_max);
+    out += ',' + std::to_string(r.filter_infeasible);
     if (r.estimates)
       for (double v : {r.l_b_error_mean, r.l_b_error_max, r.l_f_error_mean, r.l_f_error_max, r.rho_hat_error_mean,
                        r.rho_hat_error_max, r.n_estimate_mean, r.n_estimate_min, r.n_estimate_max, r.graph_components}) {
@@ -73,6 +77,7 @@ double amd_mean(const std::vector<MetricsRow>& rows, double from) {
 void MetricsTotals::add(const MetricsRow& row, double amd_from) {
   ++rows;
   last = row;
+  exit_rate_max = std::max(exit_rate_max, row.exit_rate);
   if (row.estimates && std::isfinite(row.l_b_error_mean)) {
     ++estimate_rows;
     l_b_error_sum += row.l_b_error_mean;

@@ -17,6 +17,12 @@ struct MetricsRow {
   double density_l2_error = 0.0;    // ||rho_hat - rho_d||_L2(R_O)
   long contacts_robot_robot = 0;    // contacts begun up to t
   long contacts_robot_wall = 0;
+  double exit_rate = 0.0;           // [robots/s] exits in the last output.exit_rate_window seconds over the window
+  // The safety filter since the previous row: robot-steps whose command it replaced, the largest change,
+  // robot-steps with no feasible velocity.
+  long filtered = 0;
+  double filter_change_max = 0.0;   // [m/s]
+  long filter_infeasible = 0;
   // A controller that estimates (decentralized): its robots' estimates of the step's control against the
   // centralized values at the same positions, over the robots it controlled (NaN at t = 0).
   bool estimates = false;           // the columns below are written
@@ -51,6 +57,7 @@ struct MetricsTotals {
   double amd_sum = 0.0;  // [m] over the rows with t >= the AMD window's start and a defined AMD,
   long amd_rows = 0;     //     in row order: the same sum amd_mean makes
   MetricsRow last;       // the latest row (valid when rows > 0)
+  double exit_rate_max = 0.0;  // [robots/s] the largest exit_rate of any row
   // Over the rows with estimates defined (summary.json's "estimates").
   long estimate_rows = 0;
   double l_b_error_sum = 0.0, l_f_error_sum = 0.0, rho_hat_error_sum = 0.0, n_error_sum = 0.0;

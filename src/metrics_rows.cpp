@@ -9,7 +9,8 @@
 namespace tubeswarm {
 
 bool output_step(const Scene& scene, const State& state) {
-  return state.step % scene.output.every == 0 || state.step == scene.total_steps();
+  return state.step % scene.output.every == 0 || state.step == scene.total_steps() ||
+         (scene.simulation.until_all_exited && state.active.empty());  // the run's last step
 }
 
 namespace {
@@ -69,6 +70,13 @@ MetricsRow metrics_row(const Scene& scene, State& state) {
       density_l2_error(scene.tube, region, state.active, h, state.density_grid, state.threads, state.scratch_error);
   row.contacts_robot_robot = state.contacts_robot_robot;
   row.contacts_robot_wall = state.contacts_robot_wall;
+  const double window = scene.output.exit_rate_window, from = state.time - window;
+  long recent = 0;
+  for (double t : state.exit_time) recent += t > from;  // NaN (still in the tube) compares false
+  row.exit_rate = static_cast<double>(recent) / window;
+  row.filtered = state.filter_since_row.robot_steps;
+  row.filter_change_max = state.filter_since_row.max_change;
+  row.filter_infeasible = state.filter_since_row.infeasible;
   if (state.controller_needs.estimates) estimate_errors(state, row);
   return row;
 }
@@ -81,6 +89,7 @@ void MetricsRows::record(const Scene& scene, State& state) {
   state.metrics_totals.add(row, scene.output.amd_window_start);
   state.rows.push_back(row);
   state.row_step = state.step;
+  state.filter_since_row = {};
   state.stage_seconds.metrics += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

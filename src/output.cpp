@@ -107,6 +107,46 @@ nlohmann::ordered_json stalls_json(const State& state) {
   return j;
 }
 
+// Times to a share of the swarm exited (null: not reached before the run ended), the mean exit time and
+// the exit rates (docs/outputs.md).
+nlohmann::ordered_json throughput_json(const Scene& scene, const State& state, const std::vector<double>& sorted_exits) {
+  const int n = scene.robot_count();
+  auto time_to = [&](int percent) {
+    const size_t k = static_cast<size_t>((percent * n + 99) / 100);  // robots that must have left, rounded up
+    if (k == 0) return nlohmann::json(0.0);
+    return k <= sorted_exits.size() ? nlohmann::json(sorted_exits[k - 1]) : nlohmann::json();
+  };
+  double sum = 0.0;
+  for (double t : sorted_exits) sum += t;
+  nlohmann::ordered_json j;
+  j["exited"] = sorted_exits.size();
+  j["time_to_50"] = time_to(50);
+  j["time_to_90"] = time_to(90);
+  j["makespan"] = time_to(100);
+  j["mean_exit_time"] = sorted_exits.empty() ? nlohmann::json() : nlohmann::json(sum / static_cast<double>(sorted_exits.size()));
+  j["exit_rate_mean"] = state.time > 0.0 ? nlohmann::json(static_cast<double>(sorted_exits.size()) / state.time) : nlohmann::json();
+  j["exit_rate_max"] = state.metrics_totals.exit_rate_max;
+  j["exit_rate_window"] = scene.output.exit_rate_window;
+  j["ended"] = scene.simulation.until_all_exited && state.active.empty() ? "all_exited" : "duration";
+  return j;
+}
+
+nlohmann::ordered_json filter_json(const Scene& scene, const State& state) {
+  nlohmann::ordered_json j;
+  j["type"] = to_string(scene.safety.filter);
+  if (scene.safety.filter == SafetyFilter::None) return j;
+  const State::FilterTotals& f = state.filter_totals;
+  j["barrier_rate"] = scene.safety.barrier_rate;
+  j["gamma"] = scene.safety.gamma(scene.simulation.dt);
+  j["robot_steps_filtered"] = f.robot_steps;
+  j["steps_with_filtering"] = f.steps;
+  j["most_robots_in_a_step"] = f.max_robots;
+  j["max_change"] = f.max_change;
+  j["infeasible"] = f.infeasible;
+  j["max_relaxation"] = f.max_relaxation;
+  return j;
+}
+
 }  // namespace
 
 void write_atomically(const std::string& path, const std::string& content) {
@@ -162,6 +202,8 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   std::sort(times.begin(), times.end());
   for (double t : times) exits.push_back(t);
   j["exit_times"] = exits;
+  j["throughput"] = throughput_json(scene, state, times);
+  j["safety_filter"] = filter_json(scene, state);
   j["min_robot_distance"] = finite_or_null(state.min_robot_distance);
   j["min_wall_distance"] = finite_or_null(state.min_wall_distance);
   j["min_section_wall_distance"] = finite_or_null(state.min_section_wall_distance);

@@ -55,7 +55,8 @@ Preflight safety_preflight(const Scene& scene) {
 
   std::ostringstream w;
   w.precision(4);
-  if (p.clearance_ratio < 1.0) {
+  const bool filtered = scene.safety.filter != SafetyFilter::None;
+  if (p.clearance_ratio < 1.0 && !filtered) {  // with the filter, d_w itself is kept
     w << "a robot held at d_t = r_s by the section barrier is " << p.clearance_ratio * rs << " m from the wall at l = "
       << p.clearance_l << " m (x = " << p.clearance_at.x() << ", y = " << p.clearance_at.y() << "), less than r_s = " << rs
       << " m: the walls are steep there, so ";
@@ -66,7 +67,7 @@ Preflight safety_preflight(const Scene& scene) {
     p.warnings.push_back(w.str());
     w.str("");
   }
-  if (p.mirrored_pairs > 0 && p.narrowest_radius <= 2.0 * rs) {
+  if (p.mirrored_pairs > 0 && p.narrowest_radius <= 2.0 * rs && !filtered) {
     w << p.mirrored_pairs << " robot pairs are placed exactly symmetric about the curve, and the tube narrows to r_c = "
       << p.narrowest_radius << " m <= 2 r_s: symmetric pairs can deadlock at the narrowing (knife-edge symmetry); "
       << "add jitter to the placement (robots.placement[i].jitter, metres) to break it";
@@ -81,6 +82,11 @@ std::string describe(const Preflight& p, const Scene& scene) {
   out << "  safety: tube keeping " << to_string(scene.controller.tube_keeping) << ", u4 scaling "
       << to_string(scene.controller.u4_scaling);
   if (scene.controller.u4_scaling == U4Scaling::Capped) out << " (|u4| <= " << scene.controller.u4_cap << " |u123|)";
+  if (scene.safety.filter == SafetyFilter::BarrierCertificate)
+    out << "; safety filter barrier_certificate (gamma = " << scene.safety.gamma(scene.simulation.dt)
+        << " a step: d_ij > 2 r_s and the Euclidean wall distance > r_s kept whatever the controller commands)";
+  else
+    out << "; no safety filter: only the controller's own barriers keep the clearances";
   out << "\n  clearance at d_t = r_s: worst Euclidean / d_t = " << p.clearance_ratio << " at l = " << p.clearance_l
       << " m (x = " << p.clearance_at.x() << ", y = " << p.clearance_at.y() << ", " << (p.clearance_upper ? "upper" : "lower")
       << " side)\n";

@@ -27,6 +27,7 @@ long last_step(const Take& t, long until_step) {
 }
 
 bool running(const Take& t, long until_step) {
+  if (t.scene->simulation.until_all_exited && t.state.active.empty()) return false;  // the tube is empty
   return t.outcome == RunOutcome::Completed && t.state.step < last_step(t, until_step);
 }
 

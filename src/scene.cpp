@@ -29,6 +29,10 @@ const char* to_string(ControllerType type) {
 
 const char* to_string(TubeKeeping keeping) { return keeping == TubeKeeping::Section ? "section" : "euclidean"; }
 
+const char* to_string(SafetyFilter filter) {
+  return filter == SafetyFilter::BarrierCertificate ? "barrier_certificate" : "none";
+}
+
 const char* to_string(U4Scaling scaling) {
   switch (scaling) {
     case U4Scaling::Capped: return "capped";

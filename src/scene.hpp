@@ -81,7 +81,7 @@ struct ControllerParams {
   double eps_s = 1e-6;   // saturation arc radius
   double eps_t = 1e-6;   // tube keeping barrier offset
   double v_max = 3.0;    // speed limit [m/s]
-  TubeKeeping tube_keeping = TubeKeeping::Euclidean;
+  TubeKeeping tube_keeping = TubeKeeping::Section;  // the paper's u3; the safety filter keeps d_w
   U4Scaling u4_scaling = U4Scaling::Capped;
   // c_max of the capped scaling: |u4| <= c_max |u123|, so v_i keeps at least (1 - c_max) / (1 + c_max) of
   // its speed along u123, the barriers' direction (docs/safety.md).
@@ -110,10 +110,22 @@ struct SimulationParams {
   int velocity_iterations = 8;  // Box2D solver iterations
   int position_iterations = 3;
   int threads = 0;              // for the per-robot stages; 0: every core. Results do not depend on it.
+  bool until_all_exited = false;  // end the run when the last robot has left (duration is then the cap)
 };
 
-// What the safety record watches besides Box2D (the `safety:` block, docs/safety.md).
+// What stands between the controller's command and the robot model (docs/safety.md, "The safety filter").
+enum class SafetyFilter {
+  None,                // the command as the controller gave it
+  BarrierCertificate,  // the nearest velocity that keeps every discrete barrier condition (safety_filter.hpp)
+};
+
+// What the safety record watches besides Box2D, and the filter (the `safety:` block, docs/safety.md).
 struct SafetyParams {
+  SafetyFilter filter = SafetyFilter::BarrierCertificate;
+  // [1/s] gamma = barrier_rate dt (at most 1): h may shrink by at most this share of itself per second
+  // towards 0, so a robot slows as it nears the envelope rather than stopping at it.
+  double barrier_rate = 50.0;
+  double gamma(double dt) const { return barrier_rate * dt < 1.0 ? barrier_rate * dt : 1.0; }
   double margin = 0.05;        // [m] near misses: within this of the envelope (default r_s / 10)
   double stall_speed = 0.1;    // [m/s] below this on average ... (default k1 / 20)
   double stall_seconds = 5.0;  // [s] ... for this long, a robot in the tube has stalled
@@ -133,6 +145,7 @@ struct OutputParams {
   int every = 10;                 // a metrics row every this many steps
   double amd_window_start = 5.0;  // [s] amd_mean averages AMD over rows with t >= this
   bool trajectories = false;      // also trajectories.h5, every robot at every output step (HDF5)
+  double exit_rate_window = 5.0;  // [s] metrics.csv's exit_rate counts the exits of this last window
 };
 
 // What a rendered frame shows under the robots (the `render:` block, docs/scene-format.md).
@@ -193,6 +206,7 @@ const char* to_string(RobotModel model);
 const char* to_string(WheelSaturation saturation);
 const char* to_string(TubeKeeping keeping);
 const char* to_string(U4Scaling scaling);
+const char* to_string(SafetyFilter filter);
 const char* to_string(DensityLayer layer);
 const char* to_string(CameraMode mode);
 

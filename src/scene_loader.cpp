@@ -27,6 +27,7 @@ constexpr int kRobotariumRobots = 50;  // the testbed's most (../shared/docs/rob
 constexpr long kMaxLatencySteps = 10000;
 constexpr double kMaxLatencyBytes = 1e9;    // the positions kept for robots.latency_steps
 constexpr double kMaxConsensusBytes = 2e9;  // the decentralized controller's report tables
+constexpr double kMinBarrierRate = 0.1;      // [1/s] safety.barrier_rate
 
 constexpr double kJoinTolerance = 1e-6;        // [m] gap allowed where two pieces meet
 constexpr double kEndsMeetTolerance = 1e-3;    // [m] an open curve ending this near its start was meant closed
@@ -134,6 +135,7 @@ class SceneReader {
   std::vector<double> robot_jitter_;     // [m] the jitter of that entry
   std::optional<YamlValue> latency_;     // robots.latency_steps, checked once the robots are placed
   std::optional<YamlValue> bandwidth_;   // controller.h or kde_cutoff as given, where the work is blamed
+  std::optional<YamlValue> until_;       // simulation.until: all_exited, refused on a loop (no robot leaves one)
   std::optional<YamlValue> controller_type_;  // controller.type as given
   std::optional<YamlValue> comm_radius_, report_lifetime_, plugin_, params_;  // checked once the robots are placed
   void check_controller(const Scene& s) const;
@@ -182,6 +184,8 @@ Scene SceneReader::read(const YAML::Node& root) {
   const std::optional<YamlValue> arena_v = m.get("arena");
   m.finish();
   s.tube = read_tube(tube_v, s.robots, s.walls);
+  if (until_ && s.tube.closed())
+    until_->fail("a closed tube has no exit, so all_exited would never end the run: expected duration here");
   if (arena_v) {
     YamlMap c(*arena_v);
     read_arena(c, s);
@@ -315,6 +319,16 @@ void SceneReader::read_safety(YamlMap& m, Scene& s) {
   }
   p.stall_speed = m.positive("stall_speed", p.stall_speed);
   p.stall_seconds = m.positive("stall_seconds", p.stall_seconds);
+  if (auto v = m.get("filter"))
+    p.filter = v->choice({"barrier_certificate", "none"}) == "none" ? SafetyFilter::None : SafetyFilter::BarrierCertificate;
+  if (auto v = m.get("barrier_rate")) {
+    p.barrier_rate = v->positive();
+    if (p.barrier_rate < kMinBarrierRate)
+      v->fail("expected a barrier rate of at least " + fmt(kMinBarrierRate) + " /s (slower, the conditions reach every robot "
+              "and hold robots that near each other almost still), got " + v->shown());
+    if (p.filter == SafetyFilter::None)
+      v->fail("barrier_rate is read only by the safety filter, and safety.filter is none: remove it, or set the filter");
+  }
   m.finish();
 }
 
@@ -349,6 +363,10 @@ void SceneReader::read_simulation(YamlMap& m, Scene& s) {
   if (auto v = m.get("velocity_iterations")) p.velocity_iterations = static_cast<int>(v->integer(1, 1000));
   if (auto v = m.get("position_iterations")) p.position_iterations = static_cast<int>(v->integer(1, 1000));
   if (auto v = m.get("threads")) p.threads = static_cast<int>(v->integer(0, 256));
+  if (auto v = m.get("until")) {
+    p.until_all_exited = v->choice({"duration", "all_exited"}) == "all_exited";
+    if (p.until_all_exited) until_ = *v;
+  }
   if (p.duration / p.dt > static_cast<double>(kMaxSteps))
     m.value().fail("duration / dt = " + fmt(p.duration / p.dt) + " steps, more than " +
                    std::to_string(kMaxSteps));
@@ -359,6 +377,7 @@ void SceneReader::read_output(YamlMap& m, Scene& s) {
   if (auto v = m.get("every")) s.output.every = static_cast<int>(v->integer(1, 1'000'000'000));
   if (auto v = m.get("amd_window_start")) s.output.amd_window_start = v->at_least(0.0);
   if (auto v = m.get("trajectories")) s.output.trajectories = v->boolean();
+  if (auto v = m.get("exit_rate_window")) s.output.exit_rate_window = v->positive();
   m.finish();
 }
 

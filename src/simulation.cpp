@@ -13,6 +13,7 @@
 #include "swarm.hpp"
 #include "parallel.hpp"
 #include "robot_model.hpp"
+#include "safety_filter.hpp"
 
 namespace tubeswarm {
 
@@ -92,6 +93,10 @@ State initial_state(const Scene& scene) {
   s.controller = make_controller(scene, s.threads);
   s.controller_needs = s.controller->needs();
   s.estimate.assign(n, api::Estimate{NAN, NAN, NAN, NAN});
+  s.filtered.assign(n, 0);
+  s.filter_change.assign(n, 0.0);
+  s.filter_infeasible.assign(n, 0);
+  s.filter_relaxation.assign(n, 0.0);
   s.stalls.reset(n);
   s.breaching.assign(n, 0);
   measure_distances(scene, s);
@@ -200,6 +205,91 @@ void compute_control(const Scene& scene, State& state) {
     });
     state.graph_components = connected_components(scene.robot_count(), state.active, state.links);
     state.estimate_step = state.step;
+  }
+}
+
+namespace {
+
+// The velocities robot i's body can take in this step: a disc around 0 of radius v_max for the models that
+// take the command at once (a unicycle's controlled point too), a disc of radius max_acceleration dt around
+// its present velocity for the double integrator (robot_model.cpp), which stays within v_max too.
+ReachDisc reach_of(const Scene& scene, const State& state, int i) {
+  const RobotParams& r = scene.robots;
+  if (r.model == RobotModel::DoubleIntegrator)
+    return {state.body_velocity.col(i), r.max_acceleration * scene.simulation.dt};
+  return {Vec2::Zero(), scene.controller.v_max};
+}
+
+}  // namespace
+
+void filter_commands(const Scene& scene, State& state) {
+  if (scene.safety.filter == SafetyFilter::None) return;
+  const double rs = scene.robots.safety_radius, dt = scene.simulation.dt, gamma = scene.safety.gamma(dt);
+  // No body moves faster (robot_model.cpp); a double integrator's filtered velocity lies in its reach disc,
+  // which may stick out of the v_max disc by up to one step's acceleration.
+  const bool inertial = scene.robots.model == RobotModel::DoubleIntegrator;
+  const double a = scene.robots.max_acceleration;
+  const double v_bound = scene.controller.v_max + (inertial ? a * dt : 0.0);
+  // Beyond these a condition cannot bind (barrier_reach): the least share is kShareAhead, walls take all.
+  // A double integrator cannot stop at once: its conditions keep the braking distance of its closing speed
+  // (two bodies braking: at twice the deceleration), and bind that much further out. A margin that makes it
+  // slow earlier, not a guarantee (docs/safety.md).
+  const double pair_braking = inertial ? braking_distance(2.0 * v_bound, 2.0 * a) : 0.0;
+  const double wall_braking = inertial ? braking_distance(v_bound, a) : 0.0;
+  // Positions seen late or with noise (robots.latency_steps, robots.noise.position) may be this far off the
+  // true ones: the conditions keep it, twice for a pair.
+  const double seen = seen_position_error(scene.robots.latency_steps, v_bound, dt, scene.robots.position_noise);
+  const double pair_reach =
+      2.0 * rs + kFilterClearance + 2.0 * seen + pair_braking + barrier_reach(v_bound, dt, gamma, kShareAhead);
+  const double wall_reach = rs + kFilterClearance + seen + wall_braking + barrier_reach(v_bound, dt, gamma, 1.0);
+  const double length = scene.tube.length();
+  const bool loop = scene.tube.closed();
+  state.filter_scratch.resize(static_cast<size_t>(std::max(1, state.threads)));
+  parallel_for(state.threads, state.active.size(), [&](size_t k) {
+    const int i = state.active[k];
+    const Vec2 p = state.pos.col(i);
+    State::FilterScratch& scratch = state.filter_scratch[static_cast<size_t>(omp_thread())];
+    std::vector<HalfPlane>& planes = scratch.planes;
+    planes.clear();
+    state.grid.for_each_within(i, pair_reach, [&](int j, double d) {
+      if (!(d > 0.0)) return;  // coincident: no direction to keep apart along; Box2D's contact reports it
+      double dl = state.coord[i].l - state.coord[j].l;
+      if (loop) dl = std::remainder(dl, length);
+      const Vec2 offset = p - state.pos.col(j);
+      const double braking =
+          inertial ? braking_distance(-offset.dot(state.body_velocity.col(i) - state.body_velocity.col(j)) / d, 2.0 * a) : 0.0;
+      planes.push_back(
+          pair_condition(offset, d, rs, pair_share(dl, rs), gamma, dt, yield_angle(dl, rs), v_bound, braking + 2.0 * seen));
+    });
+    std::vector<Walls::Piece>& pieces = scratch.pieces;
+    scene.walls.pieces_within(p, wall_reach, pieces);
+    for (const Walls::Piece& w : pieces)
+      if (w.distance > 0.0) {
+        const Vec2 g = (p - w.point) / w.distance;
+        const double braking = inertial ? braking_distance(-g.dot(state.body_velocity.col(i)), a) : 0.0;
+        planes.push_back(wall_condition(p - w.point, w.distance, rs, gamma, dt, braking + seen));
+      }
+    const Vec2 command = state.vel.col(i);
+    const FilteredCommand f = nearest_safe_velocity(command, reach_of(scene, state, i), planes);
+    state.vel.col(i) = f.velocity;
+    state.filtered[i] = f.changed;
+    state.filter_change[i] = f.changed ? (f.velocity - command).norm() : 0.0;
+    state.filter_infeasible[i] = !f.feasible;
+    state.filter_relaxation[i] = f.relaxation;
+  });
+  long robots = 0;
+  for (State::FilterTotals* t : {&state.filter_totals, &state.filter_since_row}) {
+    robots = 0;
+    for (int i : state.active) {  // in index order: the same totals on any number of threads
+      if (!state.filtered[i]) continue;
+      ++robots;
+      t->infeasible += state.filter_infeasible[i];
+      t->max_change = std::max(t->max_change, state.filter_change[i]);
+      t->max_relaxation = std::max(t->max_relaxation, state.filter_relaxation[i]);
+    }
+    t->robot_steps += robots;
+    t->steps += robots > 0;
+    t->max_robots = std::max(t->max_robots, robots);
   }
 }
 
@@ -393,6 +483,9 @@ void advance(const Scene& scene, State& state, bool overlap) {
                   [&](int i) { return state.u4.col(i).sum(); }) ||
       !all_finite(state, "control", "its commanded velocity is not finite", [&](int i) { return state.vel.col(i).sum(); }))
     return;  // before Box2D sees it
+  timed(t.filter, [&] { filter_commands(scene, state); });  // on what the controller saw, as a robot would
+  if (!all_finite(state, "filter", "its filtered velocity is not finite", [&](int i) { return state.vel.col(i).sum(); }))
+    return;
   view.reset();  // the true positions again
   timed(t.control, [&] { apply_control(scene, state); });
   const SimulationParams& sim = scene.simulation;

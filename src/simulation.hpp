@@ -13,6 +13,7 @@ State initial_state(const Scene& scene);
 void project_robots(const Scene& scene, State& state);    // <l_i, lambda_i> of every robot in the tube
 void estimate_density(const Scene& scene, State& state);  // R_O, rho_hat, grad rho_hat, grad rho_d
 void compute_control(const Scene& scene, State& state);   // u1..u4 and v_i (or w_i), from a frozen snapshot
+void filter_commands(const Scene& scene, State& state);   // each command made safe by the barrier certificates
 void apply_control(const Scene& scene, State& state);     // each command through the robot model onto its body
 void step_physics(const Scene& scene, State& state);      // Box2D integrates and resolves contacts
 void remove_exits(const Scene& scene, State& state);      // robots with l >= L leave (Assumption 4)

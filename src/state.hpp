@@ -19,6 +19,8 @@
 #include "physics.hpp"
 #include "robotarium.hpp"
 #include "safety.hpp"
+#include "safety_filter.hpp"
+#include "walls.hpp"
 
 namespace tubeswarm {
 
@@ -65,6 +67,25 @@ struct State {
   std::vector<std::pair<int, int>> links;
   int graph_components = 0;
   long estimate_step = -1;
+  // The safety filter's work (filter_commands): per robot, this step, whether it changed the command and
+  // by how much; over the run and since the last metrics row, what metrics.csv and summary.json count.
+  std::vector<char> filtered;             // 1: the command broke a barrier condition and was replaced
+  std::vector<double> filter_change;      // [m/s] |filtered - commanded|
+  std::vector<char> filter_infeasible;    // 1: no velocity met every condition (the relaxation rule chose)
+  std::vector<double> filter_relaxation;  // [m/s] how far the relaxation rule lowered the bounds
+  struct FilterTotals {
+    long robot_steps = 0;       // robot-steps whose command was replaced
+    long steps = 0;             // steps with at least one
+    long infeasible = 0;        // robot-steps with no feasible velocity
+    double max_change = 0.0;    // [m/s]
+    double max_relaxation = 0.0;  // [m/s]
+    long max_robots = 0;        // the most robots filtered in one step
+  } filter_totals, filter_since_row;
+  struct FilterScratch {  // one per thread, kept so that the filter does not allocate once warm
+    std::vector<HalfPlane> planes;
+    std::vector<Walls::Piece> pieces;
+  };
+  std::vector<FilterScratch> filter_scratch;
   NeighborGrid grid;                  // over `pos` of the active robots, cells of r_s + r_a
   NeighborGrid density_grid;          // the same robots, cells of half the KDE's cutoff radius
 
@@ -110,7 +131,8 @@ struct State {
 
   // Wall time spent in each stage so far [s] (tubeswarm bench reports it).
   struct StageSeconds {
-    double projection = 0.0, density = 0.0, control = 0.0, physics = 0.0, contacts = 0.0, metrics = 0.0, safety = 0.0;
+    double projection = 0.0, density = 0.0, control = 0.0, filter = 0.0, physics = 0.0, contacts = 0.0, metrics = 0.0,
+           safety = 0.0;
   } stage_seconds;
 
   // Scratch, kept between steps so that the hot path does not allocate.

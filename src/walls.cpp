@@ -199,6 +199,20 @@ double Walls::distance(const Vec2& p, double limit) const {
   return std::sqrt(best2);
 }
 
+void Walls::pieces_within(const Vec2& p, double limit, std::vector<Piece>& out) const {
+  out.clear();
+  for_segments_near(p, limit, [&](const Segment& s) {
+    if (s.side < 0) return;
+    const Vec2 q = closest_on_segment(p, s.a, s.b);
+    const double d = (p - q).norm();
+    if (d < limit) out.push_back({q, d, static_cast<int>(&s - segments_.data())});
+  });
+  // An edge lies in every grid cell its box meets: once each, in edge order whatever the cells' order.
+  std::sort(out.begin(), out.end(), [](const Piece& a, const Piece& b) { return a.segment < b.segment; });
+  out.erase(std::unique(out.begin(), out.end(), [](const Piece& a, const Piece& b) { return a.segment == b.segment; }),
+            out.end());
+}
+
 bool Walls::adjacent(const Segment& s, const Segment& t) const {
   if (s.loop != t.loop) return false;
   const int n = loop_size_[s.loop], d = std::abs(s.index - t.index);

@@ -34,6 +34,14 @@ class Walls {
   double distance(const Vec2& p, double limit = INFINITY) const;
   // The nearest point of the given wall within `limit` (finite) of p; distance infinite if none is.
   Nearest nearest(const Vec2& p, Side side, double limit) const;
+  // The nearest point of each wall edge (of p_u or p_d, not C(0) or C(L)) within `limit` of p, each edge
+  // once, in the order of the edges: what the safety filter bounds (safety_filter.hpp).
+  struct Piece {
+    Vec2 point = Vec2::Zero();  // [m] on the edge
+    double distance = 0.0;      // [m] from p
+    int segment = -1;           // the edge, among all of them
+  };
+  void pieces_within(const Vec2& p, double limit, std::vector<Piece>& out) const;
   // The l of two non-adjacent pieces of the tube's boundary that cross, if any.
   std::optional<std::pair<double, double>> first_self_intersection() const;
 

@@ -33,6 +33,7 @@ add_executable(tubeswarm_tests
   programs_test.cpp
   render_cli_test.cpp
   safety_scenario_test.cpp
+  safety_filter_test.cpp
   safety_test.cpp
   scale_test.cpp
   scenario_test.cpp

@@ -136,11 +136,21 @@ TEST(Cli, ValidateDescribesTheTube) {
   EXPECT_NE(r.output.find("robots: 25"), std::string::npos);
   EXPECT_NE(r.output.find("safety: tube keeping section, u4 scaling capped (|u4| <= 0.7 |u123|)"), std::string::npos);
   EXPECT_NE(r.output.find("clearance at d_t = r_s: worst Euclidean / d_t = 0.84"), std::string::npos);
-  EXPECT_NE(r.output.find("warning: a robot held at d_t = r_s"), std::string::npos);
+  // The safety filter keeps the Euclidean clearance: no warning of the steep walls while it is on.
+  EXPECT_NE(r.output.find("safety filter barrier_certificate (gamma = 0.5 a step"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("warning: a robot held at d_t = r_s"), std::string::npos) << r.output;
+  const test::CommandResult off =
+      test::run_tubeswarm("validate " + test::source_path("scenes/paper_narrow.yaml") + " --set safety.filter=none");
+  EXPECT_NE(off.output.find("no safety filter"), std::string::npos) << off.output;
+  EXPECT_NE(off.output.find("warning: a robot held at d_t = r_s"), std::string::npos) << off.output;
 }
 
-TEST(Cli, ValidateAndRunWarnOfKnifeEdgeSymmetryAndSuggestJitter) {
-  const std::string scene = test::source_path("scenes/cosine_neck.yaml");
+TEST(Cli, ValidateAndRunWarnOfKnifeEdgeSymmetryAndSuggestJitterWithoutTheFilter) {
+  // The safety filter breaks mirrored pairs' symmetry itself (its yield angle): the warning is for runs
+  // without it.
+  const std::string scene = test::source_path("scenes/cosine_neck.yaml") + " --set safety.filter=none";
+  EXPECT_EQ(test::run_tubeswarm("validate " + test::source_path("scenes/cosine_neck.yaml")).output.find("pairs are placed exactly"),
+            std::string::npos);
   const test::CommandResult v = test::run_tubeswarm("validate " + scene);
   EXPECT_EQ(v.status, 0) << v.output;
   EXPECT_NE(v.output.find("10 robot pairs are placed exactly symmetric"), std::string::npos) << v.output;

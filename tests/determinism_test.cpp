@@ -79,13 +79,13 @@ namespace tubeswarm {
 namespace {
 
 TEST(Determinism, EventFilesAreByteIdenticalAcrossRunsAndThreadCounts) {
-  // The cosine neck under the former defaults: hundreds of contacts and envelope intervals.
+  // The cosine neck under the defaults before the safety filter: hundreds of contacts and envelope intervals.
   const fs::path dir = test::temp_dir("events");
   for (const char* t : {"1", "2", "2b"}) {
     const test::CommandResult r = test::run_tubeswarm(
         "run " + test::source_path("scenes/cosine_neck.yaml") + " -q --threads " + std::string(t).substr(0, 1) +
         " --duration 12 --set controller.u4_scaling=exact --set controller.tube_keeping=section"
-        " --set 'robots.placement.0.grid.origin=[1.5, -2.7]' --out " + (dir / t).string());
+        " --set safety.filter=none --set 'robots.placement.0.grid.origin=[1.5, -2.7]' --out " + (dir / t).string());
     ASSERT_EQ(r.status, 0) << r.output;
   }
   for (const char* file : {"contacts.csv", "violations.csv"}) {
@@ -143,8 +143,8 @@ std::string without_machine_lines(const std::string& json) {
 // Pinned hashes, in the manner of Box2D's test_determinism: the paper scenario's outputs must be these bits
 // on every run, thread count, commit and compiler (g++ -O3 here, clang -O1 in the sanitizer build). They
 // change only on purpose, in a commit that says why (docs/performance.md, "Outputs, bit for bit").
-constexpr const char* kPaperMetricsSha256 = "ad63cf5cbcbf3286dea4e0616067a46d4c3746d6471f767cecabfde3dfe9a445";
-constexpr const char* kPaperSummarySha256 = "29b04119a6d654c85212f6604baf040a54ca67cc98ff9a75f7be882ff486184b";
+constexpr const char* kPaperMetricsSha256 = "ef60f153d4f84810da97d8419bceb0b11e94b13574182dbe7c822c12062707e3";
+constexpr const char* kPaperSummarySha256 = "6a4dc761c91103fceb9dcb98915cf522440d6aba9451211d237c5a9898f5b13e";
 
 TEST(Determinism, ThePaperScenarioGivesItsPinnedHashesOnOneAndTwoThreads) {
   const fs::path dir = test::temp_dir("pinned");

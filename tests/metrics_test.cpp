@@ -14,11 +14,15 @@ TEST(Metrics, CsvHasExactlyTheDocumentedColumnsAndRoundTripsNumbers) {
   r.amd = 1.0 / 3.0;
   r.min_robot_distance = NAN;
   r.contacts_robot_wall = 2;
+  r.exit_rate = 0.4;
+  r.filtered = 7;
+  r.filter_change_max = 0.25;
+  r.filter_infeasible = 1;
   const std::string csv = metrics_csv({r});
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "t,in_tube,exited,amd,min_robot_distance,min_wall_distance,density_l2_error,contacts_robot_robot,"
-            "contacts_robot_wall");
-  EXPECT_NE(csv.find("0.1,25,0,0.3333333333333333,nan,0,0,0,2\n"), std::string::npos) << csv;
+            "contacts_robot_wall,exit_rate,filtered,filter_change_max,filter_infeasible");
+  EXPECT_NE(csv.find("0.1,25,0,0.3333333333333333,nan,0,0,0,2,0.4,7,0.25,1\n"), std::string::npos) << csv;
 }
 
 TEST(Metrics, AmdMeanAveragesRowsFromTheWindowStart) {

@@ -62,6 +62,44 @@ TEST(Output, AWriteThatFailsMidwayLeavesThePreviousFileIntactAndNoTemporary) {
   fs::remove_all(dir);
 }
 
+TEST(Output, ThroughputFollowsTheExitsAndUntilAllExitedEndsTheRunAtTheLastOne) {
+  // Three robots 4 m apart at k1 = 2 m/s on a 17 m tube: they leave about 2 s apart, the last near 8.25 s.
+  const std::string yaml = test::straight_tube_yaml(17, 2, "    - positions: [[0.5, 0], [4.5, 0], [8.5, 0]]\n",
+                                                    "simulation: {duration: 30, until: all_exited}\n"
+                                                    "controller: {type: baseline}\noutput: {exit_rate_window: 4}\n");
+  const Scene s = test::scene_from(yaml);
+  State st = initial_state(s);
+  run(s, st);
+  ASSERT_EQ(st.exited(), 3);
+  const auto j = nlohmann::json::parse(summary_json(s, st, 0.0, true));
+  const auto& t = j["throughput"];
+  std::vector<double> exits = j["exit_times"];
+  EXPECT_NEAR(exits[2], 8.25, 0.05);
+  EXPECT_DOUBLE_EQ(st.time, exits[2]) << "the run ends at the step the last robot leaves";
+  EXPECT_EQ(t["ended"], "all_exited");
+  EXPECT_DOUBLE_EQ(t["time_to_50"].get<double>(), exits[1]);  // 2 of 3 robots: 50 % rounded up
+  EXPECT_DOUBLE_EQ(t["time_to_90"].get<double>(), exits[2]);
+  EXPECT_DOUBLE_EQ(t["makespan"].get<double>(), exits[2]);
+  EXPECT_NEAR(t["mean_exit_time"].get<double>(), (exits[0] + exits[1] + exits[2]) / 3.0, 1e-12);
+  EXPECT_NEAR(t["exit_rate_mean"].get<double>(), 3.0 / st.time, 1e-12);
+  EXPECT_DOUBLE_EQ(t["exit_rate_max"].get<double>(), 2.0 / 4.0);  // exits 2 s apart: two in any 4 s window
+  ASSERT_FALSE(st.rows.empty());
+  EXPECT_EQ(st.rows.back().in_tube, 0);  // the last step has its row
+  EXPECT_DOUBLE_EQ(st.rows.back().t, st.time);
+
+  // Cut short at 7 s: the makespan is not reached, and says so with null.
+  const Scene shorter = test::scene_from(test::straight_tube_yaml(17, 2, "    - positions: [[0.5, 0], [4.5, 0], [8.5, 0]]\n",
+                                                            "simulation: {duration: 7}\ncontroller: {type: baseline}\n"));
+  State partial = initial_state(shorter);
+  run(shorter, partial);
+  const auto k = nlohmann::json::parse(summary_json(shorter, partial, 0.0, true));
+  EXPECT_EQ(partial.exited(), 2);
+  EXPECT_TRUE(k["throughput"]["makespan"].is_null());
+  EXPECT_TRUE(k["throughput"]["time_to_90"].is_null());
+  EXPECT_FALSE(k["throughput"]["time_to_50"].is_null());
+  EXPECT_EQ(k["throughput"]["ended"], "duration");
+}
+
 TEST(Output, SummaryHasEveryDocumentedField) {
   const Scene s = test::scene_from(test::straight_tube_yaml(6, 2, "    - positions: [[4.5, 0], [2, 0]]\n",
                                                             "simulation: {duration: 3}\n"));
@@ -70,7 +108,8 @@ TEST(Output, SummaryHasEveryDocumentedField) {
   const auto j = nlohmann::json::parse(summary_json(s, st, 0.25, true));
   for (const char* key : {"scene", "controller", "tube_keeping", "u4_scaling", "u4_cap", "duration", "steps", "robots",
                           "exited", "exit_times", "min_robot_distance", "min_wall_distance", "contacts", "envelope",
-                          "stalls", "amd_mean", "density_l2_error_final", "wall_seconds", "completed"})
+                          "stalls", "amd_mean", "density_l2_error_final", "wall_seconds", "completed", "throughput",
+                          "safety_filter"})
     EXPECT_TRUE(j.contains(key)) << key;
   for (const char* key : {"robot_robot", "robot_wall", "ended", "deepest", "file"}) EXPECT_TRUE(j["contacts"].contains(key)) << key;
   for (const char* key : {"margin", "breaches", "near_misses", "worst", "file"}) EXPECT_TRUE(j["envelope"].contains(key)) << key;

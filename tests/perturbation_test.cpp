@@ -46,13 +46,17 @@ TEST(Perturbations, TheSameSeedGivesTheSameRunAndAnotherSeedAnother) {
 // The guarantee assumes the controller sees where the robots are. Noise and lost commands of this size
 // leave it intact on the paper's scenario; 30 ms of latency at up to 3 m/s does not, and Box2D, the
 // independent judge, sees the bodies touch (docs/safety.md, perturbations).
-TEST(Perturbations, NoiseKeepsThePapersRunSafeAndLatencyBreaksTheGuaranteeWhichBoxTwoDSees) {
-  for (const char* safe : {"robots.noise={velocity: 0.05}", "robots.noise={position: 0.02}", "robots.dropout=0.1"}) {
-    const State st = run_paper({safe});
-    EXPECT_EQ(st.contacts_robot_robot + st.contacts_robot_wall, 0) << safe;
-    EXPECT_GT(st.min_robot_distance, 1.0) << safe;
+TEST(Perturbations, TheFilterKeepsThePapersRunSafeUnderEachAndWithoutItLatencyBreaksTheGuarantee) {
+  // The filter keeps how far a seen position may be off (v_max dt a step of latency, 4 sigma of noise a
+  // component) on top of the clearance; without it, 30 ms of latency lets the bodies touch, which Box2D sees.
+  for (const char* perturbation : {"robots.noise={velocity: 0.05}", "robots.noise={position: 0.02}",
+                                   "robots.dropout=0.1", "robots.latency_steps=3"}) {
+    const State st = run_paper({perturbation});
+    EXPECT_EQ(st.contacts_robot_robot + st.contacts_robot_wall, 0) << perturbation;
+    EXPECT_GT(st.min_robot_distance, 1.0) << perturbation;
+    EXPECT_GE(st.exited(), 2) << perturbation;  // it still moves the swarm through (latency: 2, queued)
   }
-  const State late = run_paper({"robots.latency_steps=3"});
+  const State late = run_paper({"robots.latency_steps=3", "safety.filter=none"});
   EXPECT_GT(late.contacts_robot_robot, 0);
   EXPECT_LT(late.min_robot_distance, 1.0);
 }

@@ -63,6 +63,26 @@ TEST(Plugin, ABaselineWrittenAsAPluginGivesTheBaselinesRunBitForBit) {
   EXPECT_EQ(a.exited(), b.exited());
 }
 
+TEST(Plugin, ThePluginsCommandsPassTheSafetyFilterLikeABuiltInControllers) {
+  // The paper's baseline touches the necks' walls without the filter (docs/safety.md); written as a plugin,
+  // it is filtered like the built-in one: the same run bit for bit, and no contact.
+  const std::string cosine = test::source_path("scenes/cosine_neck.yaml");
+  const std::vector<std::string> grid = {"robots.placement.0.grid.origin=[1.5, -2.7]", "simulation.duration=20"};
+  std::vector<std::string> base_set = grid, plugin_set = plugin_overrides(TEST_PLUGIN_copy_baseline);
+  base_set.push_back("controller.type=baseline");
+  plugin_set.insert(plugin_set.end(), grid.begin(), grid.end());
+  const Scene base = load_scene(cosine, base_set), plugin = load_scene(cosine, plugin_set);
+  State a = initial_state(base), b = initial_state(plugin);
+  while (a.step < base.total_steps()) {
+    step(base, a);
+    step(plugin, b);
+  }
+  EXPECT_TRUE(a.pos == b.pos) << "max difference " << (a.pos - b.pos).cwiseAbs().maxCoeff() << " m";
+  EXPECT_GT(b.filter_totals.robot_steps, 0);
+  EXPECT_EQ(b.filter_totals.robot_steps, a.filter_totals.robot_steps);
+  EXPECT_EQ(b.contacts_robot_robot + b.contacts_robot_wall, 0);
+}
+
 // `validate` with the scene's controller block replaced: exit 2, the message names the field and `what`.
 void expect_refused(const std::vector<std::string>& sets, const std::string& field, const std::string& what) {
   std::string args = "validate " + paper();

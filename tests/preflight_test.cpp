@@ -25,7 +25,7 @@ TEST(Preflight, AStraightTubeOfConstantWidthKeepsTheFullClearanceAndWarnsOfNothi
 }
 
 TEST(Preflight, TheCosineNecksSteepestWallGivesTheClearanceOfItsSlope) {
-  const Preflight p = safety_preflight(cosine_neck());
+  const Preflight p = safety_preflight(cosine_neck({"safety.filter=none"}));
   // r = 4.4 + 3.6 cos(pi l / 20): |dr/dl| peaks at 3.6 pi / 20 at l = 10 (and 32), where a disc at d_t = r_s
   // is r_s / sqrt(1 + r'^2) from the straight-ish wall, to first order in the wall's curvature.
   const double slope = 3.6 * std::numbers::pi / 20.0;
@@ -34,16 +34,22 @@ TEST(Preflight, TheCosineNecksSteepestWallGivesTheClearanceOfItsSlope) {
   ASSERT_GE(p.warnings.size(), 1u);
   EXPECT_NE(p.warnings[0].find("steep"), std::string::npos) << p.warnings[0];
   EXPECT_NE(p.warnings[0].find("euclidean"), std::string::npos);
+  // The safety filter keeps d_w itself: the same ratio, and no warning.
+  const Preflight f = safety_preflight(cosine_neck());
+  EXPECT_EQ(f.clearance_ratio, p.clearance_ratio);
+  EXPECT_TRUE(f.warnings.empty());
 }
 
-TEST(Preflight, AGridSymmetricAboutACurveThatNarrowsIsFlaggedUntilJitterBreaksIt) {
-  const Preflight p = safety_preflight(cosine_neck());
+TEST(Preflight, AGridSymmetricAboutACurveThatNarrowsIsFlaggedWithoutTheFilterUntilJitterBreaksIt) {
+  EXPECT_EQ(safety_preflight(cosine_neck()).mirrored_pairs, 10);  // counted, not warned of: the filter breaks it
+  EXPECT_TRUE(safety_preflight(cosine_neck()).warnings.empty());
+  const Preflight p = safety_preflight(cosine_neck({"safety.filter=none"}));
   EXPECT_EQ(p.mirrored_pairs, 10);  // rows at y = +-1.35 and +-2.7, five columns
   EXPECT_DOUBLE_EQ(p.narrowest_radius, 0.8);
   ASSERT_EQ(p.warnings.size(), 2u);
   EXPECT_NE(p.warnings[1].find("jitter"), std::string::npos) << p.warnings[1];
 
-  const Preflight j = safety_preflight(cosine_neck({"robots.placement.0.jitter=0.01"}));
+  const Preflight j = safety_preflight(cosine_neck({"robots.placement.0.jitter=0.01", "safety.filter=none"}));
   EXPECT_EQ(j.mirrored_pairs, 0);
   EXPECT_EQ(j.warnings.size(), 1u);
 }

@@ -28,14 +28,27 @@ long breaches(const State& s) {
   return n;
 }
 
-TEST(CosineNeck, UnderTheDefaultsHasNoContactAndNoBreachAndReportsTheSymmetricDeadlock) {
-  const State s = run_scene("scenes/cosine_neck.yaml", {});
+TEST(CosineNeck, UnderTheDefaultsItsExactGridPassesWithNoContactNoBreachAndNoStall) {
+  // The shipped grid, mirrored about the curve, and the same grid moved along the tube: the safety filter's
+  // yield angle breaks each mirrored pair's symmetry, so the neck is passed one at a time, without jitter.
+  for (const char* x : {"1", "0.8", "1.5", "2", "2.5", "3"}) {
+    const State s = run_scene("scenes/cosine_neck.yaml", {std::string("robots.placement.0.grid.origin=[") + x + ", -2.7]"});
+    EXPECT_EQ(s.contacts_robot_robot + s.contacts_robot_wall, 0) << "x = " << x;
+    EXPECT_EQ(breaches(s), 0) << "x = " << x;
+    EXPECT_GE(s.exited(), 18) << "x = " << x;
+    EXPECT_EQ(s.stalls.count(), 0) << "x = " << x;
+  }
+}
+
+TEST(CosineNeck, WithoutTheFilterTheEuclideanBarrierDeadlocksTheSymmetricPair) {
+  // The defaults before the safety filter: no contact, but the mirrored pair in front of the neck (robots 21
+  // and 23, y = -+1.35 in the last column) stalls, and few robots pass.
+  const State s = run_scene("scenes/cosine_neck.yaml", {"safety.filter=none", "controller.tube_keeping=euclidean"});
   EXPECT_EQ(s.contacts_robot_robot, 0);
   EXPECT_EQ(s.contacts_robot_wall, 0);
   EXPECT_EQ(breaches(s), 0);
   EXPECT_GE(s.min_wall_distance, 0.5);
   EXPECT_GE(s.min_robot_distance, 1.0);
-  // The mirrored pair in front of the neck (robots 21 and 23, y = -+1.35 in the last column) stalls.
   bool pair[2] = {false, false};
   for (const Stall& st : s.stalls.stalls())
     if (st.robot == 21 || st.robot == 23) pair[st.robot == 23] = st.l < 20.0;
@@ -43,10 +56,24 @@ TEST(CosineNeck, UnderTheDefaultsHasNoContactAndNoBreachAndReportsTheSymmetricDe
   EXPECT_LT(s.exited(), 12);
 }
 
-TEST(CosineNeck, UnderTheFormerDefaultsExactScalingAndSectionKeepingRobotsTouch) {
-  // What the defaults prevent: the same scene and grid moved to x = 1.5 m, as docs/safety.md shows.
+TEST(CosineNeck, TheFilterKeepsContactsAwayWhereTheSectionBarrierAloneTouchesUnderEveryController) {
+  // The grid at x = 1.5 m with the exact u4 scaling, which touches without the filter (the next test):
+  // with it, no contact under any built-in controller.
+  for (const char* controller : {"flow_adaptive", "baseline", "decentralized"}) {
+    const State s = run_scene("scenes/cosine_neck.yaml",
+                              {std::string("controller.type=") + controller, "controller.u4_scaling=exact",
+                               "robots.placement.0.grid.origin=[1.5, -2.7]"});
+    EXPECT_EQ(s.contacts_robot_robot + s.contacts_robot_wall, 0) << controller;
+    EXPECT_EQ(breaches(s), 0) << controller;
+    EXPECT_GT(s.filter_totals.robot_steps, 0) << controller;
+    EXPECT_EQ(s.filter_totals.infeasible, 0) << controller;
+  }
+}
+
+TEST(CosineNeck, WithoutTheFilterExactScalingAndSectionKeepingRobotsTouch) {
+  // What the filter prevents: the same scene and grid moved to x = 1.5 m, as docs/safety.md shows.
   const State s = run_scene("scenes/cosine_neck.yaml", {"controller.u4_scaling=exact", "controller.tube_keeping=section",
-                                                        "robots.placement.0.grid.origin=[1.5, -2.7]"});
+                                                        "safety.filter=none", "robots.placement.0.grid.origin=[1.5, -2.7]"});
   EXPECT_GT(s.contacts_robot_wall, 100);
   EXPECT_GT(breaches(s), 0);
   EXPECT_LT(s.min_wall_distance, 0.5);
@@ -74,7 +101,8 @@ TEST(CosineNeck, ContactsOfARunThatTouchesAreCountedAlikeInEveryOutput) {
   const fs::path dir = test::temp_dir("touching");
   const test::CommandResult r = test::run_tubeswarm(
       "run " + test::source_path("scenes/cosine_neck.yaml") + " -q --set controller.u4_scaling=exact"
-      " --set controller.tube_keeping=section --set 'robots.placement.0.grid.origin=[1.5, -2.7]' --out " + dir.string());
+      " --set controller.tube_keeping=section --set safety.filter=none --set 'robots.placement.0.grid.origin=[1.5, -2.7]'"
+      " --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto summary = nlohmann::json::parse(test::read_file(dir / "summary.json"));
   const long rr = summary["contacts"]["robot_robot"], rw = summary["contacts"]["robot_wall"];
@@ -83,7 +111,7 @@ TEST(CosineNeck, ContactsOfARunThatTouchesAreCountedAlikeInEveryOutput) {
   // metrics.csv's last row: the cumulative counts.
   const std::string metrics = test::read_file(dir / "metrics.csv");
   const std::string last = metrics.substr(metrics.rfind('\n', metrics.size() - 2) + 1);
-  EXPECT_NE(last.find("," + std::to_string(rr) + "," + std::to_string(rw) + "\n"), std::string::npos) << last;
+  EXPECT_NE(last.find("," + std::to_string(rr) + "," + std::to_string(rw) + ","), std::string::npos) << last;
   // contacts.csv: one begin line per contact counted.
   std::istringstream contacts(test::read_file(dir / "contacts.csv"));
   std::string line;
@@ -114,20 +142,44 @@ TEST(CosineNeck, JitterBreaksTheSymmetryAndTheSwarmPassesSafely) {
   }
 }
 
+TEST(CosineNeck, TheFilterKeepsDoubleIntegratorsThatCanBrakeInTimeOffEachOtherAndTheWalls) {
+  // Inertial bodies (robot_model.cpp): the filter chooses among the velocities reachable in the step and keeps
+  // the braking distance of each closing speed. At 10 m/s^2 that is enough for no contact; without the filter
+  // the same swarm touches.
+  const std::vector<std::string> set = {"robots.model=double_integrator", "robots.max_acceleration=10",
+                                        "controller.u4_scaling=exact", "robots.placement.0.grid.origin=[1.5, -2.7]"};
+  const State with = run_scene("scenes/cosine_neck.yaml", set);
+  EXPECT_EQ(with.contacts_robot_robot + with.contacts_robot_wall, 0);
+  EXPECT_EQ(breaches(with), 0);
+  std::vector<std::string> off = set;
+  off.push_back("safety.filter=none");
+  const State without = run_scene("scenes/cosine_neck.yaml", off);
+  EXPECT_GT(without.contacts_robot_robot + without.contacts_robot_wall, 0);
+}
+
 // wide_10k's funnel (r from 70 m to 0.9 m over 60 m) with 110 robots that reach its walls within 40 s.
-std::vector<std::string> funnel(const std::string& keeping) {
-  return {"controller.tube_keeping=" + keeping, "simulation.duration=40",
+std::vector<std::string> funnel(const std::string& keeping, const std::string& filter = "none") {
+  return {"controller.tube_keeping=" + keeping, "safety.filter=" + filter, "simulation.duration=40",
           "robots.placement.0.grid={origin: [150, -6.5], rows: 11, columns: 10, spacing: 1.3}"};
 }
 
-TEST(Funnel, TheSectionBarrierLetsRobotsTouchItsSteepWalls) {
+TEST(Funnel, WithoutTheFilterTheSectionBarrierLetsRobotsTouchItsSteepWalls) {
   const State s = run_scene("scenes/wide_10k.yaml", funnel("section"));
   EXPECT_GT(s.contacts_robot_wall, 0);
   EXPECT_LT(s.min_wall_distance, 0.5);
   EXPECT_GE(s.min_section_wall_distance, 0.5) << "what the section barrier bounds, it keeps";
 }
 
-TEST(Funnel, TheEuclideanBarrierKeepsEveryRobotOffItsWalls) {
+TEST(Funnel, TheSafetyFilterKeepsTheSectionBarriersRobotsOffItsWalls) {
+  const State s = run_scene("scenes/wide_10k.yaml", funnel("section", "barrier_certificate"));
+  EXPECT_EQ(s.contacts_robot_wall, 0);
+  EXPECT_EQ(s.contacts_robot_robot, 0);
+  EXPECT_GE(s.min_wall_distance, 0.5);
+  EXPECT_EQ(breaches(s), 0);
+  EXPECT_GT(s.filter_totals.robot_steps, 0);
+}
+
+TEST(Funnel, TheEuclideanBarrierAloneKeepsEveryRobotOffItsWalls) {
   const State s = run_scene("scenes/wide_10k.yaml", funnel("euclidean"));
   EXPECT_EQ(s.contacts_robot_wall, 0);
   EXPECT_EQ(s.contacts_robot_robot, 0);

@@ -33,7 +33,11 @@ TEST(SceneLoader, ThePaperScenarioLoadsAsModelMdSectionSixDescribesIt) {
 
 TEST(SceneLoader, SafeDefaultsAndSafetyFieldsScaleWithTheRobots) {
   const Scene d = test::scene_from(test::straight_tube_yaml(20, 2, "    - positions: [[2, 0]]\n"));
-  EXPECT_EQ(d.controller.tube_keeping, TubeKeeping::Euclidean);
+  EXPECT_EQ(d.controller.tube_keeping, TubeKeeping::Section);  // the paper's u3 ...
+  EXPECT_EQ(d.safety.filter, SafetyFilter::BarrierCertificate);  // ... and the filter keeps d_w
+  EXPECT_DOUBLE_EQ(d.safety.barrier_rate, 50.0);
+  EXPECT_DOUBLE_EQ(d.safety.gamma(0.01), 0.5);
+  EXPECT_DOUBLE_EQ(d.safety.gamma(0.05), 1.0);  // at most 1
   EXPECT_EQ(d.controller.u4_scaling, U4Scaling::Capped);
   EXPECT_DOUBLE_EQ(d.controller.u4_cap, 0.7);
   EXPECT_DOUBLE_EQ(d.safety.margin, 0.05);       // r_s / 10
@@ -41,9 +45,10 @@ TEST(SceneLoader, SafeDefaultsAndSafetyFieldsScaleWithTheRobots) {
   EXPECT_DOUBLE_EQ(d.safety.stall_seconds, 5.0);
   const Scene s = test::scene_from(test::straight_tube_yaml(
       20, 2, "    - positions: [[2, 0]]\n",
-      "  safety_radius: 0.1\n  avoidance_radius: 0.3\ncontroller: {k1: 0.4, tube_keeping: section, u4_cap: 0.85}\n"
-      "safety: {stall_seconds: 2}\nrender: {labels: ids}\n"));
-  EXPECT_EQ(s.controller.tube_keeping, TubeKeeping::Section);
+      "  safety_radius: 0.1\n  avoidance_radius: 0.3\ncontroller: {k1: 0.4, tube_keeping: euclidean, u4_cap: 0.85}\n"
+      "safety: {stall_seconds: 2, filter: none}\nrender: {labels: ids}\n"));
+  EXPECT_EQ(s.controller.tube_keeping, TubeKeeping::Euclidean);
+  EXPECT_EQ(s.safety.filter, SafetyFilter::None);
   EXPECT_DOUBLE_EQ(s.controller.u4_cap, 0.85);
   EXPECT_DOUBLE_EQ(s.safety.margin, 0.01);
   EXPECT_DOUBLE_EQ(s.safety.stall_speed, 0.02);

@@ -48,7 +48,7 @@ int run_and_signal(const std::string& scene, const fs::path& out, int signo, std
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// Every line of metrics.csv is a whole row: the header's 9 fields, times increasing, none past t_reached.
+// Every line of metrics.csv is a whole row: the header's 13 fields, times increasing, none past t_reached.
 void expect_whole_rows(const fs::path& csv, double t_reached) {
   std::istringstream in(test::read_file(csv));
   std::string line;
@@ -57,7 +57,7 @@ void expect_whole_rows(const fs::path& csv, double t_reached) {
   double last = -1.0;
   int rows = 0;
   while (std::getline(in, line)) {
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 8) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 12) << line;
     const double t = std::stod(line.substr(0, line.find(',')));
     EXPECT_GT(t, last);
     EXPECT_LE(t, t_reached + 1e-9);

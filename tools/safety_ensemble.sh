@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The u4 scalings and tube keeping barriers against Box2D's contacts (docs/safety.md), two tables:
+# The u4 scalings and tube keeping barriers alone (safety.filter: none) against Box2D's contacts (docs/safety.md), two tables:
 #  1. scenes/cosine_neck.yaml's symmetric 5 x 5 grid with its first column at x = 0.8 .. 3 m (6 runs each);
 #  2. SEEDS random placements of 25 robots over l in [1, 8] m of scenes/cosine_neck.yaml and of the paper scene.
 # Each row: runs with any contact, contacts begun (robot-robot / robot-wall), envelope breaches, the smallest
@@ -17,7 +17,8 @@ combos=("baseline section" "exact section" "steps section" "capped section" "bas
 # Runs one combination over the placements given as --set values; prints its table row.
 row() {
   local scene=$1 scaling=$2 keeping=$3; shift 3
-  local args=(--set controller.tube_keeping="$keeping") n=0
+  # The controller's own barriers, without the safety filter (tools/safety_table.sh measures the filter).
+  local args=(--set controller.tube_keeping="$keeping" --set safety.filter=none) n=0
   if [ "$scaling" = baseline ]; then args+=(--set controller.type=baseline)
   else args+=(--set controller.type=flow_adaptive --set controller.u4_scaling="$scaling"); fi
   for placement in "$@"; do

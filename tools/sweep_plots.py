@@ -34,6 +34,9 @@ METRICS = [
     ("min_robot_distance", "minimum robot distance [m]"),
     ("min_wall_distance", "minimum wall distance [m]"),
     ("density_error", "final density L2 error"),
+    ("time_to_50", "time to 50 % exited [s], runs that reached it"),
+    ("makespan", "makespan [s], runs that emptied the tube"),
+    ("exit_rate", "exit rate over the run [robots/s]"),
     ("p_contact", "P(any contact)"),
 ]
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <numbers>
 #include <stdexcept>
 
 #include "density.hpp"
@@ -32,6 +33,8 @@ constexpr Colour kExit{0.8f, 0.16f, 0.26f};
 constexpr Colour kRobot{0.21f, 0.83f, 0.56f};
 constexpr Colour kRobotOutline{0.03f, 0.22f, 0.16f};
 constexpr Colour kTouching{1.0f, 0.17f, 0.17f};
+constexpr Colour kFilterRing{0.85f, 0.1f, 0.85f};  // the safety filter replaced this robot's command this step
+constexpr int kRingSegments = 24;
 constexpr Colour kBreaching{1.0f, 0.62f, 0.0f};  // inside the controller's envelope, not touching in Box2D
 constexpr Colour kArrowOnField{0.97f, 0.97f, 0.97f};
 constexpr Colour kArrowOnPlain{0.1f, 0.1f, 0.12f};
@@ -104,6 +107,14 @@ struct FrameRenderer::Batch {
   }
   void rect(double x0, double y0, double x1, double y1, const Colour& k) {
     quad({x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, k);
+  }
+  // A ring of `segments` quads between radius - width / 2 and radius + width / 2 around c.
+  void ring(const Vec2& c, double radius, double width, const Colour& k, int segments) {
+    const double inner = radius - 0.5 * width, outer = radius + 0.5 * width, step = 2.0 * std::numbers::pi / segments;
+    for (int s = 0; s < segments; ++s) {
+      const Vec2 a(std::cos(s * step), std::sin(s * step)), b(std::cos((s + 1) * step), std::sin((s + 1) * step));
+      quad(c + inner * a, c + outer * a, c + outer * b, c + inner * b, k);
+    }
   }
 };
 
@@ -528,6 +539,8 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
       fill = estimate_fill_[static_cast<size_t>(std::lround(at * (estimate_fill_.size() - 1)))];
     }
     std::memcpy(&g.instances[k * kInstanceStride + 2 * sizeof(float)], fill.data(), 4);
+    if (static_cast<size_t>(i) < state.filtered.size() && state.filtered[i])  // a ring just outside the body
+      over.ring(c, body + 2.0 * kArrowWidth * px, kArrowWidth * px, kFilterRing, kRingSegments);
     if (!r.velocity_arrows) continue;
     // Length proportional to speed: 2 r_s at v_max.
     const Vec2 v = state.vel.col(i);

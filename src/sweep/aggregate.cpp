@@ -1,5 +1,6 @@
 #include "sweep/aggregate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -70,8 +71,28 @@ double field(const nlohmann::json& j, const char* key) {
 std::vector<double> run_metrics(const nlohmann::json& s) {
   const nlohmann::json& times = s.value("exit_times", nlohmann::json::array());
   const double first = times.is_array() && !times.empty() && times[0].is_number() ? times[0].get<double>() : kNaN;
-  return {field(s, "exited"), first, field(s, "amd_mean"), field(s, "min_robot_distance"),
-          field(s, "min_wall_distance"), field(s, "density_l2_error_final")};
+  const nlohmann::json& t = s.value("throughput", nlohmann::json::object());
+  // A time not reached is NaN: left out of its mean, counted by the makespan median as later than any.
+  return {field(s, "exited"),          first,
+          field(s, "amd_mean"),        field(s, "min_robot_distance"),
+          field(s, "min_wall_distance"), field(s, "density_l2_error_final"),
+          field(t, "time_to_50"),      field(t, "time_to_90"),
+          field(t, "makespan"),        field(t, "mean_exit_time"),
+          field(t, "exit_rate_mean")};
+}
+
+constexpr size_t kTimeTo50 = 6, kTimeTo90 = 7, kMakespan = 8;  // their places in point_metrics()
+
+// The median with the runs that never reached the value counted as later than every run that did: NaN
+// when half or more never reached it.
+double median_reached(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  for (double& x : v)
+    if (std::isnan(x)) x = std::numeric_limits<double>::infinity();
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  const double m = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return std::isfinite(m) ? m : kNaN;
 }
 
 long contacts(const nlohmann::json& s) {
@@ -101,6 +122,11 @@ const std::vector<PointMetric>& point_metrics() {
       {"min_robot_distance", "minimum robot distance [m]"},
       {"min_wall_distance", "minimum wall distance [m]"},
       {"density_error", "final density L2 error"},
+      {"time_to_50", "time to 50 % exited [s]"},
+      {"time_to_90", "time to 90 % exited [s]"},
+      {"makespan", "time to 100 % exited (makespan) [s]"},
+      {"mean_exit_time", "mean exit time [s]"},
+      {"exit_rate", "exit rate over the run [robots/s]"},
   };
   return metrics;
 }
@@ -148,7 +174,8 @@ SweepTables sweep_tables(const std::string& dir, const SweepSpec& spec, const Sw
   points << ",runs,done,failed";
   for (const PointMetric& m : point_metrics())
     for (const char* part : {"_n", "_mean", "_sd", "_ci95_lo", "_ci95_hi"}) points << "," << m.name << part;
-  points << ",contact_runs,p_contact,p_contact_ci95_lo,p_contact_ci95_hi\n";
+  points << ",contact_runs,p_contact,p_contact_ci95_lo,p_contact_ci95_hi,time_to_50_median,time_to_90_median,"
+            "makespan_reached,makespan_median\n";
   for (const SweepPoint& p : plan.points) {
     long planned = 0, done = 0, failed = 0, touched = 0;
     std::vector<std::vector<double>> values(point_metrics().size());
@@ -181,7 +208,12 @@ SweepTables sweep_tables(const std::string& dir, const SweepSpec& spec, const Sw
       points << "," << s.n << "," << number(s.mean) << "," << number(s.sd) << "," << number(s.lo) << "," << number(s.hi);
     }
     const Proportion& c = stats.contact;
-    points << "," << touched << "," << number(c.p) << "," << number(c.lo) << "," << number(c.hi) << "\n";
+    stats.time_to_50_median = median_reached(values[kTimeTo50]);
+    stats.time_to_90_median = median_reached(values[kTimeTo90]);
+    stats.makespan_median = median_reached(values[kMakespan]);
+    points << "," << touched << "," << number(c.p) << "," << number(c.lo) << "," << number(c.hi) << ","
+           << number(stats.time_to_50_median) << "," << number(stats.time_to_90_median) << ","
+           << stats.metrics[kMakespan].n << "," << number(stats.makespan_median) << "\n";
     tables.points.push_back(std::move(stats));
   }
   tables.points_csv = points.str();
@@ -207,7 +239,8 @@ std::string sweep_report(const SweepSpec& spec, const SweepPlan& plan, const std
     md << ".\n\n";
   }
   md << "Made by `" << command << "`. Each cell is the mean over the point's done runs with its 95 % interval "
-     << "(Student's t); P(contact) is the share of runs with any robot-robot or robot-wall contact, with Wilson's "
+     << "(Student's t), but the times to 50 % and 100 % exited: their medians, with the runs that never reached "
+     << "them counted as later than all (- when half or more never did); P(contact) is the share of runs with any robot-robot or robot-wall contact, with Wilson's "
      << "95 % interval. All figures: `points.csv`; every run: `runs.csv`.\n\n";
 
   auto fixed = [](double v, int digits) {
@@ -224,14 +257,16 @@ std::string sweep_report(const SweepSpec& spec, const SweepPlan& plan, const std
   const std::vector<std::string> parameters = spec.parameters();
   md << "| point |";
   for (const std::string& p : parameters) md << " " << p << " |";
-  md << " done | exits | AMD mean | min robot distance [m] | min wall distance [m] | density error | P(contact) |\n|---|";
+  md << " done | exits | time to 50 %, median [s] | makespan, median [s] | AMD mean | min robot distance [m] | min wall distance [m] | density error | P(contact) |\n|---|";
   for (size_t k = 0; k < parameters.size(); ++k) md << "---|";
-  md << "---|---|---|---|---|---|---|\n";
+  md << "---|---|---|---|---|---|---|---|---|\n";
   for (size_t k = 0; k < plan.points.size(); ++k) {
     const PointStats& s = tables.points[k];
     md << "| " << plan.points[k].id << " |";
     for (const std::string& v : point_values(spec, plan.points[k])) md << " " << (v.empty() ? "(scene)" : v) << " |";
-    md << " " << s.done << "/" << s.runs << " | " << cell(s.metrics[0], 2) << " | " << cell(s.metrics[2], 3) << " | "
+    md << " " << s.done << "/" << s.runs << " | " << cell(s.metrics[0], 2) << " | " << fixed(s.time_to_50_median, 2)
+       << " (" << s.metrics[kTimeTo50].n << " reached) | " << fixed(s.makespan_median, 2) << " ("
+       << s.metrics[kMakespan].n << " reached) | " << cell(s.metrics[2], 3) << " | "
        << cell(s.metrics[3], 3) << " | " << cell(s.metrics[4], 3) << " | " << cell(s.metrics[5], 4) << " | "
        << fixed(s.contact.p, 2);
     if (!std::isnan(s.contact.lo)) md << " [" << fixed(s.contact.lo, 2) << ", " << fixed(s.contact.hi, 2) << "]";

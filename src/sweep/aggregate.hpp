@@ -29,6 +29,8 @@ struct PointStats {
   long runs = 0, done = 0, failed = 0;
   std::vector<SampleSummary> metrics;  // in point_metrics() order
   Proportion contact;                  // runs with any contact, of the done ones
+  // [s] medians, the runs that never reached the time counted as later than all; NaN if half never did
+  double time_to_50_median = 0.0, time_to_90_median = 0.0, makespan_median = 0.0;
 };
 
 struct SweepTables {

@@ -1,0 +1,8 @@
+# Makespans on ../../paper_narrow.yaml: the run goes on until the tube is empty (at most 120 s), with the safety
+# filter and without it, 20 jittered repetitions a point (docs/safety.md).
+scene: ../../paper_narrow.yaml
+set: {simulation.duration: 120, simulation.until: all_exited}
+grid:
+  safety.filter: [barrier_certificate, none]
+repetitions: 20
+seed: 1
