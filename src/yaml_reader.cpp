@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cctype>
 #include <cmath>
 #include <cerrno>
 #include <cstdio>
@@ -309,11 +310,25 @@ size_t first_invalid_utf8(const std::string& text) {
 bool is_utf8(const std::string& text) { return first_invalid_utf8(text) == std::string::npos; }
 
 std::string printable(const std::string& text) {
+  // Control characters too: a newline in a quoted name would end the message's one line (or forge another).
+  auto escaped = [](const std::string& valid) {
+    std::string out;
+    for (char c : valid) {
+      if (!std::iscntrl(static_cast<unsigned char>(c))) {
+        out += c;
+        continue;
+      }
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned char>(c));
+      out += hex;
+    }
+    return out;
+  };
   std::string out;
   for (size_t k = 0; k < text.size();) {
     const size_t bad = first_invalid_utf8(text.substr(k));
-    if (bad == std::string::npos) return out + text.substr(k);
-    out += text.substr(k, bad);
+    if (bad == std::string::npos) return out + escaped(text.substr(k));
+    out += escaped(text.substr(k, bad));
     char hex[8];
     std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned char>(text[k + bad]));
     out += hex;

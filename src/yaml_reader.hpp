@@ -102,7 +102,7 @@ void check_yaml_text(const std::string& text, const std::string& file);
 
 // Whether `text` is valid UTF-8 (file names and command-line text are checked before they reach outputs).
 bool is_utf8(const std::string& text);
-// `text` with each byte that is not valid UTF-8 shown as \xNN, for messages.
+// `text` with each byte that is not valid UTF-8, and each control character, shown as \xNN, for messages.
 std::string printable(const std::string& text);
 
 // Replaces the field at `path` (dot-separated, list indices as numbers) with the YAML `value`.

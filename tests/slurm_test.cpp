@@ -77,6 +77,20 @@ TEST_F(Slurm, ATaskKilledWithScancelIsReportedAndAResumedSweepCompletesIt) {
   fs::remove_all(dir);
 }
 
+TEST_F(Slurm, AFolderWithSpacesAndQuotesAndAnOptionWithSpacesGoThroughTheRealSbatch) {
+  // What broke sbatch when the folder and the options were lines of the script: now arguments of sbatch.
+  const auto dir = test::temp_dir("slurm_hostile");
+  const std::string spec = test::small_spec(dir);
+  const fs::path out = dir / "a folder with 'quotes' and spaces";
+  const auto r = run_tubeswarm("sweep '" + spec + "' --out \"" + out.string() +
+                               "\" --executor slurm --runs-per-task 12 --slurm-opt 'comment=x --array=0-9 --output=/tmp/x'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("runs in 1 array tasks"), std::string::npos) << r.output;  // not 10: nothing smuggled
+  EXPECT_TRUE(fs::exists(out / "points.csv"));
+  EXPECT_FALSE(fs::exists("/tmp/x"));
+  fs::remove_all(dir);
+}
+
 TEST_F(Slurm, BatchRendersEachSceneInAnArrayTaskOfItsOwn) {
   const auto dir = test::temp_dir("slurm_batch");
   const auto r = run_tubeswarm("batch " + test::source_path("scenes/paper_narrow.yaml") + " " +

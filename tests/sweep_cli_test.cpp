@@ -167,14 +167,46 @@ TEST(SweepCommand, DryRunPrintsTheManifestAndTheSlurmScriptAndRunsNothing) {
                                      "--slurm-opt time=00:10:00 --slurm-opt cpus-per-task=2"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("\"p003-r02\""), std::string::npos);
-  EXPECT_NE(r.output.find("#SBATCH --array=0-2\n"), std::string::npos) << r.output;  // 12 runs, 5 a task
-  EXPECT_NE(r.output.find("#SBATCH --partition=short\n"), std::string::npos);
-  EXPECT_NE(r.output.find("#SBATCH --time=00:10:00\n"), std::string::npos);
-  EXPECT_NE(r.output.find("#SBATCH --cpus-per-task=2\n"), std::string::npos);  // given: not the default's
-  EXPECT_EQ(r.output.find("#SBATCH --cpus-per-task=1\n"), std::string::npos);
-  EXPECT_NE(r.output.find("#SBATCH --ntasks=1\n"), std::string::npos);
+  // The options go on sbatch's command line, one argument each; the script holds none of them.
+  EXPECT_NE(r.output.find("# 'sbatch' '--parsable' '--array=0-2' "), std::string::npos) << r.output;  // 12 runs, 5 a task
+  EXPECT_NE(r.output.find(" '--partition=short'"), std::string::npos);
+  EXPECT_NE(r.output.find(" '--time=00:10:00'"), std::string::npos);
+  EXPECT_NE(r.output.find(" '--cpus-per-task=2'"), std::string::npos);  // given: not the default's
+  EXPECT_EQ(r.output.find("'--cpus-per-task=1'"), std::string::npos);
+  EXPECT_NE(r.output.find(" '--ntasks=1'"), std::string::npos);
+  EXPECT_EQ(r.output.find("#SBATCH"), std::string::npos);
   EXPECT_NE(r.output.find(" sweep-task "), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(SweepCommand, HostileSlurmTextIsRefusedOrStaysOneQuotedArgument) {
+  const auto dir = test::temp_dir("sweep_hostile");
+  const std::string spec = test::small_spec(dir);
+  // A newline in an option or in the folder would be a line of the job script: refused, nothing written,
+  // for sweeps and batches alike.
+  for (const std::string& args :
+       {sweep(spec, dir / "out", "--executor slurm --dry-run --slurm-opt \"$(printf 'job-name=x\\ntouch PWNED')\""),
+        "sweep '" + spec + "' --executor slurm --dry-run --out \"$(printf '" + (dir / "out").string() +
+            "\\ntouch PWNED\\n#')\"",
+        sweep(spec, dir / "out", "--executor slurm --dry-run --slurm-opt output=/tmp/elsewhere"),
+        sweep(spec, dir / "o%j", "--executor slurm --dry-run"),
+        "batch " + test::source_path("scenes/paper_narrow.yaml") + " --executor slurm --out '" + (dir / "out").string() +
+            "' --slurm-opt \"$(printf 'job-name=x\\ntouch PWNED')\""}) {
+    const auto r = test::run_tubeswarm_in(dir.string(), args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("command line (--"), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_FALSE(fs::exists(dir / "PWNED"));
+  // Spaces and options inside a value stay one argument of sbatch: no option is smuggled through.
+  const auto smuggle = run_tubeswarm(sweep(spec, dir / "with space", "--executor slurm --dry-run --runs-per-task 12 "
+                                                                      "--slurm-opt 'comment=x --array=0-9 --output=/tmp/x'"));
+  EXPECT_EQ(smuggle.status, 0) << smuggle.output;
+  EXPECT_NE(smuggle.output.find(" '--comment=x --array=0-9 --output=/tmp/x'"), std::string::npos) << smuggle.output;
+  EXPECT_NE(smuggle.output.find(" '--array=0-0' "), std::string::npos) << smuggle.output;
+  EXPECT_NE(smuggle.output.find("with space/slurm/task-%A_%a.out'"), std::string::npos) << smuggle.output;
   fs::remove_all(dir);
 }
 

@@ -271,6 +271,7 @@ int run_batch_on_slurm(const BatchOptions& o, std::vector<Job>& all) {
 }  // namespace
 
 int run_batch(const BatchOptions& o) {
+  refuse_slurm_options(o.slurm_options, o.executor == "slurm" ? fs::absolute(o.out_dir).string() : "");
   const OutputFolder folder(o.out_dir, 0.0);  // one batch at a time in a folder
   const int cores = std::max(1u, std::thread::hardware_concurrency());
   const int jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, static_cast<int>(o.scenes.size()));

@@ -45,6 +45,9 @@ std::vector<std::string> scene_folder_names(const std::vector<std::string>& scen
 // table; returns the exit status (0 all succeeded, kBatchFailed if any failed).
 int run_batch(const BatchOptions& options);
 
+// Throws the located command-line error of check_slurm_options (sweep/executor.hpp), if there is one.
+void refuse_slurm_options(const std::vector<std::string>& options, const std::string& dir);
+
 struct SweepOptions {
   std::string spec, out_dir;
   std::string executor = "local";         // local or slurm

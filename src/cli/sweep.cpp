@@ -249,26 +249,16 @@ std::string command_line(const SweepOptions& o) {
   return c;
 }
 
-// SLURM_OPT KEY=VALUE: a long sbatch option and its value, on one line.
-void check_slurm_options(const std::vector<std::string>& options) {
-  for (const std::string& kv : options) {
-    const size_t eq = kv.find('=');
-    const std::string key = kv.substr(0, eq);
-    const bool ok = !key.empty() && key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") == std::string::npos &&
-                    kv.find_first_of("\n\r") == std::string::npos &&
-                    key != "array" && key != "output" && key != "error";
-    if (!ok)
-      throw SceneError("command line (--slurm-opt " + printable(kv) + ")", "",
-                       "expected KEY=VALUE for one of sbatch's long options, such as partition=short, time=00:30:00, "
-                       "account=lab or mem=2G (array, output and error are the sweep's own)");
-  }
-}
-
 }  // namespace
+
+void refuse_slurm_options(const std::vector<std::string>& options, const std::string& dir) {
+  if (const auto problem = check_slurm_options(options, dir))
+    throw SceneError("command line (" + problem->flag + " " + printable(problem->value) + ")", "", problem->expected);
+}
 
 int run_sweep(SweepOptions o) {
   const SweepSpec spec = load_sweep_spec(o.spec);
-  check_slurm_options(o.slurm_options);
+  refuse_slurm_options(o.slurm_options, o.executor == "slurm" ? fs::absolute(o.out_dir).string() : "");
   if (o.executor == "slurm" && !o.dry_run)
     for (const char* program : {"sbatch", "squeue", "scancel"})
       if (!find_program(program))

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,7 @@ struct ExecutorOptions {
   int retry = 0;                // a failed job runs again up to this many times
   long runs_per_task = 0;       // slurm: jobs per array task; 0: about kTaskSeconds' worth
   double seconds_per_job = 0.0; // slurm: the estimate that sizes tasks
-  std::vector<std::string> slurm_options;  // KEY=VALUE, each an #SBATCH --KEY=VALUE line
+  std::vector<std::string> slurm_options;  // KEY=VALUE, each one --KEY=VALUE argument of sbatch
   bool dry_run = false;         // slurm: print the script, submit nothing
   double poll_seconds = 2.0;    // slurm: between looks at squeue
 };
@@ -44,6 +45,15 @@ struct ExecutionReport {
 
 // Runs `jobs` (the ones not done yet) and returns when each has ended for good or a stop signal came.
 ExecutionReport run_local(const std::vector<Job>& jobs, const ExecutorOptions& options, JobProgress& progress);
+// What is wrong with a Slurm request: the flag, its value as given, and what is expected.
+struct SlurmRequestProblem {
+  std::string flag, value, expected;
+};
+// Nothing if every --slurm-opt is KEY=VALUE of a long sbatch option tubeswarm leaves to the user, with no
+// control character, and `dir` can stand in sbatch's --output; else the first problem (the one check, for
+// sweeps and batches alike, before anything is written).
+std::optional<SlurmRequestProblem> check_slurm_options(const std::vector<std::string>& options, const std::string& dir);
+
 ExecutionReport run_slurm(const std::vector<Job>& jobs, const ExecutorOptions& options, JobProgress& progress);
 
 // A Slurm array task: the jobs of task `task` of submission `submission` in DIR, one after another

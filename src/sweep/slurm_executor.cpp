@@ -130,28 +130,60 @@ int next_submission(const std::string& dir) {
   return n;
 }
 
+// The job script: fixed text and the task's command, each word of it shell-quoted. Nothing the user wrote
+// stands on a line of its own: the sbatch options, the folder among them, go on sbatch's command line
+// (sbatch_arguments), one argument each, where no newline or space in them can start another option.
 std::string sbatch_script(const ExecutorOptions& o, int submission, size_t tasks) {
   std::ostringstream s;
   s << "#!/bin/bash\n"
-    << "# tubeswarm: submission " << submission << " of the sweep in " << o.dir << " (" << tasks << " array tasks;\n"
-    << "# task K runs the jobs listed under tasks[K] in slurm/submission-" << submission << ".json, one after another).\n"
-    << "#SBATCH --array=0-" << tasks - 1 << "\n"
-    << "#SBATCH --output=" << o.dir << "/slurm/task-%A_%a.out\n";
-  // The defaults, unless --slurm-opt gives them.
+    << "# tubeswarm: submission " << submission << " of a sweep (" << tasks << " array tasks; its sbatch options are\n"
+    << "# on sbatch's command line). Task K runs the jobs listed under tasks[K] in slurm/submission-" << submission
+    << ".json, one after another.\n"
+    << "exec " << shell_quoted(o.exe) << " sweep-task " << shell_quoted(o.dir) << " " << submission
+    << " \"$SLURM_ARRAY_TASK_ID\"\n";
+  return s.str();
+}
+
+// sbatch's command line for the script: the array, the task logs, the defaults unless --slurm-opt gives them,
+// then every --slurm-opt as one --KEY=VALUE argument (check_slurm_options has checked them).
+std::vector<std::string> sbatch_arguments(const ExecutorOptions& o, size_t tasks, const std::string& script_path) {
+  std::vector<std::string> a = {"sbatch", "--parsable", "--array=0-" + std::to_string(tasks - 1),
+                                "--output=" + o.dir + "/slurm/task-%A_%a.out"};
   for (const char* line : {"job-name=tubeswarm", "ntasks=1", "cpus-per-task=1"}) {
     const std::string key = std::string(line).substr(0, std::string(line).find('='));
     bool given = false;
     for (const std::string& kv : o.slurm_options) given = given || kv.substr(0, kv.find('=')) == key;
-    if (!given) s << "#SBATCH --" << line << "\n";
+    if (!given) a.push_back(std::string("--") + line);
   }
-  for (const std::string& kv : o.slurm_options) {
-    const size_t eq = kv.find('=');
-    s << "#SBATCH --" << kv.substr(0, eq) << (eq == std::string::npos ? "" : "=" + kv.substr(eq + 1)) << "\n";
-  }
-  s << "exec " << shell_quoted(o.exe) << " sweep-task " << shell_quoted(o.dir) << " " << submission
-    << " \"$SLURM_ARRAY_TASK_ID\"\n";
-  return s.str();
+  for (const std::string& kv : o.slurm_options) a.push_back("--" + kv);
+  a.push_back(script_path);
+  return a;
 }
+
+}  // namespace
+
+std::optional<SlurmRequestProblem> check_slurm_options(const std::vector<std::string>& options, const std::string& dir) {
+  for (const std::string& kv : options) {
+    const size_t eq = kv.find('=');
+    const std::string key = kv.substr(0, eq);
+    const bool ok = !key.empty() && key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") == std::string::npos &&
+                    key.front() != '-' && key != "array" && key != "output" && key != "error" && key != "parsable" &&
+                    key != "wrap" && std::none_of(kv.begin(), kv.end(), [](char c) { return std::iscntrl(static_cast<unsigned char>(c)); });
+    if (!ok)
+      return SlurmRequestProblem{"--slurm-opt", kv,
+                                 "expected KEY=VALUE for one of sbatch's long options, such as partition=short, "
+                                 "time=00:30:00, account=lab or mem=2G, with no control character (array, output, "
+                                 "error, parsable and wrap are tubeswarm's own)"};
+  }
+  // The folder is a file name pattern on sbatch's --output: % would start one of its patterns.
+  if (std::any_of(dir.begin(), dir.end(), [](char c) { return std::iscntrl(static_cast<unsigned char>(c)) || c == '%'; }))
+    return SlurmRequestProblem{"--out", dir,
+                               "expected a folder name without control characters or % for --executor slurm (sbatch "
+                               "reads % in its --output file names as a pattern)"};
+  return std::nullopt;
+}
+
+namespace {
 
 // squeue's view of an array: each task's state, by task number (none for a task Slurm has forgotten, long
 // ended); nullopt if squeue failed for another reason than not knowing the job (the error in `error`).
@@ -193,9 +225,13 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
 
     const int submission = o.dry_run ? 0 : next_submission(o.dir);
     const std::string script = sbatch_script(o, submission, tasks.size());
+    const std::string script_path = o.dir + "/slurm/submission-" + std::to_string(submission) + ".sbatch";
+    const std::vector<std::string> sbatch = sbatch_arguments(o, tasks.size(), script_path);
     if (o.dry_run) {
       std::cout << "# " << jobs.size() << " runs in " << tasks.size() << " array tasks of at most " << per_task
-                << " (not submitted: --dry-run)\n" << script;
+                << " (not submitted: --dry-run)\n#";
+      for (const std::string& a : sbatch) std::cout << " " << shell_quoted(a);
+      std::cout << "\n" << script;
       report.not_run = jobs.size();
       return report;
     }
@@ -207,11 +243,10 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
     }
     fs::create_directories(o.dir + "/slurm");
     write_atomically(submission_file(o.dir, submission), description.dump(1) + "\n");
-    const std::string script_path = o.dir + "/slurm/submission-" + std::to_string(submission) + ".sbatch";
     write_atomically(script_path, script);
     for (const Job& j : jobs) clear_status(o.dir, j.id);
 
-    const CommandResult submitted = run_command({"sbatch", "--parsable", script_path});
+    const CommandResult submitted = run_command(sbatch);
     if (!submitted.ok)
       throw std::runtime_error("sbatch refused " + script_path + ": " + trimmed(submitted.err.empty() ? submitted.out : submitted.err));
     const std::string job_id = trimmed(submitted.out.substr(0, submitted.out.find(';')));  // "ID;cluster" on federations
