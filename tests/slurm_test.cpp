@@ -1,6 +1,7 @@
 // `tubeswarm sweep --executor slurm` on a real single-node Slurm cluster (Debian's slurm-wlm and munge),
 // which CTest starts before these tests and stops after them (tools/slurm_cluster.sh, tests/CMakeLists.txt).
 // If the daemons could not start, these tests do not run and CTest fails with the daemons' logs.
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -88,6 +89,10 @@ TEST_F(Slurm, AFolderWithSpacesAndQuotesAndAnOptionWithSpacesGoThroughTheRealSba
   EXPECT_NE(r.output.find("runs in 1 array tasks"), std::string::npos) << r.output;  // not 10: nothing smuggled
   EXPECT_TRUE(fs::exists(out / "points.csv"));
   EXPECT_FALSE(fs::exists("/tmp/x"));
+  // The submission records sbatch's command line, the option whole among its arguments.
+  const auto submission = nlohmann::json::parse(read_file(out / "slurm/submission-0.json"));
+  const auto args = submission.at("sbatch").get<std::vector<std::string>>();
+  EXPECT_NE(std::find(args.begin(), args.end(), "--comment=x --array=0-9 --output=/tmp/x"), args.end());
   fs::remove_all(dir);
 }
 

@@ -235,7 +235,8 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
       report.not_run = jobs.size();
       return report;
     }
-    nlohmann::json description = {{"submission", submission}, {"tasks", nlohmann::json::array()}};
+    // The command line too: the script alone no longer holds the options a resubmission by hand needs.
+    nlohmann::json description = {{"submission", submission}, {"sbatch", sbatch}, {"tasks", nlohmann::json::array()}};
     for (const auto& t : tasks) {
       nlohmann::json list = nlohmann::json::array();
       for (const Job& j : t) list.push_back(job_json(j));
