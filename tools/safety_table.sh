@@ -7,7 +7,7 @@
 #     filter on / off x section / euclidean x flow_adaptive / baseline, the makespans (until all exited,
 #     at most 120 s) and the barrier rate.
 # Usage: tools/safety_table.sh [--wide] [OUT] (default OUT: out/safety_table); needs build/tubeswarm. The
-# tables go to standard output; about 3 minutes on 2 cores without --wide. Python: /usr/bin/python3.
+# tables go to standard output; 77 s on 2 cores without --wide (measured with time). Python: /usr/bin/python3.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 wide=0
