@@ -58,6 +58,7 @@ add_library(tubeswarm_core SHARED
   src/curve.cpp
   src/density.cpp
   src/expression.cpp
+  src/file_system.cpp
   src/interrupt.cpp
   src/metrics.cpp
   src/metrics_rows.cpp
@@ -165,6 +166,10 @@ if(TUBESWARM_FUZZ)
   add_executable(scene_fuzzer tools/fuzz/scene_fuzzer.cpp)
   target_link_libraries(scene_fuzzer PRIVATE tubeswarm_core)
   target_link_options(scene_fuzzer PRIVATE -fsanitize=fuzzer)
+  add_executable(sweep_spec_fuzzer tools/fuzz/sweep_spec_fuzzer.cpp)
+  target_link_libraries(sweep_spec_fuzzer PRIVATE tubeswarm_sweep)
+  target_link_options(sweep_spec_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(sweep_spec_fuzzer PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 if(TUBESWARM_BUILD_TESTS)

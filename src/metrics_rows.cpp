@@ -66,8 +66,10 @@ MetricsRow metrics_row(const Scene& scene, State& state) {
   const OccupiedRegion region = occupied_region(scene.tube, state.scratch_l);
   const double h = scene.controller.h;
   state.density_grid.build(state.pos, state.active, 0.5 * kErrorCutoff * h);
+  // Undefined with the tube empty (no rho_d to compare with), as AMD is: NaN, never a 0 that averages in.
   row.density_l2_error =
-      density_l2_error(scene.tube, region, state.active, h, state.density_grid, state.threads, state.scratch_error);
+      n == 0 ? NAN
+             : density_l2_error(scene.tube, region, state.active, h, state.density_grid, state.threads, state.scratch_error);
   row.contacts_robot_robot = state.contacts_robot_robot;
   row.contacts_robot_wall = state.contacts_robot_wall;
   const double window = scene.output.exit_rate_window, from = state.time - window;

@@ -17,6 +17,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "controllers/plugin.hpp"
+#include "file_system.hpp"
+
 namespace tubeswarm {
 
 namespace fs = std::filesystem;
@@ -150,8 +153,9 @@ nlohmann::ordered_json filter_json(const Scene& scene, const State& state) {
 }  // namespace
 
 void write_atomically(const std::string& path, const std::string& content) {
+  check_file_target(path, "the output file");
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  FILE* f = std::fopen(tmp.c_str(), "wb");
+  FILE* f = create_new_stream(tmp);
   if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
   const bool closed = std::fclose(f) == 0;
@@ -163,6 +167,8 @@ void write_atomically(const std::string& path, const std::string& content) {
 }
 
 void prepare_output_dir(const std::string& dir) {
+  if (dir.empty()) throw std::runtime_error("the output folder is an empty path: expected a folder, such as out/run");
+  check_folder_target(dir, "the output folder");
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw std::runtime_error("the output folder " + dir + " is a file, not a folder");
@@ -170,9 +176,9 @@ void prepare_output_dir(const std::string& dir) {
   if (ec) throw std::runtime_error("cannot create the output folder " + dir + ": " + ec.message());
   // Probe by writing, before any work: access() says yes to root even where nothing can be written.
   const std::string probe = (fs::path(dir) / ".tubeswarm-write-probe").string();
-  FILE* f = std::fopen(probe.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write into the output folder " + dir + ": " + std::strerror(errno));
-  std::fclose(f);
+  const int fd = create_new_file(probe);
+  if (fd < 0) throw std::runtime_error("cannot write into the output folder " + dir + ": " + std::strerror(errno));
+  ::close(fd);
   std::remove(probe.c_str());
 }
 
@@ -183,8 +189,14 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["source"] = scene.source;
   j["controller"] = to_string(scene.controller.type);
   j["tube_keeping"] = to_string(scene.controller.tube_keeping);
-  j["u4_scaling"] = to_string(scene.controller.u4_scaling);
-  if (scene.controller.u4_scaling == U4Scaling::Capped) j["u4_cap"] = scene.controller.u4_cap;
+  if (scene.controller.type == ControllerType::Plugin)
+    j["plugin"] = {{"path", scene.controller.plugin_path},
+                   {"name", scene.controller.plugin ? std::string(scene.controller.plugin->entry().name) : ""}};
+  // u4's scaling where the controller reads it (the baseline and a plugin do not)
+  if (scene.controller.type == ControllerType::FlowAdaptive || scene.controller.type == ControllerType::Decentralized) {
+    j["u4_scaling"] = to_string(scene.controller.u4_scaling);
+    if (scene.controller.u4_scaling == U4Scaling::Capped) j["u4_cap"] = scene.controller.u4_cap;
+  }
   j["duration"] = scene.simulation.duration;
   j["t_reached"] = state.time;
   j["dt"] = scene.simulation.dt;
@@ -204,9 +216,13 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["exit_times"] = exits;
   j["throughput"] = throughput_json(scene, state, times);
   j["safety_filter"] = filter_json(scene, state);
+  j["commands_held_to_v_max"] = state.commands_held;  // robot-steps: a controller (a plugin's) asked for more
   j["min_robot_distance"] = finite_or_null(state.min_robot_distance);
   j["min_wall_distance"] = finite_or_null(state.min_wall_distance);
   j["min_section_wall_distance"] = finite_or_null(state.min_section_wall_distance);
+  j["after_start"] = {{"min_robot_distance", finite_or_null(state.minima_after_start.robot)},  // t > 0 only
+                      {"min_wall_distance", finite_or_null(state.minima_after_start.wall)},
+                      {"min_section_wall_distance", finite_or_null(state.minima_after_start.section_wall)}};
   j["contacts"] = contacts_json(state);
   j["envelope"] = envelope_json(scene, state);
   j["stalls"] = stalls_json(state);
@@ -234,7 +250,6 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
                           {"hop_steps", c.hop_steps},           {"message_loss", c.message_loss},
                           {"known_n", c.known_n},               {"report_lifetime", c.report_lifetime}};
   }
-  if (scene.controller.type == ControllerType::Plugin) j["plugin"] = scene.controller.plugin_path;
   j["tube"] = {{"length", scene.tube.length()}, {"area", scene.tube.area()}, {"closed", scene.tube.closed()}};
   if (scene.arena.robotarium_checks) {
     const RobotariumFlags& f = state.robotarium;
@@ -288,7 +303,7 @@ OutputFolder::OutputFolder(const std::string& dir, double bytes_needed) {
   prepare_output_dir(dir);
   const fs::path marker = fs::path(dir) / kMarker;
   const bool ours = fs::exists(marker);
-  lock_fd_ = ::open(marker.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  lock_fd_ = ::open(marker.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) throw std::runtime_error("cannot write into the output folder " + dir + ": " + std::strerror(errno));
   // Everything below under the lock: another command's files do not change while they are looked at.
   auto refuse = [&](const std::string& why) {
@@ -344,6 +359,19 @@ OutputFolder::OutputFolder(const std::string& dir, double bytes_needed) {
   std::sort(replaced_.begin(), replaced_.end());
 }
 
+std::optional<pid_t> output_folder_holder(const std::string& dir) {
+  const int fd = ::open((fs::path(dir) / kMarker).c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  std::optional<pid_t> holder;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    char text[32] = {0};
+    if (::pread(fd, text, sizeof text - 1, 0) > 0) holder = static_cast<pid_t>(std::atol(text));
+    if (holder && *holder <= 0) holder.reset();
+  }
+  ::close(fd);  // and with it the lock, if it was taken here
+  return holder;
+}
+
 std::string replaced_note(const OutputFolder& folder, const std::string& dir) {
   if (folder.replaced().empty()) return "";
   std::string list;
@@ -371,7 +399,7 @@ RunFiles::RunFiles(const std::string& dir, size_t take) : dir_(dir), take_(take)
                                       std::tuple{&stalls_, "stalls.csv", kStallColumns}}) {
     stream->path = (fs::path(dir) / name).string();
     stream->tmp = stream->path + ".tmp." + pid;
-    stream->file = std::fopen(stream->tmp.c_str(), "wb");
+    stream->file = create_new_stream(stream->tmp);
     if (!stream->file) {
       const std::string why = std::strerror(errno);
       discard();

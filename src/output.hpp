@@ -1,7 +1,10 @@
 // Run outputs: metrics.csv and summary.json, each written atomically (a reader never sees half a file).
 #pragma once
 
+#include <optional>
 #include <string>
+
+#include <sys/types.h>
 
 #include "scene.hpp"
 #include "observer.hpp"
@@ -52,6 +55,10 @@ class OutputFolder {
   int lock_fd_ = -1;
   std::vector<std::string> replaced_;
 };
+
+// The process holding DIR's OutputFolder lock, if one does (the pid it wrote there): a run of an earlier
+// sweep, killed with -9, that is still writing.
+std::optional<pid_t> output_folder_holder(const std::string& dir);
 
 // "replacing the earlier outputs in DIR: summary.json, metrics.csv, ..." for a folder that held some, else "".
 std::string replaced_note(const OutputFolder& folder, const std::string& dir);

@@ -49,6 +49,10 @@ struct PhysicsWorld::Box2d {
   ContactRecorder recorder;
 };
 
+static_assert(kMaxStepTranslation == b2_maxTranslation, "Box2D's b2_maxTranslation changed: see physics.hpp");
+static_assert(static_cast<float>(kMaxStepRotation) == static_cast<float>(b2_maxRotation),
+              "Box2D's b2_maxRotation changed: see physics.hpp");
+
 PhysicsWorld::PhysicsWorld(const Scene& scene, const std::vector<double>& headings)
     : box2d_(std::make_unique<Box2d>(static_cast<int>(scene.walls.lower().size()))) {
   b2World& world = box2d_->world;

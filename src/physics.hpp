@@ -5,12 +5,20 @@
 #pragma once
 
 #include <memory>
+#include <numbers>
 #include <vector>
 
 #include "contacts.hpp"
 #include "geometry.hpp"
 
 namespace tubeswarm {
+
+// [m] Box2D's b2_maxTranslation: the most a body moves in one step, whatever its velocity (physics.cpp
+// checks it against Box2D's own). The loader refuses v_max x dt above it; a faster body is a runtime fault.
+inline constexpr double kMaxStepTranslation = 2.0;
+// [rad] Box2D's b2_maxRotation (0.5 pi): the most a body turns in one step. The loader refuses a unicycle's
+// max_turn_rate x dt above it.
+inline constexpr double kMaxStepRotation = 0.5 * std::numbers::pi;
 
 struct Scene;
 

@@ -52,7 +52,10 @@ void run(std::vector<Take>& takes, const std::vector<RunObserver*>& observers, l
     }
     for (Take& t : takes) {
       if (!running(t, until_step)) continue;
+      steps_begun.fetch_add(1, std::memory_order_relaxed);
+      in_step.store(true, std::memory_order_relaxed);
       step_overlapped(*t.scene, t.state);
+      in_step.store(false, std::memory_order_relaxed);
       if (t.state.fault.raised) {
         t.outcome = RunOutcome::Fault;
         stop = true;

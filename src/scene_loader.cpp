@@ -15,6 +15,7 @@
 #include "density.hpp"
 #include "expression.hpp"
 #include "interrupt.hpp"
+#include "physics.hpp"
 #include "regularity.hpp"
 #include "swarm.hpp"
 #include "yaml_reader.hpp"
@@ -138,7 +139,10 @@ class SceneReader {
   std::optional<YamlValue> until_;       // simulation.until: all_exited, refused on a loop (no robot leaves one)
   std::optional<YamlValue> controller_type_;  // controller.type as given
   std::optional<YamlValue> comm_radius_, report_lifetime_, plugin_, params_;  // checked once the robots are placed
+  std::optional<YamlValue> v_max_, dt_, velocity_noise_, position_noise_, body_radius_, h_, max_turn_rate_;  // vs the physics
   void check_controller(const Scene& s) const;
+  void check_physics(const Scene& s) const;
+  void load_plugin(Scene& s) const;
 };
 
 Scene SceneReader::read(const YAML::Node& root) {
@@ -212,9 +216,11 @@ Scene SceneReader::read(const YAML::Node& root) {
   if (s.arena.robotarium_checks && s.robot_count() > kRobotariumRobots)
     arena_v->fail("the Robotarium holds at most " + std::to_string(kRobotariumRobots) + " robots; this scene places " +
                   std::to_string(s.robot_count()) + ": expected robotarium_checks: false or fewer robots");
+  check_physics(s);
   check_initial_swarm(s);
   check_controller(s);
   check_work_per_step(s, s.robot_count(), robots.require("placement", ""));
+  load_plugin(s);
   return s;
 }
 
@@ -250,12 +256,12 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
   if ((plugin_ = only_for("plugin", ControllerType::Plugin))) {
     std::filesystem::path path = plugin_->text();
     if (path.is_relative() && !source_.file.empty()) path = std::filesystem::path(source_.file).parent_path() / path;
-    c.plugin_path = path.lexically_normal().string();
-    try {
-      c.plugin = PluginLibrary::load(c.plugin_path);
-    } catch (const PluginError& e) {
-      plugin_->fail(e.what());
-    }
+    c.plugin_path = path.lexically_normal().string();  // loaded once the rest of the scene is valid (load_plugin)
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(c.plugin_path, ec))
+      plugin_->fail((std::filesystem::exists(c.plugin_path, ec) ? c.plugin_path + " is not a file"
+                                                                 : "no such file: " + c.plugin_path) +
+                    " (expected a shared library built against src/controller_api.hpp)");
   } else if (c.type == ControllerType::Plugin) {
     (controller_type_ ? *controller_type_ : m.value())
         .fail("plugin needs controller.plugin: the path of a shared library built against "
@@ -273,7 +279,7 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
   if (auto v = m.get("k4")) c.k4 = v->at_least(0.0);
   if (auto v = m.get("h")) {
     c.h = v->positive();
-    bandwidth_ = *v;
+    bandwidth_ = h_ = *v;
   }
   for (auto [key, field] : {std::pair{"eps_m", &c.eps_m}, {"eps_s", &c.eps_s}, {"eps_t", &c.eps_t}}) {
     if (auto v = m.get(key)) {
@@ -282,6 +288,7 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
     }
   }
   c.v_max = m.positive("v_max", c.v_max);
+  v_max_ = m.get("v_max");
   if (auto v = m.get("kde_cutoff")) {
     if (!bandwidth_) bandwidth_ = *v;
     if (v->is_scalar() && v->node().Scalar() == "exact") c.kde_cutoff = 0.0;
@@ -289,6 +296,9 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
       v->fail("expected exact, or a cutoff of at least 2 bandwidths (what is left out then weighs at most "
               "exp(-c^2/2) of the kernel mass), got " + v->shown());
   }
+  // u4_scaling and u4_cap are read by the flow-adaptive law only (controller.cpp), not by the baseline or a
+  // plugin. They are not refused there, since compare and sweeps switch controller.type on one scene;
+  // summary.json and validate leave them out or say so.
   if (auto v = m.get("u4_scaling")) {
     const std::string scaling = v->choice({"capped", "exact", "steps"});
     c.u4_scaling = scaling == "capped" ? U4Scaling::Capped : scaling == "exact" ? U4Scaling::Exact : U4Scaling::Steps;
@@ -336,8 +346,8 @@ void SceneReader::read_arena(YamlMap& m, Scene& s) {
   ArenaParams& a = s.arena;
   a.present = true;
   const YamlValue from = m.require("from", "a corner [x, y]"), to = m.require("to", "the opposite corner [x, y]");
-  a.lo = from.vec2().cwiseMin(to.vec2());
-  a.hi = from.vec2().cwiseMax(to.vec2());
+  a.lo = bounded_point(from).cwiseMin(bounded_point(to));
+  a.hi = bounded_point(from).cwiseMax(bounded_point(to));
   if ((a.hi - a.lo).minCoeff() <= 0.0) to.fail("expected a corner that differs from 'from' in x and in y, got " + to.shown());
   Vec2 lo = s.walls.lower().front(), hi = lo;
   for (const auto* wall : {&s.walls.upper(), &s.walls.lower()})
@@ -355,6 +365,7 @@ void SceneReader::read_arena(YamlMap& m, Scene& s) {
 void SceneReader::read_simulation(YamlMap& m, Scene& s) {
   SimulationParams& p = s.simulation;
   if (auto v = m.get("dt")) {
+    dt_ = *v;
     p.dt = v->positive();
     if (p.dt > 1.0) v->fail("expected a time step of at most 1 s, got " + v->shown());
   }
@@ -422,6 +433,7 @@ void SceneReader::read_robot_params(YamlMap& m, Scene& s) {
             " m must be larger than safety_radius r_s = " + fmt(r.safety_radius) + " m");
   }
   r.body_radius = m.positive("body_radius", r.safety_radius);
+  body_radius_ = m.get("body_radius");
   if (auto v = m.get("model")) {
     const std::string model = v->choice({"single_integrator", "unicycle", "double_integrator"});
     r.model = model == "unicycle" ? RobotModel::Unicycle
@@ -441,6 +453,7 @@ void SceneReader::read_robot_params(YamlMap& m, Scene& s) {
                               {"axle_length", &r.axle_length}, {"max_wheel_speed", &r.max_wheel_speed},
                               {"max_speed", &r.max_speed}, {"max_turn_rate", &r.max_turn_rate}})
       *field = m.positive(key, *field);
+    max_turn_rate_ = m.get("max_turn_rate");
     if (auto v = m.get("wheel_saturation"))
       r.wheel_saturation = v->choice({"scale", "clip"}) == "clip" ? WheelSaturation::Clip : WheelSaturation::Scale;
     if (auto v = m.get("lookahead"); v && r.lookahead >= r.safety_radius + r.body_radius)
@@ -450,8 +463,8 @@ void SceneReader::read_robot_params(YamlMap& m, Scene& s) {
   if (r.model == RobotModel::DoubleIntegrator) r.max_acceleration = m.positive("max_acceleration", r.max_acceleration);
   if (auto v = m.get("noise")) {
     YamlMap noise(*v);
-    if (auto x = noise.get("velocity")) r.velocity_noise = x->at_least(0.0);
-    if (auto x = noise.get("position")) r.position_noise = x->at_least(0.0);
+    if ((velocity_noise_ = noise.get("velocity"))) r.velocity_noise = velocity_noise_->at_least(0.0);
+    if ((position_noise_ = noise.get("position"))) r.position_noise = position_noise_->at_least(0.0);
     noise.finish();
   }
   if (auto v = m.get("latency_steps")) latency_ = *v;
@@ -670,7 +683,7 @@ std::vector<CurvePiece> SceneReader::read_spline(YamlMap& m) {
     const std::vector<YamlValue> t = tangents->items(2);
     if (t.size() != 2) tangents->fail("expected [start, end] directions, each [x, y]");
     for (int k = 0; k < 2; ++k) {
-      const Vec2 d = t[k].vec2();
+      const Vec2 d = bounded_point(t[k]);
       if (d.norm() == 0.0) t[k].fail("a direction cannot be [0, 0]");
       (k == 0 ? t0 : t1) = d.normalized();
     }
@@ -957,16 +970,25 @@ void SceneReader::check_work_per_step(const Scene& s, double robots, const YamlV
   (bandwidth_ ? *bandwidth_ : at).fail(why.str());
 }
 
+// A plugin is code: it is loaded (its constructors run) only once everything else in the scene is valid,
+// and not at all when the caller says so (validate --no-plugins, sweep --dry-run). Then its own checks.
+void SceneReader::load_plugin(Scene& s) const {
+  ControllerParams& c = s.controller;
+  if (c.type != ControllerType::Plugin || !limits_.load_plugins) return;
+  try {
+    c.plugin = PluginLibrary::load(c.plugin_path);
+  } catch (const PluginError& e) {
+    plugin_->fail(e.what());
+  }
+  try {  // the plugin's own checks of the scene, and its needs(), before any output exists
+    make_plugin_controller(s)->needs();
+  } catch (const PluginError& e) {
+    (params_ ? *params_ : *plugin_).fail(e.what());
+  }
+}
+
 void SceneReader::check_controller(const Scene& s) const {
   const ControllerParams& c = s.controller;
-  if (c.type == ControllerType::Plugin) {
-    try {  // the plugin's own checks of the scene, before any output exists
-      make_plugin_controller(s);
-    } catch (const PluginError& e) {
-      (params_ ? *params_ : *plugin_).fail(e.what());
-    }
-    return;
-  }
   if (c.type != ControllerType::Decentralized) return;
   const YamlValue& at = *controller_type_;
   if (report_lifetime_ && c.report_lifetime < s.simulation.dt)
@@ -990,6 +1012,50 @@ std::to_string(c.hop_steps) + (c.hop_steps == 1 ? " step" : " steps") + " of the
               " a step may take: expected fewer robots or a smaller comm_radius");
 }
 
+// A 2-D Gaussian draw beyond 6 sigma in norm: exp(-18) = 1.5e-8 of them (such a draw is a runtime fault).
+constexpr double kNoiseReach = 6.0;
+
+// What Box2D and the tube can represent, before anything runs: each limit with its reason (the physics
+// would otherwise clip or freeze the motion without a word).
+void SceneReader::check_physics(const Scene& s) const {
+  const double dt = s.simulation.dt, v_max = s.controller.v_max;
+  if (v_max * dt > kMaxStepTranslation)  // the defaults are far below: one of the two was given
+    (v_max_ ? *v_max_ : *dt_)
+        .fail("v_max x dt = " + fmt(v_max * dt) + " m a step, more than the " + fmt(kMaxStepTranslation) +
+              " m Box2D moves a body in one step (b2_maxTranslation), so robots would move slower than commanded: "
+              "expected v_max at most " + fmt(kMaxStepTranslation / dt) + " m/s at dt = " + fmt(dt) + " s, or a smaller dt");
+  if (s.robots.model == RobotModel::Unicycle && s.robots.max_turn_rate * dt > kMaxStepRotation)
+    (max_turn_rate_ ? *max_turn_rate_ : *dt_)
+        .fail("max_turn_rate x dt = " + fmt(s.robots.max_turn_rate * dt) + " rad a step, more than the " +
+              fmt(kMaxStepRotation) + " rad Box2D turns a body in one step (b2_maxRotation): expected max_turn_rate at "
+              "most " + fmt(kMaxStepRotation / dt) + " rad/s at dt = " + fmt(dt) + " s, or a smaller dt");
+  const double sigma_v = s.robots.velocity_noise;
+  if ((v_max + kNoiseReach * sigma_v) * dt > kMaxStepTranslation)
+    velocity_noise_->fail("(v_max + " + fmt(kNoiseReach) + " sigma) x dt = " + fmt((v_max + kNoiseReach * sigma_v) * dt) +
+                          " m a step, more than the " + fmt(kMaxStepTranslation) + " m Box2D moves a body in one step "
+                          "(b2_maxTranslation): expected a velocity noise of at most " +
+                          fmt((kMaxStepTranslation / dt - v_max) / kNoiseReach) + " m/s");
+  // The narrowest half width the swarm meets, from the sampled cross-sections.
+  double narrowest = std::numeric_limits<double>::infinity(), at = 0.0;
+  double widest = 0.0;
+  for (double l : s.tube.samples(std::min(0.05, s.tube.length() / 64.0))) {
+    const double rc = s.tube.r_c(l).value;
+    if (rc < narrowest) narrowest = rc, at = l;
+    widest = std::max(widest, rc);
+  }
+  if (s.robots.body_radius >= narrowest && body_radius_)
+    body_radius_->fail("a body of radius " + fmt(s.robots.body_radius) + " m cannot pass the tube's narrowest " +
+                       "cross-section, of half width r_c = " + fmt(narrowest) + " m at l = " + fmt(at) +
+                       " m, without touching its walls: expected a body_radius below it");
+  if (s.robots.position_noise > 2.0 * widest)
+    position_noise_->fail("a position noise of " + fmt(s.robots.position_noise) + " m is more than the tube's widest " +
+                          "width, " + fmt(2.0 * widest) + " m: a robot's position would say nothing of where it is in "
+                          "the tube; expected at most that");
+  if (s.controller.h > s.tube.length() && h_)
+    h_->fail("a bandwidth h = " + fmt(s.controller.h) + " m longer than the tube (" + fmt(s.tube.length()) +
+                     " m) smooths the density estimate to one constant along it: expected h at most the tube's length");
+}
+
 void SceneReader::check_initial_swarm(const Scene& s) const {
   // Assumption 3: every safety disc inside the tube, and no two of them meeting.
   const double rs = s.robots.safety_radius;
@@ -1009,6 +1075,21 @@ void SceneReader::check_initial_swarm(const Scene& s) const {
       robot_origin_[i].fail(who + " is " + fmt(d) + " m from the wall: its safety disc of radius r_s = " +
                             fmt(rs) + " m must be inside the tube (Assumption 3)" + jittered(i));
   });
+  // Bodies larger than their safety discs (body_radius > r_s, allowed to test a wrong r_s): Box2D needs
+  // them apart and inside the walls at t = 0 too, or it pushes them out of each other in the first step.
+  const double rb = s.robots.body_radius;
+  if (rb > rs) {
+    for (size_t i = 0; i < s.initial_positions.size(); ++i)
+      if (const double d = s.walls.distance(s.initial_positions[i]); d <= rb)
+        robot_origin_[i].fail("robot " + std::to_string(i) + " at " + fmt(s.initial_positions[i]) + " is " + fmt(d) +
+                              " m from the wall: its body of radius " + fmt(rb) + " m crosses it at t = 0");
+    if (const auto pair = first_overlap(s.initial_positions, 2.0 * rb)) {
+      const auto [i, j] = *pair;
+      robot_origin_[j].fail("the bodies of robots " + std::to_string(i) + " and " + std::to_string(j) + " overlap at t = 0: " +
+                            "their centres are " + fmt((s.initial_positions[i] - s.initial_positions[j]).norm()) +
+                            " m apart, less than 2 body_radius = " + fmt(2.0 * rb) + " m");
+    }
+  }
   if (const auto pair = first_overlap(s.initial_positions, 2.0 * rs)) {
     const auto [i, j] = *pair;
     const Vec2 a = s.initial_positions[i], b = s.initial_positions[j];
@@ -1020,7 +1101,7 @@ void SceneReader::check_initial_swarm(const Scene& s) const {
 
 }  // namespace
 
-Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
+Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<Override>& overrides,
                       const SceneLimits& limits) {
   if (const size_t nul = text.find('\0'); nul != std::string::npos)
     throw SceneError(file + ":1:1", "", "not a text file (a NUL byte at offset " + std::to_string(nul) +
@@ -1038,10 +1119,10 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   }
   YamlSource source{file, {}};
   if (!overrides.empty() && (!root.IsDefined() || root.IsNull())) root = YAML::Node(YAML::NodeType::Map);
-  for (const std::string& o : overrides) apply_override(root, o, source);
+  for (const Override& o : overrides) apply_override(root, o, source);
   Scene scene = SceneReader(source, limits).read(root);
   scene.text = text;
-  scene.overrides = overrides;
+  for (const Override& o : overrides) scene.overrides.push_back(o.assignment);
   return scene;
 }
 
@@ -1079,8 +1160,12 @@ std::string read_yaml_file(const std::string& path, const std::string& what) {
   }
 }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  return load_scene_text(read_yaml_file(path, "scene file"), path, overrides);
+Scene load_scene(const std::string& path, const std::vector<Override>& overrides, const SceneLimits& limits) {
+  return load_scene_text(read_yaml_file(path, "scene file"), path, overrides, limits);
+}
+
+std::vector<Override> set_overrides(const std::vector<std::string>& assignments) {
+  return {assignments.begin(), assignments.end()};
 }
 
 }  // namespace tubeswarm

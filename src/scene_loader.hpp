@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "scene.hpp"
+#include "scene_override.hpp"
 
 namespace tubeswarm {
 
@@ -27,11 +28,12 @@ inline constexpr double kMaxKernelEvaluations = 5e9;  // per step, KDE and densi
 struct SceneLimits {
   long max_robots = kMaxRobots;
   double max_tube_length = kMaxTubeLength;  // [m]
+  bool load_plugins = true;  // false: a plugin scene is checked without loading (running) its library
 };
 
-// Loads the scene file at `path`; `overrides` are --set texts "path.to.field=value", or "FLAG\tpath=value"
-// for a command-line flag that sets a field (messages then name FLAG, such as "--duration 0").
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// Loads the scene file at `path`; `overrides` replace fields ("path.to.field=value"), each named in messages
+// by the flag that set it (such as "--duration 0") or as "--set path.to.field=value".
+Scene load_scene(const std::string& path, const std::vector<Override>& overrides = {}, const SceneLimits& limits = {});
 
 // The text of a YAML file (`what` names it in messages: "scene file", "sweep spec"), read in pieces and cut
 // at kMaxSceneBytes whatever kind of file it is; a stop signal ends a read that waits.
@@ -39,6 +41,9 @@ std::string read_yaml_file(const std::string& path, const std::string& what);
 
 // Loads a scene from YAML text; `file` names it in messages.
 Scene load_scene_text(const std::string& text, const std::string& file,
-                      const std::vector<std::string>& overrides = {}, const SceneLimits& limits = {});
+                      const std::vector<Override>& overrides = {}, const SceneLimits& limits = {});
+
+// The plain --set texts "path.to.field=value" as overrides.
+std::vector<Override> set_overrides(const std::vector<std::string>& assignments);
 
 }  // namespace tubeswarm

@@ -12,6 +12,7 @@
 #include "controllers/controller_factory.hpp"
 #include "swarm.hpp"
 #include "parallel.hpp"
+#include "physics.hpp"
 #include "robot_model.hpp"
 #include "safety_filter.hpp"
 
@@ -190,13 +191,32 @@ void compute_control(const Scene& scene, State& state) {
   out.estimate = needs.estimates ? state.control_estimate.data() : nullptr;
   out.sink = &state.links;
   out.link = [](void* sink, int a, int b) { static_cast<std::vector<std::pair<int, int>>*>(sink)->emplace_back(a, b); };
-  state.controller->control(in, out);
+  // A controller that throws (a plugin's, with anything) is a runtime fault at this step: the steps before
+  // are kept, as for any fault, and the outputs are marked incomplete.
+  std::string thrown;
+  try {
+    state.controller->control(in, out);
+  } catch (const std::exception& e) {
+    thrown = std::string("the controller threw: ") + e.what();
+  } catch (...) {
+    thrown = "the controller threw something that is not a std::exception";
+  }
+  if (!thrown.empty() && !state.fault.raised)  // the checks after the stage then stop the step
+    state.fault = {true, state.step, n > 0 ? state.active.front() : -1, "control", thrown};
   parallel_for(state.threads, n, [&](size_t k) {
     const int i = state.active[k];
     state.vel.col(i) = to_vec2(state.control_command[k]);
     state.u4.col(i) = to_vec2(state.control_u4[k]);
     if (needs.estimates) state.estimate[i] = state.control_estimate[k];
   });
+  // Every command held to v_max, a plugin's too (the speed the scene says robots have), before the safety
+  // filter sees it: the filter's answer is then what the body is driven at.
+  const double v_max = c.v_max;
+  for (int i : state.active)
+    if (const double speed = state.vel.col(i).norm(); speed > v_max * (1.0 + 1e-12)) {
+      state.vel.col(i) *= v_max / speed;
+      ++state.commands_held;
+    }
   if (needs.estimates) {
     std::erase_if(state.links, [&](const std::pair<int, int>& e) {  // only links between robots in the tube
       return std::max(e.first, e.second) >= scene.robot_count() || std::min(e.first, e.second) < 0 ||
@@ -295,6 +315,7 @@ void filter_commands(const Scene& scene, State& state) {
 
 void apply_control(const Scene& scene, State& state) {
   Perturbation& noise = state.perturbation;
+  const double dt = scene.simulation.dt;
   for (int i : state.active) {
     if (scene.robots.dropout > 0.0) {  // the command is lost: the robot keeps the one before
       if (noise.chance(scene.robots.dropout)) state.vel.col(i) = noise.last_command.col(i);
@@ -305,6 +326,10 @@ void apply_control(const Scene& scene, State& state) {
                                      BodyState{state.heading[i], state.body_velocity.col(i)}, scene.simulation.dt, &limited);
     state.wheels_limited += limited;
     if (scene.robots.velocity_noise > 0.0) m.velocity += scene.robots.velocity_noise * state.perturbation.gaussian();
+    if (m.velocity.norm() * dt > kMaxStepTranslation && !state.fault.raised)  // Box2D would clip it in silence
+      state.fault = {true, state.step, i, "control",
+                     "its velocity of " + std::to_string(m.velocity.norm()) + " m/s moves it more than the " +
+                         std::to_string(kMaxStepTranslation) + " m Box2D moves a body in one step (b2_maxTranslation)"};
     state.body_velocity.col(i) = m.velocity;
     state.turn_rate[i] = m.turn_rate;
     state.physics->drive(i, m);
@@ -410,6 +435,12 @@ void measure_distances_on(const Scene& scene, State& state, int threads) {
   state.min_robot_distance = std::min(state.min_robot_distance, d.nearest_min);
   state.min_wall_distance = std::min(state.min_wall_distance, d.wall_min);
   state.min_section_wall_distance = std::min(state.min_section_wall_distance, section_min);
+  if (state.step > 0) {  // the run's own minima, apart from the placement it was given at t = 0
+    State::Minima& m = state.minima_after_start;
+    m.robot = std::min(m.robot, d.nearest_min);
+    m.wall = std::min(m.wall, d.wall_min);
+    m.section_wall = std::min(m.section_wall, section_min);
+  }
 }
 
 }  // namespace
@@ -488,6 +519,7 @@ void advance(const Scene& scene, State& state, bool overlap) {
     return;
   view.reset();  // the true positions again
   timed(t.control, [&] { apply_control(scene, state); });
+  if (state.fault.raised) return;  // a velocity Box2D cannot take, before it clips it
   const SimulationParams& sim = scene.simulation;
   auto box2d = [&] { timed(t.physics, [&] { state.physics->step(sim.dt, sim.velocity_iterations, sim.position_iterations); }); };
   if (state.observation_pending)

@@ -38,6 +38,7 @@ struct State {
   Eigen::Matrix2Xd body_velocity;     // [m/s] 2 x N, what each body was last driven at
   std::vector<double> turn_rate;      // [rad/s] and turned at
   long wheels_limited = 0;            // robot-steps in which a unicycle's wheels were saturated
+  long commands_held = 0;             // robot-steps whose command was above v_max and held to it (a plugin's)
   RobotariumFlags robotarium;         // the testbed's own checks (arena.robotarium_checks)
   Perturbation perturbation;          // noise, latency and dropout (robots.noise, ...), when the scene has them
   std::vector<Curvilinear> coord;     // <l, lambda> of pos
@@ -113,6 +114,10 @@ struct State {
   double min_robot_distance = std::numeric_limits<double>::infinity();  // [m] centre to centre
   double min_wall_distance = std::numeric_limits<double>::infinity();   // [m] centre to wall curves
   double min_section_wall_distance = std::numeric_limits<double>::infinity();  // [m] d_t, along C(l)
+  // The same over the steps after t = 0 only: the placement's minima can hide the run's own.
+  struct Minima {
+    double robot = std::numeric_limits<double>::infinity(), wall = robot, section_wall = robot;
+  } minima_after_start;
 
   // A runtime fault (style.md 7): a robot's state became non-finite. The run stops at the step it happened.
   struct Fault {

@@ -437,11 +437,11 @@ void check_yaml_text(const std::string& text, const std::string& file) {
   if (!problem.empty()) throw SceneError(where, "", problem);
 }
 
-void apply_override(YAML::Node root, const std::string& given, YamlSource& source) {
-  const size_t tab = given.find('\t');  // "FLAG\tpath=value": a flag that sets a field
-  const std::string assignment = tab == std::string::npos ? given : given.substr(tab + 1);
-  const std::string shown = tab == std::string::npos ? "--set " + given : given.substr(0, tab);
-  if (!is_utf8(given)) throw SceneError("command line (" + printable(shown) + ")", "", "not valid UTF-8 text");
+void apply_override(YAML::Node root, const Override& given, YamlSource& source) {
+  const std::string& assignment = given.assignment;
+  const std::string shown = printable(given.named_as.empty() ? "--set " + assignment : given.named_as);
+  if (!is_utf8(assignment) || !is_utf8(given.named_as))
+    throw SceneError("command line (" + shown + ")", "", "not valid UTF-8 text");
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw SceneError("command line (" + shown + ")", "",

@@ -14,6 +14,7 @@
 
 #include "geometry.hpp"
 #include "scene_error.hpp"
+#include "scene_override.hpp"
 
 namespace tubeswarm {
 
@@ -106,7 +107,7 @@ bool is_utf8(const std::string& text);
 std::string printable(const std::string& text);
 
 // Replaces the field at `path` (dot-separated, list indices as numbers) with the YAML `value`.
-void apply_override(YAML::Node root, const std::string& assignment, YamlSource& source);
+void apply_override(YAML::Node root, const Override& given, YamlSource& source);
 
 // The closest of the candidates to `word`, if it is close enough to be a likely typo.
 std::optional<std::string> did_you_mean(const std::string& word, const std::vector<std::string>& candidates);

@@ -16,6 +16,7 @@ add_executable(tubeswarm_tests
   density_test.cpp
   determinism_test.cpp
   expression_test.cpp
+  file_system_test.cpp
   font_test.cpp
   gallery_test.cpp
   frame_renderer_test.cpp
@@ -96,7 +97,7 @@ gtest_discover_tests(slurm_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXT
 
 # Controller plugins (src/controller_api.hpp): three test plugins, built here, and the documented example,
 # built by its own CMakeLists.txt with this build's compiler, the way its README says.
-foreach(plugin copy_baseline wrong_version no_entry)
+foreach(plugin copy_baseline wrong_version no_entry hostile)
   add_library(test_plugin_${plugin} MODULE plugins/${plugin}.cpp)
   target_include_directories(test_plugin_${plugin} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   add_dependencies(plugin_test test_plugin_${plugin})

@@ -38,7 +38,7 @@ TEST(Decentralized, WithRadiiThatCoverTheSwarmAndNoDelayItIsTheFlowAdaptiveContr
   now.push_back("controller.hop_steps=0");
   // Each robot senses every robot (the same kernels, summed in another order) and hears every report at
   // once, so R_O, A and N are the centralized ones: the same trajectories up to rounding (measured 0 m).
-  const double gap = largest_gap(load_scene(paper()), load_scene(paper(), now), 30.0);
+  const double gap = largest_gap(load_scene(paper()), load_scene(paper(), set_overrides(now)), 30.0);
   EXPECT_LT(gap, 1e-9) << "the runs parted by " << gap << " m";
 }
 
@@ -48,7 +48,7 @@ TEST(Decentralized, WithOneStepPerHopItFollowsTheFlowAdaptiveControllerThenTheSa
   // the paper measures stays: the same exits, AMD within 2 % (measured 0.8 %).
   std::vector<std::string> late = kCoverAll;
   late.push_back("controller.hop_steps=1");
-  const Scene flow = load_scene(paper()), decentral = load_scene(paper(), late);
+  const Scene flow = load_scene(paper()), decentral = load_scene(paper(), set_overrides(late));
   const double gap = largest_gap(flow, decentral, 1.0);
   EXPECT_LT(gap, 1e-3) << "the runs parted by " << gap << " m in the first second";
   EXPECT_GT(gap, 0.0) << "a one-step delay that changes nothing is not a delay";
@@ -139,7 +139,7 @@ TEST(Decentralized, TwoGroupsOutOfReachEachCountOnlyThemselves) {
 TEST(Decentralized, WithRadiiThatCoverTheSwarmTheEstimateColumnsAreZero) {
   std::vector<std::string> now = kCoverAll;
   now.push_back("controller.hop_steps=0");
-  const Scene scene = load_scene(paper(), now);
+  const Scene scene = load_scene(paper(), set_overrides(now));
   State s = initial_state(scene);
   run(scene, s, {}, 500);
   ASSERT_GT(s.rows.size(), 10u);
@@ -159,7 +159,7 @@ TEST(Decentralized, AStepLongerThanTheDefaultReportLifetimeKeepsReportsForAStep)
   // dt = 1 s > the default 0.5 s: each report lives one step, and the robots still hear each other.
   const Scene scene = test::scene_from(test::straight_tube_yaml(
       40, 3, "    - grid: {origin: [2, -1], rows: 2, columns: 3, spacing: [1.5, 1.5]}\n",
-      "controller: {type: decentralized, k1: 0.2, hop_steps: 0}\nsimulation: {dt: 1, duration: 5}\n"));
+      "controller: {type: decentralized, k1: 0.2, v_max: 1, hop_steps: 0}\nsimulation: {dt: 1, duration: 5}\n"));
   State s = initial_state(scene);
   for (int k = 0; k < 5; ++k) step(scene, s);
   ASSERT_FALSE(s.fault.raised) << s.fault.what;

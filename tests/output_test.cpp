@@ -85,6 +85,10 @@ TEST(Output, ThroughputFollowsTheExitsAndUntilAllExitedEndsTheRunAtTheLastOne) {
   EXPECT_DOUBLE_EQ(t["exit_rate_max"].get<double>(), 2.0 / 4.0);  // exits 2 s apart: two in any 4 s window
   ASSERT_FALSE(st.rows.empty());
   EXPECT_EQ(st.rows.back().in_tube, 0);  // the last step has its row
+  // With the tube empty the density error is undefined, as AMD is: NaN, never a 0 that averages in.
+  EXPECT_TRUE(std::isnan(st.rows.back().density_l2_error));
+  EXPECT_TRUE(std::isnan(st.rows.back().amd));
+  EXPECT_TRUE(j["density_l2_error_final"].is_null());
   EXPECT_DOUBLE_EQ(st.rows.back().t, st.time);
 
   // Cut short at 7 s: the makespan is not reached, and says so with null.
@@ -121,6 +125,10 @@ TEST(Output, SummaryHasEveryDocumentedField) {
   EXPECT_LT(j["exit_times"][0].get<double>(), j["exit_times"][1].get<double>());
   EXPECT_EQ(j["contacts"]["robot_robot"], 0);
   EXPECT_EQ(j["completed"], true);
+  // The run's own minima apart from the placement at t = 0, which is where these two are closest.
+  ASSERT_TRUE(j.contains("after_start"));
+  EXPECT_DOUBLE_EQ(j["min_robot_distance"].get<double>(), 2.5);
+  EXPECT_GT(j["after_start"]["min_robot_distance"].get<double>(), 2.5);
 }
 
 TEST(Output, RunOutputsAreTheMetricsTheEventFilesAndTheSummary) {

@@ -16,7 +16,7 @@ namespace tubeswarm {
 namespace {
 
 State run_paper(const std::vector<std::string>& overrides) {
-  const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"), overrides);
+  const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"), set_overrides(overrides));
   State st = initial_state(s);
   EXPECT_EQ(run(s, st), RunOutcome::Completed);
   return st;

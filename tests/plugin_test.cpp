@@ -1,11 +1,18 @@
 // controller.type: plugin (src/controllers/plugin.cpp): the documented example built on its own and run,
 // a plugin that copies the baseline giving the baseline's run bit for bit, and every way a library can fail
 // to be a controller named at the scene's field with exit status 2.
+#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <string>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
 #include "controllers/plugin.hpp"
+#include "interrupt.hpp"
+#include "run.hpp"
 #include "simulation.hpp"
 #include "scene_loader.hpp"
 #include "test_support.hpp"
@@ -37,7 +44,7 @@ TEST(Plugin, TheDocumentedExampleBuildsOnItsOwnAndRunsThePaperScenario) {
 TEST(Plugin, TheExamplesSofterSaturationSlowsTheSwarmAgainstTheBaseline) {
   // tanh: |w_i| < min(|u123|, v_limit), so by t = 10 s its robots have come less far than the baseline's.
   auto mean_l = [](const std::vector<std::string>& overrides) {
-    const Scene scene = load_scene(paper(), overrides);
+    const Scene scene = load_scene(paper(), set_overrides(overrides));
     State state = initial_state(scene);
     while (state.time < 10.0 - 1e-9) step(scene, state);
     double sum = 0.0;
@@ -52,7 +59,7 @@ TEST(Plugin, TheExamplesSofterSaturationSlowsTheSwarmAgainstTheBaseline) {
 
 TEST(Plugin, ABaselineWrittenAsAPluginGivesTheBaselinesRunBitForBit) {
   const Scene base = load_scene(paper(), {"controller.type=baseline"});
-  const Scene plugin = load_scene(paper(), plugin_overrides(TEST_PLUGIN_copy_baseline));
+  const Scene plugin = load_scene(paper(), set_overrides(plugin_overrides(TEST_PLUGIN_copy_baseline)));
   State a = initial_state(base), b = initial_state(plugin);
   for (int k = 0; k < 1000; ++k) {
     step(base, a);
@@ -71,7 +78,7 @@ TEST(Plugin, ThePluginsCommandsPassTheSafetyFilterLikeABuiltInControllers) {
   std::vector<std::string> base_set = grid, plugin_set = plugin_overrides(TEST_PLUGIN_copy_baseline);
   base_set.push_back("controller.type=baseline");
   plugin_set.insert(plugin_set.end(), grid.begin(), grid.end());
-  const Scene base = load_scene(cosine, base_set), plugin = load_scene(cosine, plugin_set);
+  const Scene base = load_scene(cosine, set_overrides(base_set)), plugin = load_scene(cosine, set_overrides(plugin_set));
   State a = initial_state(base), b = initial_state(plugin);
   while (a.step < base.total_steps()) {
     step(base, a);
@@ -124,6 +131,105 @@ TEST(Plugin, PluginFieldsUnderAnotherControllerAreRefused) {
   expect_refused({"controller.plugin=" + std::string(EXAMPLE_PLUGIN)}, "controller.plugin",
                  "is read only by controller.type: plugin");
   expect_refused({"controller.type=plugin"}, "controller.type", "plugin needs controller.plugin");
+}
+
+// A plugin is code: its library is loaded (its constructors run) only once the rest of the scene is
+// valid, never by validate --no-plugins or sweep --dry-run.
+TEST(PluginTrust, ThePluginIsLoadedOnlyForAValidSceneAndNeverByNoPluginsOrADryRun) {
+  const fs::path dir = test::temp_dir("plugin_trust");
+  const std::string marker = (dir / "loaded").string(), env = "TUBESWARM_TEST_PLUGIN_MARKER='" + marker + "' ";
+  const std::string sets = " --set controller.type=plugin --set controller.plugin=" + std::string(TEST_PLUGIN_hostile);
+  const auto invalid = test::run_shell(env + TUBESWARM_EXE + " validate " + paper() + sets + " --set controller.k1=-1 2>&1");
+  EXPECT_EQ(invalid.status, 2) << invalid.output;
+  EXPECT_FALSE(fs::exists(marker)) << "the library was loaded for an invalid scene";
+  const auto unloaded = test::run_shell(env + TUBESWARM_EXE + " validate --no-plugins " + paper() + sets + " 2>&1");
+  EXPECT_EQ(unloaded.status, 0) << unloaded.output;
+  EXPECT_NE(unloaded.output.find("was not loaded (--no-plugins)"), std::string::npos) << unloaded.output;
+  EXPECT_FALSE(fs::exists(marker));
+  const std::string spec = test::write_file(dir / "spec.yaml", "scene: " + paper() + "\nset: {controller.type: plugin, "
+                                            "controller.plugin: " + TEST_PLUGIN_hostile + "}\ngrid: {controller.k2: [1, 2]}\n");
+  const auto dry = test::run_shell(env + TUBESWARM_EXE + " sweep " + spec + " --out " + (dir / "sweep").string() + " --dry-run 2>&1");
+  EXPECT_EQ(dry.status, 0) << dry.output;
+  EXPECT_FALSE(fs::exists(marker)) << "a dry run loaded the library";
+  const auto loaded = test::run_shell(env + TUBESWARM_EXE + " validate " + paper() + sets + " 2>&1");
+  EXPECT_EQ(loaded.status, 0) << loaded.output;
+  EXPECT_TRUE(fs::exists(marker)) << "the marker works: a valid scene loads its plugin";
+  fs::remove_all(dir);
+}
+
+// A plugin that throws, anything, is a runtime fault at that step: exit 3, the steps before kept, the
+// outputs marked incomplete, no temporaries. summary.json names the plugin.
+TEST(PluginTrust, APluginThatThrowsAnythingIsARuntimeFaultThatKeepsTheStepsBefore) {
+  for (const char* mode : {"1", "2"}) {
+    const fs::path dir = test::temp_dir("plugin_throws");
+    const auto r = test::run_tubeswarm("run " + paper() + " --out " + (dir / "out").string() +
+                                       " --set controller.type=plugin --set controller.plugin=" + TEST_PLUGIN_hostile +
+                                       " --set 'controller.params={mode: " + mode + "}' -q");
+    EXPECT_EQ(r.status, 3) << r.output;
+    EXPECT_NE(r.output.find(std::string(mode) == "1" ? "the controller threw: hostile plugin: mode 1"
+                                                     : "threw something that is not a std::exception"),
+              std::string::npos) << r.output;
+    const std::string summary = test::read_file(dir / "out/summary.json");
+    EXPECT_NE(summary.find("\"completed\": false"), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"name\": \"hostile\""), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"step\": 5"), std::string::npos) << summary;
+    const std::string metrics = test::read_file(dir / "out/metrics.csv");
+    EXPECT_GE(std::count(metrics.begin(), metrics.end(), '\n'), 2);  // the header and the rows before the fault
+    for (const auto& e : fs::directory_iterator(dir / "out"))
+      EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+    fs::remove_all(dir);
+  }
+}
+
+// One that never returns: SIGTERM cannot end its step, so within kStuckStepSeconds the process says so and
+// exits 128 + 15, publishing nothing; the next command in the folder clears the temporaries it left.
+TEST(PluginTrust, APluginThatNeverReturnsStillStopsOnSigtermWithinTheStatedTime) {
+  const fs::path dir = test::temp_dir("plugin_stuck");
+  const pid_t pid = test::spawn_tubeswarm({"run", paper(), "--out", (dir / "out").string(), "-q", "--set",
+                                           "controller.type=plugin", "--set", std::string("controller.plugin=") + TEST_PLUGIN_hostile,
+                                           "--set", "controller.params={mode: 3}"});
+  ASSERT_GT(pid, 0);
+  ::sleep(2);  // loading, then stuck at step 5
+  const auto asked = std::chrono::steady_clock::now();
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(test::wait_exit(pid, kStuckStepSeconds + 10), 128 + SIGTERM);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
+  EXPECT_LT(took, kStuckStepSeconds + 2.0);
+  EXPECT_FALSE(fs::exists(dir / "out/summary.json"));
+  const auto again = test::run_tubeswarm("run " + paper() + " --duration 1 -q --out " + (dir / "out").string());
+  EXPECT_EQ(again.status, 0) << again.output;
+  for (const auto& e : fs::directory_iterator(dir / "out"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  fs::remove_all(dir);
+}
+
+// The inputs digest of a sweep's runs covers the bytes of the plugin they load: a library replaced between
+// a sweep and its resume runs again (it once kept the old results).
+TEST(PluginTrust, ASweepRunsAgainWhenItsPluginLibraryChanges) {
+  const fs::path dir = test::temp_dir("plugin_digest");
+  fs::copy_file(TEST_PLUGIN_copy_baseline, dir / "controller.so");
+  const std::string spec = test::write_file(dir / "spec.yaml", "scene: " + paper() + "\nset: {simulation.duration: 0.5, "
+                                            "controller.type: plugin, controller.plugin: " + (dir / "controller.so").string() +
+                                            "}\ngrid: {controller.k2: [1, 2]}\n");
+  const std::string sweep = "sweep " + spec + " --out " + (dir / "out").string();
+  ASSERT_EQ(test::run_tubeswarm(sweep).status, 0);
+  const auto same = test::run_tubeswarm(sweep);
+  EXPECT_NE(same.output.find("2 done before, 0 to run"), std::string::npos) << same.output;
+  fs::copy_file(TEST_PLUGIN_hostile, dir / "controller.so", fs::copy_options::overwrite_existing);
+  const auto changed = test::run_tubeswarm(sweep);
+  EXPECT_EQ(changed.status, 0) << changed.output;
+  EXPECT_NE(changed.output.find("0 done before, 2 to run"), std::string::npos) << changed.output;
+  fs::remove_all(dir);
+}
+
+// Commands above v_max, a plugin's included, are held to it and counted.
+TEST(PluginTrust, CommandsAboveVMaxAreHeldToItAndCounted) {
+  const Scene scene = load_scene(paper(), {"controller.type=plugin", std::string("controller.plugin=") + TEST_PLUGIN_hostile,
+                                           "controller.params={mode: 4}", "simulation.duration=1", "safety.filter=none"});
+  State state = initial_state(scene);
+  run(scene, state, {});
+  EXPECT_GT(state.commands_held, 0);
+  for (int i : state.active) EXPECT_LE(state.body_velocity.col(i).norm(), scene.controller.v_max * (1 + 1e-9));
 }
 
 }  // namespace

@@ -12,7 +12,7 @@ namespace tubeswarm {
 namespace {
 
 Scene cosine_neck(const std::vector<std::string>& overrides = {}) {
-  return load_scene(test::source_path("scenes/cosine_neck.yaml"), overrides);
+  return load_scene(test::source_path("scenes/cosine_neck.yaml"), set_overrides(overrides));
 }
 
 TEST(Preflight, AStraightTubeOfConstantWidthKeepsTheFullClearanceAndWarnsOfNothing) {
@@ -22,6 +22,34 @@ TEST(Preflight, AStraightTubeOfConstantWidthKeepsTheFullClearanceAndWarnsOfNothi
   EXPECT_EQ(p.mirrored_pairs, 0);
   EXPECT_DOUBLE_EQ(p.narrowest_radius, 2.0);
   EXPECT_TRUE(p.warnings.empty());
+}
+
+// A constant-width arc has no slope: its walls' chords put a disc at d_t = r_s a hair nearer than r_s
+// (a ratio of 0.9998), which is sampling, not steepness, and gives no warning.
+TEST(Preflight, AConstantWidthArcIsNotSteep) {
+  const Scene s = test::scene_from(R"(
+tube:
+  curve:
+    - line: {from: [0, 0], to: [5, 0]}
+    - arc: {radius: 6, angle: 120}
+  radius: 2
+robots:
+  placement:
+    - positions: [[1, 0]]
+safety: {filter: none}
+)");
+  const Preflight p = safety_preflight(s);
+  EXPECT_LT(p.clearance_ratio, 1.0);
+  EXPECT_GT(p.clearance_ratio, 0.99);
+  EXPECT_TRUE(p.warnings.empty()) << p.warnings[0];
+}
+
+// The GRITSbot's 0.2 m/s in a scene scaled for k1 = 2: 0 exits and 35 stalls in silence before; now warned.
+TEST(Preflight, AModelTooSlowForTheGainsIsWarned) {
+  const Preflight p = safety_preflight(cosine_neck({"robots.model=unicycle"}));
+  ASSERT_EQ(p.warnings.size(), 1u);
+  EXPECT_NE(p.warnings[0].find("robots.max_speed = 0.2 m/s is below k1 = 2 m/s"), std::string::npos) << p.warnings[0];
+  EXPECT_TRUE(safety_preflight(load_scene(test::source_path("scenes/robotarium_annular.yaml"))).warnings.empty());
 }
 
 TEST(Preflight, TheCosineNecksSteepestWallGivesTheClearanceOfItsSlope) {

@@ -16,7 +16,7 @@ namespace tubeswarm {
 namespace {
 
 State run_scene(const std::string& file, const std::vector<std::string>& overrides) {
-  const Scene scene = load_scene(test::source_path(file), overrides);
+  const Scene scene = load_scene(test::source_path(file), set_overrides(overrides));
   State state = initial_state(scene);
   EXPECT_EQ(run(scene, state), RunOutcome::Completed);
   return state;

@@ -109,6 +109,26 @@ TEST(SceneLoader, SetOverridesAnyFieldWithAYamlValue) {
   EXPECT_EQ(s.robot_count(), 15);
 }
 
+// An override's value is all text after '=': a tab or a newline inside it is part of the value, never the
+// start of a label or of another override (a swept value once set simulation.duration this way).
+TEST(SceneLoader, ATabOrNewlineInAnOverrideValueStaysInTheValue) {
+  for (const char* sep : {"\t", "\n", "\tsweep#0\t"}) {
+    const std::string value = std::string("x") + sep + "simulation.duration=0.5";
+    const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"), {"name=" + value});
+    if (std::string(sep) != "\n") EXPECT_EQ(s.name, value);  // YAML folds a newline in a plain scalar to a space
+    EXPECT_EQ(s.simulation.duration, 30.0);
+    ASSERT_EQ(s.overrides.size(), 1u);
+    EXPECT_EQ(s.overrides[0], "name=" + value);
+  }
+  try {  // a value that fails names the --set text with the tab shown, on one line
+    load_scene(test::source_path("scenes/paper_narrow.yaml"), {"controller.k1=a\tb"});
+    ADD_FAILURE() << "expected a SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("command line (--set controller.k1=a\\x09b): controller.k1:", 0), 0u)
+        << e.what();
+  }
+}
+
 TEST(SceneLoader, EveryPieceKindJoinsIntoOneC1Curve) {
   const Scene s = scene_from(R"(
 tube:

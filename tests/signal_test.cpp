@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "interrupt.hpp"
 #include "metrics.hpp"
 #include "test_support.hpp"
 
@@ -89,6 +90,54 @@ TEST_P(Interrupt, AfterASecondLeavesParseableOutputsMarkedIncomplete) {
 
 INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM),
                          [](const auto& info) { return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM"); });
+
+class EveryStopSignal : public ::testing::TestWithParam<int> {};
+
+// The rest of docs/reliability.md's signal table, each sent as a user, a terminal, a scheduler or a limit
+// would: the clean stop SIGINT gets, named in summary.json. A run of 300 robots, which lasts seconds.
+TEST_P(EveryStopSignal, StopsTheRunCleanlyAndNamesTheSignal) {
+  const int signo = GetParam();
+  const fs::path dir = test::temp_dir("stop_signal");
+  std::string text = test::read_file(test::source_path("scenes/wide_10k.yaml"));
+  text.replace(text.find("\nrobots:"), 8, "\nrobots:\n  limit: 300");
+  const std::string scene = test::write_file(dir / "s.yaml", text);
+  EXPECT_EQ(run_and_signal(scene, dir / "out", signo, std::chrono::milliseconds(200)), 128 + signo);
+  const auto summary = nlohmann::json::parse(test::read_file(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["completed"], false);
+  EXPECT_EQ(summary["stopped_by"], signal_name(signo));
+  for (const auto& entry : fs::directory_iterator(dir / "out"))
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "left behind: " << entry.path();
+  fs::remove_all(dir);
+}
+
+std::vector<int> other_stop_signals() {
+  std::vector<int> out;
+  for (int s : kStopSignals)
+    if (s != SIGINT && s != SIGTERM) out.push_back(s);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, EveryStopSignal, ::testing::ValuesIn(other_stop_signals()),
+                         [](const auto& info) { return signal_name(info.param).substr(3); });
+
+// A file-size limit (ulimit -f) raises SIGXFSZ at the write that passes it, with no trap set by the shell:
+// the write fails instead, and the run ends as every failed write does (exit 4, no temporaries).
+TEST(WriteSignals, AFileSizeLimitIsAFailedWriteNotADeath) {
+  const fs::path dir = test::temp_dir("xfsz");
+  const std::string scene = test::write_file(dir / "s.yaml", test::straight_tube_yaml(20, 2, "    - positions: [[2, 0]]\n",
+                                                                                        "output: {every: 1}\n"));
+  const test::CommandResult r = test::run_shell("bash -c \"ulimit -f 8; exec '" + std::string(TUBESWARM_EXE) + "' run '" +
+                                                scene + "' --out '" + (dir / "out").string() + "' --duration 30 -q\" 2>&1");
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_NE(r.output.find("File too large"), std::string::npos) << r.output;
+  for (const auto& entry : fs::directory_iterator(dir / "out"))
+    EXPECT_EQ(entry.path().filename().string(), ".tubeswarm") << "left behind: " << entry.path();
+  // A closed pipe on stdout (| head) ends nothing: the work is done and published.
+  const test::CommandResult piped = test::run_shell("'" + std::string(TUBESWARM_EXE) + "' run '" + scene + "' --out '" +
+                                                    (dir / "piped").string() + "' --duration 5 | true");
+  EXPECT_TRUE(fs::exists(dir / "piped/summary.json")) << piped.output;
+  fs::remove_all(dir);
+}
 
 TEST(RuntimeFault, ANonFiniteVelocityStopsTheRunNamingRobotStepAndStage) {
   const fs::path dir = test::temp_dir("fault");

@@ -15,6 +15,18 @@ namespace {
 
 // One baseline robot on the centre line of a straight tube 2 m in half-width: d_t = 2 m > r_a, no neighbour,
 // so u2 = u3 = 0 and v = u1 = k1 t_c. It covers k1 dt a step and leaves at the first step with x >= L.
+// A body velocity Box2D would clip (more than b2_maxTranslation in a step) is a runtime fault before the
+// Box2D step, never a silently slower robot. The loader refuses such noise; a scene changed after it is
+// how a test gets one.
+TEST(Faults, AVelocityBeyondWhatBox2DMovesIsAFaultNotASilentClip) {
+  Scene s = test::scene_from(test::straight_tube_yaml(20, 2, "    - positions: [[2, 0]]\n"));
+  s.robots.velocity_noise = 1e4;
+  State st = initial_state(s);
+  EXPECT_EQ(run(s, st, {}), RunOutcome::Fault);
+  EXPECT_EQ(st.fault.stage, "control");
+  EXPECT_NE(st.fault.what.find("b2_maxTranslation"), std::string::npos) << st.fault.what;
+}
+
 TEST(Exits, ARobotAtK1LeavesAtTheFirstStepWhereItsLReachesL) {
   for (const double k1 : {2.0, 1.3}) {
     const Scene s = test::scene_from(test::straight_tube_yaml(

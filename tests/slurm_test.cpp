@@ -78,6 +78,33 @@ TEST_F(Slurm, ATaskKilledWithScancelIsReportedAndAResumedSweepCompletesIt) {
   fs::remove_all(dir);
 }
 
+// kill -9 of a sweep leaves its Slurm job running; the resume cancels it and waits for it to leave before
+// submitting, so that no run runs twice at once (it once resubmitted two runs the old job still ran).
+TEST_F(Slurm, AResumeAfterKillNineCancelsTheJobLeftRunningBeforeSubmitting) {
+  const auto dir = test::temp_dir("slurm_kill9");
+  const std::string slow = test::write_file(dir / "slow.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+                                          "\nset: {simulation.dt: 0.002}\ngrid: {controller.k4: [0, 4]}\nrepetitions: 3\n");
+  const pid_t pid = test::spawn_tubeswarm({"sweep", slow, "--out", (dir / "out").string(), "--executor", "slurm",
+                                           "--runs-per-task", "6"});
+  ASSERT_GT(pid, 0);
+  for (int k = 0; k < 6000 && !fs::exists(dir / "out/status/p000-r00.json"); ++k) ::usleep(10'000);
+  ASSERT_TRUE(fs::exists(dir / "out/slurm/submission-0.job"));
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(test::wait_exit(pid, 10), 128 + SIGKILL);
+  const std::string old_job = read_file(dir / "out/slurm/submission-0.job").substr(0, read_file(dir / "out/slurm/submission-0.job").find('\n'));
+  const auto again = run_tubeswarm(sweep(slow, dir / "out", "--executor slurm --runs-per-task 6"));
+  EXPECT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("cancelling Slurm job " + old_job + ", left running by an earlier call"), std::string::npos)
+      << again.output;
+  EXPECT_NE(again.output.find("6 of 6 runs done"), std::string::npos) << again.output;
+  // The old job had left before the new one was submitted: its state is final, and the new one is another.
+  const auto state = test::run_shell("squeue -h -j " + old_job + " --states=all -o %T 2>&1");
+  EXPECT_TRUE(state.output.empty() || state.output.find("RUNNING") == std::string::npos) << state.output;
+  ASSERT_TRUE(fs::exists(dir / "out/slurm/submission-1.job"));
+  EXPECT_NE(read_file(dir / "out/slurm/submission-1.job"), read_file(dir / "out/slurm/submission-0.job"));
+  fs::remove_all(dir);
+}
+
 TEST_F(Slurm, AFolderWithSpacesAndQuotesAndAnOptionWithSpacesGoThroughTheRealSbatch) {
   // What broke sbatch when the folder and the options were lines of the script: now arguments of sbatch.
   const auto dir = test::temp_dir("slurm_hostile");

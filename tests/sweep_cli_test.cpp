@@ -2,10 +2,12 @@
 // test cluster, are in slurm_test.cpp.
 #include <csignal>
 #include <filesystem>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "output.hpp"
 #include "sweep_support.hpp"
 
 namespace tubeswarm {
@@ -33,6 +35,14 @@ TEST(SweepCommand, WritesTheManifestTablesPlotsAndReport) {
   EXPECT_TRUE(fs::exists(dir / "out/runs/p003-r02/metrics.csv"));
   const auto runs = test::csv_rows(read_file(dir / "out/runs.csv"));
   ASSERT_EQ(runs.size(), 13u);  // the header and a row per run
+  // Each column once: summary.json's own seed is summary.seed beside the sweep's seed column.
+  std::set<std::string> names(runs[0].begin(), runs[0].end());
+  EXPECT_EQ(names.size(), runs[0].size());
+  EXPECT_EQ(names.count("summary.seed"), 1u);
+  const auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(runs[0].begin(), runs[0].end(), name) - runs[0].begin());
+  };
+  EXPECT_EQ(runs[5][column("seed")], runs[5][column("summary.seed")]);
   const auto points = test::csv_rows(read_file(dir / "out/points.csv"));
   ASSERT_EQ(points.size(), 5u);
   EXPECT_EQ(points[0][0], "point");
@@ -133,6 +143,73 @@ TEST(SweepCommand, CtrlCStopsCleanlyAndTheSameCommandFinishesTheSweep) {
   EXPECT_EQ(r.status, 0) << r.output;
   ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "whole", "-q")).status, 0);
   EXPECT_EQ(test::runs_without_wall_times(dir / "out"), test::runs_without_wall_times(dir / "whole"));
+  fs::remove_all(dir);
+}
+
+// kill -9 of a sweep: its runs get SIGTERM as it dies (they stopped, marked incomplete, instead of
+// writing on as orphans), and the same command once more finishes the sweep.
+TEST(SweepCommand, AfterKillNineNoRunIsLeftWritingAndOneResumeFinishes) {
+  const auto dir = test::temp_dir("sweep_kill9");
+  std::string scene = read_file(test::source_path("scenes/wide_10k.yaml"));
+  scene.replace(scene.find("\nrobots:"), 8, "\nrobots:\n  limit: 300");
+  test::write_file(dir / "s.yaml", scene);
+  const std::string spec = test::write_file(dir / "spec.yaml", "scene: s.yaml\nset: {simulation.duration: 4}\n"
+                                                               "grid: {controller.k4: [2, 4]}\nrepetitions: 2\n");
+  const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--jobs", "2", "-q"});
+  ASSERT_GT(pid, 0);
+  const auto writing = [&] { return output_folder_holder((dir / "out/runs/p000-r00").string()).has_value(); };
+  for (int k = 0; k < 3000 && !writing(); ++k) ::usleep(10'000);
+  ASSERT_TRUE(writing());
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(test::wait_exit(pid, 10), 128 + SIGKILL);
+  for (int k = 0; k < 500 && writing(); ++k) ::usleep(10'000);
+  EXPECT_FALSE(writing()) << "a run of the killed sweep still writes";
+  const auto again = run_tubeswarm(sweep(spec, dir / "out"));
+  EXPECT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("4 of 4 runs done"), std::string::npos) << again.output;
+  fs::remove_all(dir);
+}
+
+// A run still writing a job's folder when the sweep resumes (an orphan of a killed call, here started by
+// hand) is stopped and waited for, and the job then runs: one resume finishes, no run fails "in use".
+TEST(SweepCommand, AResumeStopsARunLeftWritingAndRunsTheJob) {
+  const auto dir = test::temp_dir("sweep_orphan");
+  const std::string spec = test::small_spec(dir, 0.5);
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "out", "-q")).status, 0);
+  std::string scene = read_file(test::source_path("scenes/wide_10k.yaml"));
+  scene.replace(scene.find("\nrobots:"), 8, "\nrobots:\n  limit: 300");
+  const std::string slow = test::write_file(dir / "slow.yaml", scene);
+  const pid_t orphan = test::spawn_tubeswarm({"run", slow, "--out", (dir / "out/runs/p000-r00").string(), "-q"});
+  const auto writing = [&] { return output_folder_holder((dir / "out/runs/p000-r00").string()).has_value(); };
+  for (int k = 0; k < 3000 && !writing(); ++k) ::usleep(10'000);
+  ASSERT_TRUE(writing());
+  const auto r = run_tubeswarm(sweep(test::small_spec(dir, 0.6), dir / "out"));
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("stopping run p000-r00 (pid " + std::to_string(orphan) + ")"), std::string::npos) << r.output;
+  EXPECT_EQ(test::wait_exit(orphan, 10), 128 + SIGTERM);
+  fs::remove_all(dir);
+}
+
+// A disk that fills during a sweep (a tmpfs with 40 kB left): runs that cannot write fail, every table is
+// still tried, each one not written is said, the exit status is 4, and no temporary is left. (It once
+// stopped at the first status file with exit 2 and wrote no table.) Needs root to mount, as CI is.
+TEST(SweepCommand, AFullDiskFailsRunsNotTheSweepAndSaysWhatWasNotWritten) {
+  const auto dir = test::temp_dir("sweep_full");
+  const fs::path small = dir / "small";
+  fs::create_directories(small);
+  if (test::run_shell("mount -t tmpfs -o size=1m tmpfs '" + small.string() + "' 2>&1").status != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
+  test::run_shell("dd if=/dev/zero of='" + (small / "fill").string() + "' bs=1k 2>/dev/null; truncate -s -40k '" +
+                  (small / "fill").string() + "'");
+  const auto r = run_tubeswarm(sweep(test::small_spec(dir, 0.5), small / "out"));
+  std::vector<std::string> left;
+  for (const auto& e : fs::recursive_directory_iterator(small / "out"))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) left.push_back(e.path().string());
+  test::run_shell("umount '" + small.string() + "'");
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("could not write"), std::string::npos) << r.output;
+  EXPECT_EQ(left, std::vector<std::string>{});
   fs::remove_all(dir);
 }
 

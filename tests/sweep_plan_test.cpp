@@ -56,6 +56,29 @@ TEST(SweepPlan, OneRepetitionRunsThePlacementAsWrittenAndJitterCanBeTurnedOff) {
   EXPECT_EQ(off.runs[0].overrides.size(), 2u);
 }
 
+// A field the spec sweeps wins over the one the sweep would add: a swept jitter is the jitter of that
+// placement (none is added after it), and a swept seed is the run's seed, in runs.csv as in the run.
+TEST(SweepPlan, ASweptJitterOrSeedWinsOverTheSweepsOwn) {
+  const SweepPlan jitter = plan_sweep(spec_of("grid: {robots.placement.0.jitter: [0, 0.02]}\nrepetitions: 3\n"),
+                                      "text", "v");
+  for (const SweepRun& r : jitter.runs) {
+    ASSERT_EQ(r.overrides.size(), 2u);
+    EXPECT_EQ(r.overrides[0].rfind("robots.placement.0.jitter=", 0), 0u);
+    EXPECT_EQ(r.overrides[1].rfind("simulation.seed=", 0), 0u);
+  }
+  EXPECT_EQ(jitter.runs[0].overrides[0], "robots.placement.0.jitter=0");
+  const SweepPlan seeds = plan_sweep(spec_of("grid: {simulation.seed: [7, 1234567]}\n"), "text", "v");
+  ASSERT_EQ(seeds.runs.size(), 2u);
+  EXPECT_EQ(seeds.runs[0].seed, 7u);
+  EXPECT_EQ(seeds.runs[1].seed, 1234567u);
+  // Seeds that differ move the grid placement too, through its jitter: else every seed would be one run.
+  EXPECT_EQ(seeds.runs[1].overrides,
+            (std::vector<std::string>{"simulation.seed=1234567", "robots.placement.0.jitter=0.05"}));
+  const SweepPlan fixed = plan_sweep(spec_of("set: {simulation.seed: 5}\ngrid: {controller.k4: [0, 1]}\n"), "text", "v");
+  EXPECT_EQ(fixed.runs[1].seed, 5u);
+  EXPECT_EQ(fixed.runs[1].overrides, (std::vector<std::string>{"simulation.seed=5", "controller.k4=1"}));
+}
+
 TEST(SweepPlan, RandomPointsAreUniformInTheirRangesAndTheSameEveryTime) {
   const std::string body = "random:\n  count: 200\n  ranges: {controller.k2: [0.5, 2.0], controller.k4: [0, 8]}\n";
   const SweepPlan p = plan_sweep(spec_of(body), "text", "v");

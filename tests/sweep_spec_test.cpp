@@ -91,6 +91,33 @@ TEST(SweepSpec, RefusesMalformedSpecsWithTheirPlace) {
   EXPECT_NE(refusal(kScene + "grid: [1, 2]\n").find("expected a mapping"), std::string::npos);
 }
 
+// Fields that the sweep itself sets are given with a reason, never overridden in silence.
+TEST(SweepSpec, ASeedThatCannotWinIsRefusedWithTheReason) {
+  const std::string repeated = refusal(kScene + "grid: {simulation.seed: [1, 2]}\nrepetitions: 3\n");
+  EXPECT_NE(repeated.find("the 3 repetitions of each point would be one run"), std::string::npos) << repeated;
+  const std::string ranged = refusal(kScene + "random: {count: 2, ranges: {simulation.seed: [1, 9]}}\n");
+  EXPECT_NE(ranged.find("spec.yaml:2:46: random.ranges.simulation.seed: a seed is a whole number and is not sampled from a range"), std::string::npos)
+      << ranged;
+  const std::string expression = refusal(kScene + "grid: {simulation.seed: [2*3]}\n");
+  EXPECT_NE(expression.find("expected a seed written as digits"), std::string::npos) << expression;
+  const std::string nested = refusal(kScene + "set: {simulation: {seed: 5, duration: 2}}\n");
+  EXPECT_NE(nested.find("spec.yaml:2:19: simulation: holds simulation.seed, which the sweep sets"), std::string::npos)
+      << nested;
+  const std::string jitter = refusal(kScene + "grid: {robots.placement.0: [{grid: {origin: [1, -1], rows: 2, columns: 2, "
+                                              "spacing: [1, 1]}, jitter: 0.01}]}\n");
+  EXPECT_NE(jitter.find("holds robots.placement.K.jitter"), std::string::npos) << jitter;
+  const std::string huge = refusal(kScene + "grid: {simulation.seed: [9007199254740993]}\n");
+  EXPECT_NE(huge.find("from 0 to 2^53"), std::string::npos) << huge;
+  EXPECT_NE(repeated.find("spec.yaml:3:14: "), std::string::npos) << repeated;  // at repetitions
+  const std::string equal = refusal(kScene + "random: {count: 2, ranges: {controller.k2: [1, 1]}}\n");
+  EXPECT_NE(equal.find("expected lo < hi, got both ends 1: one value is not a range; put it under set"),
+            std::string::npos)
+      << equal;
+  EXPECT_NE(refusal(kScene + "random: {count: 2, ranges: {controller.k2: [2, 1.5]}}\n")
+                .find("expected lo < hi, got lo 2 and hi 1.5"),
+            std::string::npos);
+}
+
 TEST(SweepSpec, TheWorkIsBoundedBeforeAnythingIsChecked) {
   // 1,000 x 1,000 points: refused by counting, without checking a million values against the scene.
   std::string values = "[";

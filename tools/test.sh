@@ -19,5 +19,5 @@ cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -
 cmake --build build-asan -j "$(nproc)" >/dev/null
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 
-echo "== the scene loader's fuzzer, 30 s (build-fuzz/)"
+echo "== the fuzzers, 30 s each (build-fuzz/)"
 tools/fuzz.sh 30

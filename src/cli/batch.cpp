@@ -16,14 +16,15 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "file_system.hpp"
 #include "output.hpp"
+#include "programs.hpp"
 #include "sweep/executor.hpp"
 #include "sweep/sweep_plan.hpp"
 
@@ -77,26 +78,25 @@ void launch(Job& job, const BatchOptions& o, int threads) {
                                    "--progress-fd", std::to_string(kChildProgressFd),
                                    "--threads", std::to_string(threads)};
   args.insert(args.end(), o.render_args.begin(), o.render_args.end());
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env = child_environment(threads);
-  std::vector<char*> envp;
-  for (std::string& e : env) envp.push_back(e.data());
-  envp.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], kChildProgressFd);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, job.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const int error = posix_spawn(&job.pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(fds[1]);
-  if (error != 0) {
+  const int log = create_new_file(job.log);  // whatever stood at the name, a link included, replaced
+  if (log < 0) {
+    const std::string why = std::strerror(errno);
     ::close(fds[0]);
-    throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(error));
+    ::close(fds[1]);
+    throw std::runtime_error("cannot write " + job.log + ": " + why);
   }
+  ChildSetup setup;
+  setup.err = log;
+  setup.extra = {{fds[1], kChildProgressFd}};
+  setup.environment = child_environment(threads);
+  try {
+    job.pid = start_child(args, setup);  // SIGTERM if the batch dies: the render stops as a stopped one does
+  } catch (...) {
+    for (int fd : {fds[0], fds[1], log}) ::close(fd);
+    throw;
+  }
+  ::close(fds[1]);
+  ::close(log);
   ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
   job.progress = fds[0];
   job.start = Clock::now();

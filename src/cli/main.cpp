@@ -1,6 +1,7 @@
 // tubeswarm: the command line. Thin: parse arguments, load the scene, run, write outputs.
 #include <charconv>
 #include <chrono>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -20,6 +21,7 @@
 #include "bench.hpp"
 #include "controllers/plugin.hpp"
 #include "cli/commands.hpp"
+#include "file_system.hpp"
 #include "output.hpp"
 #include "preflight.hpp"
 #include "programs.hpp"
@@ -35,7 +37,10 @@ namespace {
 using namespace tubeswarm;
 using namespace tubeswarm::cli;
 
-void on_stop_signal(int signo) { stop_signal = signo; }
+void on_stop_signal(int signo) {
+  if (stop_signal == 0) stop_signal = signo;  // the first names the stop
+}
+void on_write_signal(int) {}  // the write that raised it fails instead (EPIPE, EFBIG)
 
 // Progress of long loading on a terminal: "placing robots at random: 12345 / 1000000", twice a second.
 bool load_progress_shown = false;
@@ -49,22 +54,43 @@ void print_load_progress(const char* doing, long done, long total) {
 }
 
 // load_scene, then the progress line cleared if one was shown.
-Scene load_scene_shown(const std::string& path, const std::vector<std::string>& overrides) {
+Scene load_scene_shown(const std::string& path, const std::vector<Override>& overrides, const SceneLimits& limits = {}) {
   struct Clear {
     ~Clear() {
       if (load_progress_shown) std::fprintf(stderr, "\r%70s\r", "");
       load_progress_shown = false;
     }
   } clear;
-  return load_scene(path, overrides);
+  return load_scene(path, overrides, limits);
+}
+
+// A step that has not ended kStuckStepSeconds after a stop signal (a plugin that never returns) cannot be
+// stopped cleanly: the process says so and exits 128 + the signal, its outputs unpublished (their
+// temporaries are cleared by the next command in the folder).
+void watch_for_stuck_steps() {
+  std::thread([] {
+    while (stop_signal == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const int signo = stop_signal;
+    const long step = steps_begun.load();
+    std::this_thread::sleep_for(std::chrono::duration<double>(kStuckStepSeconds));
+    if (!in_step.load() || steps_begun.load() != step) return;  // the step ended: the stop is the run's
+    const std::string line = "tubeswarm: a step did not end within " + std::to_string(static_cast<int>(kStuckStepSeconds)) +
+                             " s of " + signal_name(signo) + " (a controller plugin that does not return?): exiting " +
+                             "without publishing the run's outputs\n";
+    [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, line.data(), line.size());
+    ::_exit(128 + signo);
+  }).detach();
 }
 
 void install_stop_handlers() {
+  watch_for_stuck_steps();
   struct sigaction action {};
+  sigemptyset(&action.sa_mask);  // no SA_RESTART: a blocking read or wait returns EINTR and sees the stop
   action.sa_handler = on_stop_signal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  for (int signo : kStopSignals) sigaction(signo, &action, nullptr);
+  for (int signo = SIGRTMIN; signo <= SIGRTMAX; ++signo) sigaction(signo, &action, nullptr);
+  action.sa_handler = on_write_signal;  // a handler, not SIG_IGN, so that children start with the default
+  for (int signo : kWriteSignals) sigaction(signo, &action, nullptr);
 }
 constexpr double kProgressSeconds = 0.5;  // [s] between progress updates on a terminal
 
@@ -111,21 +137,22 @@ CLI::Validator one_of(const std::vector<std::string>& choices) {
 
 // A flag that sets a scene field becomes an override the scene loader checks as it checks the file, and
 // names as the flag: "--width -2" is refused as render.width would be, never dropped.
-std::string flag_override(const std::string& flag, const std::string& path, const std::string& value) {
-  return flag + " " + value + "\t" + path + "=" + value;
+Override flag_override(const std::string& flag, const std::string& path, const std::string& value) {
+  return {path + "=" + value, flag + " " + value};
 }
 
 struct SceneOptions {
   std::string scene;
   std::vector<std::string> overrides;
   std::string controller;
-  std::optional<std::string> duration, threads;
+  std::optional<std::string> duration, threads, robots;  // robots: bench's --robots
 
-  std::vector<std::string> all_overrides() const {
-    std::vector<std::string> all;
+  std::vector<Override> all_overrides() const {
+    std::vector<Override> all;
     if (!controller.empty()) all.push_back(flag_override("--controller", "controller.type", controller));
     if (duration) all.push_back(flag_override("--duration", "simulation.duration", *duration));
     if (threads) all.push_back(flag_override("--threads", "simulation.threads", *threads));
+    if (robots) all.push_back(flag_override("--robots", "robots.limit", *robots));
     all.insert(all.end(), overrides.begin(), overrides.end());
     return all;
   }
@@ -163,7 +190,8 @@ std::string describe(const Scene& s) {
         << " m, " << s.controller.hop_steps << " step(s) a hop, " << s.controller.message_loss << " of them lost, N "
         << (s.controller.known_n ? "known" : "counted") << ", reports kept " << s.controller.report_lifetime << " s\n";
   if (s.controller.type == ControllerType::Plugin)
-    out << "    plugin " << s.controller.plugin->entry().name << " from " << s.controller.plugin_path << "\n";
+    out << "    plugin " << (s.controller.plugin ? s.controller.plugin->entry().name : "(not loaded)") << " from "
+        << s.controller.plugin_path << "\n";
   out << "  simulation: " << s.simulation.duration << " s at dt = " << s.simulation.dt << " s (" << s.total_steps()
       << " steps), metrics every " << s.output.every << " steps\n";
   out << describe(safety_preflight(s), s);
@@ -173,7 +201,7 @@ std::string describe(const Scene& s) {
 // The signal that stopped a run, for summary.json's stopped_by: none unless the run was stopped.
 std::string stopped_by(RunOutcome outcome) {
   if (outcome != RunOutcome::Stopped) return "";
-  return stop_signal == SIGINT ? "SIGINT" : stop_signal == SIGTERM ? "SIGTERM" : "";
+  return stop_signal != 0 ? signal_name(stop_signal) : "";
 }
 
 // One line of a run's totals; with the wall time if it is given.
@@ -266,7 +294,7 @@ struct RenderOptions {
   std::optional<std::string> layer, camera, labels, width, height, fps, samples;
   int progress_fd = -1;  // batch's children report "t duration" lines here
 
-  void add_overrides(std::vector<std::string>& o) const {
+  void add_overrides(std::vector<Override>& o) const {
     const std::pair<const char*, const std::optional<std::string>*> fields[] = {
         {"layer", &layer}, {"camera", &camera}, {"labels", &labels}, {"width", &width},
         {"height", &height}, {"fps", &fps}, {"samples", &samples}};
@@ -433,7 +461,7 @@ void print_recording(const RecordingReport& report, const std::string& out_dir, 
 
 
 int render_command(const SceneOptions& o, const RenderOptions& r, const std::string& out_dir, bool quiet) {
-  std::vector<std::string> overrides = o.all_overrides();
+  std::vector<Override> overrides = o.all_overrides();
   r.add_overrides(overrides);
   const Scene scene = load_scene_shown(o.scene, overrides);
   const bool video = want_video(r);
@@ -461,9 +489,9 @@ int render_command(const SceneOptions& o, const RenderOptions& r, const std::str
 }
 
 int compare_command(const SceneOptions& o, const RenderOptions& r, const std::string& out_dir, bool quiet) {
-  std::vector<std::string> overrides = o.all_overrides();
+  std::vector<Override> overrides = o.all_overrides();
   r.add_overrides(overrides);
-  std::vector<std::string> flow = overrides, base = overrides;
+  std::vector<Override> flow = overrides, base = overrides;
   flow.push_back("controller.type=flow_adaptive");
   base.push_back("controller.type=baseline");
   const Scene flow_scene = load_scene_shown(o.scene, flow);
@@ -505,6 +533,10 @@ int preview_command(const Scene& scene, const std::string& flag, const std::stri
                     bool quiet) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  if (out.empty()) throw SceneError("command line (" + flag + ")", "", "expected the PNG file to write, got an empty path");
+  if (const Entry e = entry_at(out); e == Entry::Link || e == Entry::Other)
+    throw SceneError("command line (" + flag + " " + out + ")", "",
+                     "is " + entry_words(e) + ": expected a PNG file to write (tubeswarm replaces only a regular file)");
   if (fs::is_directory(out, ec))
     throw SceneError("command line (" + flag + " " + out + ")", "", "is a folder: expected the PNG file to write, such as " + out + "/preview.png");
   const fs::path parent = fs::absolute(out).parent_path();
@@ -640,6 +672,10 @@ int main(int argc, char** argv) {
   CLI::App* validate_cmd = app.add_subcommand("validate", "Load and check a scene; describe it, or say what is wrong");
   add_scene_options(*validate_cmd, validate_opts);
   validate_cmd->add_option("--preview", validate_preview, "After the checks, draw the scene's preview into this PNG (as `preview`)");
+  bool validate_no_plugins = false;
+  validate_cmd->add_flag("--no-plugins", validate_no_plugins,
+                         "Check a plugin scene without loading its controller.plugin library: a plugin is code, and "
+                         "loading it runs it (docs/reliability.md)");
 
   SceneOptions preview_opts;
   std::string preview_out;
@@ -694,7 +730,7 @@ int main(int argc, char** argv) {
     return kBadInput;
   }
 
-  if (bench_robots) bench_opts.overrides.push_back(flag_override("--robots", "robots.limit", *bench_robots));
+  bench_opts.robots = bench_robots;
   try {
     if (*run_cmd) return run_command(run_opts, out_dir, quiet);
     if (*render_cmd) return render_command(render_opts, render_flags, render_out, render_quiet);
@@ -732,7 +768,7 @@ int main(int argc, char** argv) {
           return kRuntimeFault;
         }
         if (stop_signal != 0) {
-          std::cerr << "tubeswarm: bench stopped by " << (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") << " after "
+          std::cerr << "tubeswarm: bench stopped by " << signal_name(stop_signal) << " after "
                     << report.steps << " steps of run " << k + 1 << " of " << repeats << "; no figures printed\n";
           return 128 + stop_signal;
         }
@@ -743,8 +779,13 @@ int main(int argc, char** argv) {
     if (*sweep_cmd) return run_sweep(sweep);
     if (*task_cmd) return run_sweep_task(task_dir, task_submission, task_number);
     if (*validate_cmd) {
-      const Scene scene = load_scene_shown(validate_opts.scene, validate_opts.all_overrides());
+      SceneLimits limits;
+      limits.load_plugins = !validate_no_plugins;
+      const Scene scene = load_scene_shown(validate_opts.scene, validate_opts.all_overrides(), limits);
       std::cout << describe(scene) << std::flush;
+      if (validate_no_plugins && scene.controller.type == ControllerType::Plugin)
+        std::cout << "  controller.plugin " << scene.controller.plugin_path << " was not loaded (--no-plugins): its own "
+                  << "checks of the scene did not run\n";
       if (!validate_preview.empty()) return preview_command(scene, "--preview", validate_preview, PreviewOptions{}, false);
       return 0;
     }

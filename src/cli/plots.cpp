@@ -7,14 +7,12 @@
 #include <vector>
 
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli/commands.hpp"
 #include "programs.hpp"
 
-extern char** environ;
 
 namespace tubeswarm::cli {
 
@@ -53,17 +51,13 @@ bool run_python_script(const std::string& script, const std::vector<std::string>
   }
   std::vector<std::string> args = {interpreter, script_path(script)};
   args.insert(args.end(), script_args.begin(), script_args.end());
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  ChildSetup setup;
+  setup.err = STDERR_FILENO;  // its messages are the user's
   pid_t pid = -1;
-  const int error = posix_spawn(&pid, interpreter.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) {
-    std::fprintf(stderr, "tubeswarm: no plots: cannot start %s\n", interpreter.c_str());
+  try {
+    pid = start_child(args, setup);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tubeswarm: no plots: %s\n", e.what());
     return false;
   }
   int status = 0;

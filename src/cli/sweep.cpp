@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "file_system.hpp"
 #include "output.hpp"
 #include "programs.hpp"
 #include "run.hpp"
@@ -47,6 +48,7 @@ constexpr const char* kLockName = ".tubeswarm-sweep";
 // What a sweep writes in its folder; anything else there is not ours and the folder is refused.
 const std::set<std::string> kSweepNames = {"sweep.json", "runs", "status", "logs", "slurm", "plots", "renders",
                                            "runs.csv", "points.csv", "report.md", kLockName};
+const std::set<std::string> kSweepFolders = {"runs", "status", "logs", "slurm", "plots", "renders"};
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -58,15 +60,24 @@ class SweepFolder {
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
       throw SceneError("command line (--out " + dir + ")", "", "is a file: expected a folder for the sweep");
+    const std::string flag = "command line (--out " + dir + ")";
+    if (const Entry e = entry_at(dir); e == Entry::Link || e == Entry::Other)
+      throw SceneError(flag, "", "is " + entry_words(e) + ": expected a real folder for the sweep (it deletes and " +
+                                     "writes through no link it did not make)");
+    // Each entry is what a sweep makes there, a folder where it keeps folders: a link in its place would
+    // have the sweep delete and write in the link's target.
     if (fs::is_directory(dir, ec))
-      for (const fs::directory_entry& e : fs::directory_iterator(dir))
-        if (!kSweepNames.count(e.path().filename().string()) &&
-            e.path().filename().string().rfind("sweep.json.tmp.", 0) != 0)
-          throw SceneError("command line (--out " + dir + ")", "",
-                           "the folder holds " + e.path().filename().string() +
-                               ", which no sweep wrote: expected a new folder or an earlier sweep's");
+      for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        if (!kSweepNames.count(name) && name.rfind("sweep.json.tmp.", 0) != 0)
+          throw SceneError(flag, "", "the folder holds " + name + ", which no sweep wrote: expected a new folder or an earlier sweep's");
+        const Entry is = entry_at(e.path().string()), expected = kSweepFolders.count(name) ? Entry::Folder : Entry::File;
+        if (is != expected)
+          throw SceneError(flag, "", "the folder holds " + name + " as " + entry_words(is) + ", where a sweep keeps " +
+                                         entry_words(expected) + ": move it away or choose another --out");
+      }
     fs::create_directories(dir);
-    fd_ = ::open((dir + "/" + kLockName).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    fd_ = ::open((dir + "/" + kLockName).c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd_ < 0) throw std::runtime_error("cannot write in " + dir + ": " + std::strerror(errno));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0)
       throw SceneError("command line (--out " + dir + ")", "", "another sweep is running in this folder");
@@ -160,8 +171,7 @@ class SweepProgress : public JobProgress {
 // Seconds a run of the spec's first point will take: kCalibrationSteps timed in this process, scaled to the
 // run's steps, plus the fixed cost of a process. Sizes Slurm tasks to about kTaskSeconds.
 double estimate_run_seconds(const SweepSpec& spec, const SweepRun& first) {
-  std::vector<std::string> overrides = first.overrides;
-  const Scene scene = load_scene(spec.scene, overrides);
+  const Scene scene = load_scene(spec.scene, set_overrides(first.overrides));
   State state = initial_state(scene);
   const long steps = std::min(kCalibrationSteps, scene.total_steps());
   const auto start = Clock::now();
@@ -213,18 +223,22 @@ nlohmann::json manifest(const SweepSpec& spec, const SweepPlan& plan, const Swee
 }
 
 // Each run's outcome from its status file: done (and its summary there), failed, stopped or not run.
-std::vector<RunOutcomeRow> outcomes_of(const std::vector<Job>& jobs, const std::string& dir) {
+// How each job ended: its status file, or what this process saw where that file could not be written.
+std::vector<RunOutcomeRow> outcomes_of(const std::vector<Job>& jobs, const std::string& dir,
+                                       const std::map<std::string, JobStatus>& unrecorded = {}) {
   std::vector<RunOutcomeRow> rows;
   for (const Job& j : jobs) {
-    const std::optional<JobStatus> s = read_status(dir, j.id);
+    const auto seen = unrecorded.find(j.id);
+    const std::optional<JobStatus> s = seen != unrecorded.end() ? seen->second : read_status(dir, j.id);
     RunOutcomeRow r;
-    if (job_done(dir, j)) r.status = "done";
-    else if (!s || s->inputs != j.inputs) r.status = "not run";
-    else if (s->exit == 128 + SIGINT || s->exit == 128 + SIGTERM) r.status = "stopped";
+    if (!s || s->inputs != j.inputs) r.status = "not run";
+    else if (s->exit == 0 && fs::exists(j.out_dir + "/summary.json")) r.status = "done";
+    else if (s->exit > 128 && is_stop_signal(s->exit - 128)) r.status = "stopped";
     else r.status = "failed";
     if (s && s->inputs == j.inputs) {
       r.exit = s->exit;
       r.error = s->exit == 0 ? "" : s->error;
+      if (!s->unrecorded.empty()) r.error += (r.error.empty() ? "" : "; ") + std::string("status not recorded: ") + s->unrecorded;
     }
     rows.push_back(r);
   }
@@ -257,7 +271,7 @@ void refuse_slurm_options(const std::vector<std::string>& options, const std::st
 }
 
 int run_sweep(SweepOptions o) {
-  const SweepSpec spec = load_sweep_spec(o.spec);
+  const SweepSpec spec = load_sweep_spec(o.spec, !o.dry_run);  // a dry run runs nothing, plugin code included
   refuse_slurm_options(o.slurm_options, o.executor == "slurm" ? fs::absolute(o.out_dir).string() : "");
   if (o.executor == "slurm" && !o.dry_run)
     for (const char* program : {"sbatch", "squeue", "scancel"})
@@ -267,7 +281,15 @@ int run_sweep(SweepOptions o) {
                          "(a login node), or use --executor local");
   o.out_dir = fs::absolute(o.out_dir).lexically_normal().string();
   while (o.out_dir.size() > 1 && o.out_dir.back() == '/') o.out_dir.pop_back();
-  const SweepPlan plan = plan_sweep(spec, read_yaml_file(spec.scene, "scene file"), TUBESWARM_VERSION);
+  // What decides a run's outputs beyond its overrides: the scene's text and the bytes of every plugin it
+  // loads, so that a library rebuilt between a sweep and its resume runs again.
+  std::string inputs = read_yaml_file(spec.scene, "scene file");
+  for (const std::string& plugin : spec.plugin_files) {
+    std::ifstream in(plugin, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read the plugin library " + plugin + ", which the sweep's runs load");
+    inputs += "\nplugin " + plugin + " " + digest(std::string(std::istreambuf_iterator<char>(in), {}));
+  }
+  const SweepPlan plan = plan_sweep(spec, inputs, TUBESWARM_VERSION);
   std::vector<Job> jobs;
   for (const SweepRun& r : plan.runs) jobs.push_back(run_job_of(spec, r, o.out_dir));
 
@@ -283,7 +305,9 @@ int run_sweep(SweepOptions o) {
   if (o.dry_run) {  // the plan and, for Slurm, its script; nothing written, nothing run
     std::printf("%s\n", manifest(spec, plan, o, std::vector<RunOutcomeRow>(plan.runs.size(), {"not run", "", 0}), {}).dump(1).c_str());
     if (o.executor == "slurm") {
-      if (e.runs_per_task == 0) e.seconds_per_job = estimate_run_seconds(spec, plan.runs.front());
+      // Timing a run steps its controller: a dry run does not run plugin code, so it plans one run a task.
+      if (e.runs_per_task == 0)
+        e.seconds_per_job = spec.plugin_files.empty() ? estimate_run_seconds(spec, plan.runs.front()) : kTaskSeconds;
       JobProgress none;
       run_slurm(jobs, e, none);
     }
@@ -329,7 +353,7 @@ int run_sweep(SweepOptions o) {
   progress.finish();
   for (const std::string& p : report.problems) std::fprintf(stderr, "tubeswarm: %s\n", p.c_str());
 
-  std::vector<RunOutcomeRow> outcomes = outcomes_of(jobs, o.out_dir);
+  std::vector<RunOutcomeRow> outcomes = outcomes_of(jobs, o.out_dir, report.unrecorded);
   SweepTables tables = sweep_tables(o.out_dir, spec, plan, outcomes);
 
   // Renders of the worst run of each point, or of every run.
@@ -356,11 +380,26 @@ int run_sweep(SweepOptions o) {
     }
   }
 
-  write_atomically(o.out_dir + "/runs.csv", tables.runs_csv);
-  write_atomically(o.out_dir + "/points.csv", tables.points_csv);
-  write_atomically(o.out_dir + "/sweep.json", manifest(spec, plan, o, outcomes, renders).dump(1) + "\n");
+  // Every table is tried, a full disk or a file-size limit failing one leaves the others; each failure is
+  // said, and the exit status is then kOutputFailed.
+  std::vector<std::string> unwritten;
+  const auto write = [&](const std::string& name, const std::string& text) {
+    try {
+      write_atomically(o.out_dir + "/" + name, text);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tubeswarm: %s\n", e.what());
+      unwritten.push_back(name);
+    }
+  };
+  if (!report.unrecorded.empty())
+    std::fprintf(stderr, "tubeswarm: the status of %zu runs could not be written (%s); the tables show how they "
+                 "ended, and the same command again runs them again\n", report.unrecorded.size(),
+                 report.unrecorded.begin()->second.unrecorded.c_str());
+  write("runs.csv", tables.runs_csv);
+  write("points.csv", tables.points_csv);
+  write("sweep.json", manifest(spec, plan, o, outcomes, renders).dump(1) + "\n");
   const std::vector<std::string> plots = sweep_plots(o.out_dir, o.quiet);
-  write_atomically(o.out_dir + "/report.md", sweep_report(spec, plan, outcomes, tables, plots, command_line(o)));
+  write("report.md", sweep_report(spec, plan, outcomes, tables, plots, command_line(o)));
 
   size_t done = 0, failed = 0, open = 0;
   for (const RunOutcomeRow& r : outcomes) {
@@ -372,15 +411,19 @@ int run_sweep(SweepOptions o) {
     for (size_t k = 0; k < plan.runs.size(); ++k)
       if (outcomes[k].status == "failed")
         std::printf("FAILED %s (exit %d): %s\n", plan.runs[k].id.c_str(), outcomes[k].exit, outcomes[k].error.c_str());
-    std::printf("%zu of %zu runs done (%zu this time, in %s), %zu failed, %zu not finished; wrote %s/runs.csv, "
-                "points.csv, report.md, sweep.json%s\n", done, jobs.size(), done - kept, duration_text(since(start)).c_str(),
-                failed, open, o.out_dir.c_str(), plots.empty() ? "" : " and plots/");
+    std::printf("%zu of %zu runs done (%zu this time, in %s), %zu failed, %zu not finished; ", done, jobs.size(),
+                done - kept, duration_text(since(start)).c_str(), failed, open);
+    if (unwritten.empty())
+      std::printf("wrote %s/runs.csv, points.csv, report.md, sweep.json%s\n", o.out_dir.c_str(), plots.empty() ? "" : " and plots/");
+    else
+      std::printf("could not write %zu of the 4 tables in %s (said above)\n", unwritten.size(), o.out_dir.c_str());
   }
   if (stop_signal != 0) {
     std::fprintf(stderr, "tubeswarm: sweep stopped by %s; %zu runs not finished: the same command again resumes it\n",
-                 stop_signal == SIGINT ? "SIGINT" : "SIGTERM", open);
+                 signal_name(stop_signal).c_str(), open);
     return 128 + stop_signal;
   }
+  if (!unwritten.empty()) return kOutputFailed;
   return failed + open > 0 || report.failed > 0 ? kBatchFailed : 0;
 }
 

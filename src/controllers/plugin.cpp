@@ -13,11 +13,24 @@ class PluginController final : public api::Controller {
  public:
   PluginController(std::shared_ptr<const PluginLibrary> library, api::Controller* made)
       : library_(std::move(library)), made_(made) {}
-  ~PluginController() override { library_->entry().destroy(made_); }
+  ~PluginController() override {
+    try {
+      library_->entry().destroy(made_);
+    } catch (...) {  // a destructor cannot fail; what the plugin leaks is its own
+    }
+  }
   PluginController(const PluginController&) = delete;
   PluginController& operator=(const PluginController&) = delete;
 
-  api::Needs needs() const override { return made_->needs(); }
+  api::Needs needs() const override {
+    try {
+      return made_->needs();
+    } catch (const std::exception& e) {
+      throw PluginError(std::string(library_->entry().name) + " threw in needs(): " + e.what());
+    } catch (...) {
+      throw PluginError(std::string(library_->entry().name) + " threw in needs() something that is not a std::exception");
+    }
+  }
   void control(const api::StepInput& in, api::StepOutput& out) override { made_->control(in, out); }
 
  private:
@@ -97,6 +110,9 @@ std::unique_ptr<api::Controller> make_plugin_controller(const Scene& scene) {
     made = library->entry().create(config.config, error, sizeof error);
   } catch (const std::exception& e) {  // a plugin's exception is its refusal, with its reason
     throw PluginError(std::string(library->entry().name) + " threw while creating its controller: " + e.what());
+  } catch (...) {
+    throw PluginError(std::string(library->entry().name) + " threw while creating its controller (something that is "
+                      "not a std::exception)");
   }
   if (!made) {
     error[sizeof error - 1] = '\0';

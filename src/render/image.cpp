@@ -8,6 +8,8 @@
 
 #include <png.h>
 
+#include "file_system.hpp"
+
 namespace tubeswarm {
 
 namespace {
@@ -51,9 +53,10 @@ void write_png_file(std::FILE* file, const Image& image, int compression) {
 }  // namespace
 
 void write_png(const std::string& path, const Image& image, int compression) {
+  check_file_target(path, "the PNG file");
   const std::string temporary = path + ".partial";
   try {
-    File file(std::fopen(temporary.c_str(), "wb"));
+    File file(create_new_stream(temporary));
     if (!file) throw std::runtime_error("cannot open for writing");
     write_png_file(file.get(), image, compression);
     if (std::fflush(file.get()) != 0) throw std::runtime_error("cannot write (is the disk full?)");

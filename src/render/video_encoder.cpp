@@ -20,6 +20,7 @@
 
 #include "interrupt.hpp"
 #include "programs.hpp"
+#include "file_system.hpp"
 
 extern char** environ;
 
@@ -53,7 +54,10 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int f
   if (!ffmpeg)
     throw std::runtime_error("ffmpeg is not on PATH, so no video can be written (apt-get install ffmpeg); "
                              "PNG frames need no ffmpeg: --frames --no-video");
-  std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg must show as EPIPE from write(), not kill us
+  // A dead ffmpeg must show as EPIPE from write(), not kill us: the command line catches SIGPIPE already
+  // (its handler does nothing, and children start with the default); a program without it ignores it.
+  struct sigaction pipe_action {};
+  if (::sigaction(SIGPIPE, nullptr, &pipe_action) == 0 && pipe_action.sa_handler == SIG_DFL) std::signal(SIGPIPE, SIG_IGN);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot make a pipe to ffmpeg: ") + std::strerror(errno));
 
@@ -69,7 +73,9 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int f
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  const int log = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int log = create_new_file(log_);
+  std::error_code stale;
+  fs::remove(partial_, stale);  // a link or file left at the name: ffmpeg then creates the file anew
   const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
   const pid_t parent = ::getpid();
   // fork + exec rather than posix_spawn, for PR_SET_PDEATHSIG: ffmpeg dies with us, even by kill -9. Between

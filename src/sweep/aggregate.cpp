@@ -139,6 +139,7 @@ SweepTables sweep_tables(const std::string& dir, const SweepSpec& spec, const Sw
   // runs.csv: the columns are the union of the summaries' fields, in the order they first appear.
   std::vector<std::vector<std::pair<std::string, std::string>>> fields(plan.runs.size());
   std::vector<std::optional<nlohmann::json>> summaries(plan.runs.size());
+  const std::vector<std::string> fixed = {"run", "point", "repetition", "seed", "status", "exit", "error"};
   std::vector<std::string> columns;
   std::map<std::string, size_t> column_index;
   for (size_t k = 0; k < plan.runs.size(); ++k) {
@@ -146,13 +147,18 @@ SweepTables sweep_tables(const std::string& dir, const SweepSpec& spec, const Sw
     summaries[k] = read_summary(dir, plan.runs[k].id);
     if (!summaries[k]) continue;
     flatten(*summaries[k], "", fields[k]);
+    for (auto& [name, value] : fields[k]) {  // summary.json's seed (and any other name the table has) apart
+      const bool taken = std::find(fixed.begin(), fixed.end(), name) != fixed.end() ||
+                         std::find(parameters.begin(), parameters.end(), name) != parameters.end();
+      if (taken) name = "summary." + name;
+    }
     for (const auto& [name, value] : fields[k])
       if (column_index.emplace(name, columns.size()).second) columns.push_back(name);
   }
   std::ostringstream runs;
   runs << "run,point,repetition,seed";
   for (const std::string& p : parameters) runs << "," << csv_field(p);
-  runs << ",status,exit,error";
+  runs << ",status,exit,error";  // the names in `fixed`
   for (const std::string& c : columns) runs << "," << csv_field(c);
   runs << "\n";
   for (size_t k = 0; k < plan.runs.size(); ++k) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,7 @@ struct ExecutionReport {
   size_t done = 0, failed = 0, not_run = 0;
   bool stopped = false;                // a stop signal ended it early
   std::vector<std::string> problems;   // what went wrong beyond a job's own failure (a task that wrote nothing)
+  std::map<std::string, JobStatus> unrecorded;  // by job id: ended, but the status file could not be written
 };
 
 // Runs `jobs` (the ones not done yet) and returns when each has ended for good or a stop signal came.

@@ -8,16 +8,16 @@
 #include <stdexcept>
 
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "file_system.hpp"
 #include "interrupt.hpp"
 #include "output.hpp"
+#include "programs.hpp"
 
-extern char** environ;
 
 namespace tubeswarm {
 
@@ -74,21 +74,20 @@ pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, 
   std::vector<std::string> args = {exe};
   args.insert(args.end(), job.args.begin(), job.args.end());
   args.insert(args.end(), {"--threads", std::to_string(threads)});
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
   fs::create_directories(dir + "/logs");
   const std::string log = log_path(dir, job.id);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = -1;
-  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) throw std::runtime_error("cannot start " + exe + ": " + std::strerror(error));
-  return pid;
+  const int fd = create_new_file(log);  // whatever stood at the name, a link included, replaced, never written through
+  if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
+  ChildSetup setup;
+  setup.out = setup.err = fd;
+  try {
+    const pid_t pid = start_child(args, setup);  // SIGTERM if the sweep dies: the run stops, marked incomplete
+    ::close(fd);
+    return pid;
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
 }
 
 JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, double wall_seconds) {
@@ -109,7 +108,11 @@ JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, do
       s.error = WIFSIGNALED(wait_status) ? std::string("killed by signal ") + strsignal(WTERMSIG(wait_status))
                                          : "exit status " + std::to_string(s.exit);
   }
-  write_status(dir, job.id, s);
+  try {
+    write_status(dir, job.id, s);
+  } catch (const std::exception& e) {
+    s.unrecorded = e.what();
+  }
   return s;
 }
 

@@ -24,6 +24,7 @@ struct JobStatus {
   std::string inputs;        // the job's inputs when it ran
   std::string host;          // where it ran
   std::string error;         // the last line it wrote on stderr, if it failed
+  std::string unrecorded;    // why DIR/status/ID.json could not be written (a full disk), if it could not
 };
 
 // DIR/status/ID.json and DIR/logs/ID.log.
@@ -43,7 +44,8 @@ void clear_status(const std::string& dir, const std::string& id);
 pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, int threads);
 
 // After the job's process ended with the wait status `wait_status`: its status (the error line read from
-// its log, the log removed if it succeeded), written to DIR/status/ID.json.
+// its log, the log removed if it succeeded), written to DIR/status/ID.json. A status that cannot be written
+// (a full disk) is returned with `unrecorded` saying why, never thrown: the other jobs go on.
 JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, double wall_seconds);
 
 // Runs the job to its end in this process's foreground (a Slurm task's runs, one after another); a stop

@@ -18,7 +18,6 @@
 #include <thread>
 
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,7 +28,6 @@
 #include "programs.hpp"
 #include "sweep/executor.hpp"
 
-extern char** environ;
 
 namespace tubeswarm {
 
@@ -61,26 +59,21 @@ CommandResult run_command(const std::vector<std::string>& args) {
   int out[2], err[2];
   if (::pipe2(out, O_CLOEXEC) != 0 || ::pipe2(err, O_CLOEXEC) != 0)
     throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
-  std::vector<std::string> copy = args;
-  std::vector<char*> argv;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, err[1], STDERR_FILENO);
+  std::vector<std::string> with_path = args;
+  with_path[0] = *program;
+  ChildSetup setup;
+  setup.out = out[1];
+  setup.err = err[1];
   pid_t pid = -1;
-  const int error = posix_spawn(&pid, program->c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(out[1]);
-  ::close(err[1]);
-  if (error != 0) {
-    ::close(out[0]);
-    ::close(err[0]);
-    r.err = "cannot start " + *program + ": " + std::strerror(error);
+  try {
+    pid = start_child(with_path, setup);
+  } catch (const std::exception& e) {
+    for (int fd : {out[0], out[1], err[0], err[1]}) ::close(fd);
+    r.err = e.what();
     return r;
   }
+  ::close(out[1]);
+  ::close(err[1]);
   // Slurm's clients print little; read stdout, then stderr (neither fills a pipe).
   char buffer[4096];
   for (int fd : {out[0], err[0]}) {
@@ -206,6 +199,39 @@ std::optional<std::map<int, std::string>> task_states(const std::string& job_id,
   return states;
 }
 
+// slurm/submission-N.job: the Slurm job id of submission N, written as soon as sbatch answers.
+std::string job_id_file(const std::string& dir, int n) { return dir + "/slurm/submission-" + std::to_string(n) + ".job"; }
+
+// The Slurm jobs that an earlier, killed call of this sweep left on the cluster (the sweep's lock says no
+// other call is following them): cancelled, and waited for until they leave, so that no run is run twice
+// at once and the runs they finished are kept. Returns what could not be made sure of.
+std::vector<std::string> cancel_earlier_jobs(const ExecutorOptions& o, JobProgress& progress) {
+  std::vector<std::string> problems;
+  for (int n = 0; fs::exists(submission_file(o.dir, n)); ++n) {
+    std::ifstream in(job_id_file(o.dir, n));
+    std::string job_id;
+    if (!(in >> job_id) || job_id.find_first_not_of("0123456789") != std::string::npos) continue;
+    const auto live = [&] {
+      std::string error;
+      const auto states = task_states(job_id, error);
+      if (!states) return true;  // squeue failed: not known to have ended
+      for (const auto& [task, state] : *states)
+        if (!kEndedStates.count(state)) return true;
+      return false;
+    };
+    if (!live()) continue;
+    progress.note("cancelling Slurm job " + job_id + ", left running by an earlier call of this sweep");
+    run_command({"scancel", job_id});
+    const Clock::time_point asked = Clock::now();
+    while (live() && stop_signal == 0 && since(asked) < kCancelWaitSeconds)
+      std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * o.poll_seconds)));
+    if (live())
+      problems.push_back("Slurm job " + job_id + " of an earlier call of this sweep did not leave within " +
+                         std::to_string(static_cast<int>(kCancelWaitSeconds)) + " s of scancel: its runs may run twice");
+  }
+  return problems;
+}
+
 }  // namespace
 
 ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o, JobProgress& progress) {
@@ -213,6 +239,12 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
   std::vector<Job> jobs = all;
   std::map<std::string, int> attempts;
   progress.started(jobs.size());
+  if (!o.dry_run) {
+    report.problems = cancel_earlier_jobs(o, progress);
+    const auto finished = [&](const Job& j) { return job_done(o.dir, j); };  // by the cancelled job, meanwhile
+    report.done += static_cast<size_t>(std::count_if(jobs.begin(), jobs.end(), finished));
+    jobs.erase(std::remove_if(jobs.begin(), jobs.end(), finished), jobs.end());
+  }
   while (!jobs.empty() && stop_signal == 0) {
     // Chunks of about kTaskSeconds each, and no more tasks than an array may have.
     long per_task = o.runs_per_task > 0 ? o.runs_per_task
@@ -251,6 +283,11 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
     if (!submitted.ok)
       throw std::runtime_error("sbatch refused " + script_path + ": " + trimmed(submitted.err.empty() ? submitted.out : submitted.err));
     const std::string job_id = trimmed(submitted.out.substr(0, submitted.out.find(';')));  // "ID;cluster" on federations
+    try {
+      write_atomically(job_id_file(o.dir, submission), job_id + "\n");  // for a resume after a kill -9
+    } catch (const std::exception& e) {  // the job runs on: follow it, but a resume cannot find it
+      report.problems.push_back(std::string(e.what()) + ": a resume after a kill -9 would not find Slurm job " + job_id);
+    }
     progress.note("submitted Slurm job " + job_id + ": " + std::to_string(jobs.size()) + " runs in " +
                   std::to_string(tasks.size()) + " array tasks (squeue -j " + job_id + ")");
 
@@ -392,8 +429,10 @@ int run_slurm_task(const std::string& exe, const std::string& dir, int submissio
     const JobStatus s = run_job(exe, job, dir, threads);
     std::printf("%s: exit %d in %.2f s%s%s\n", job.id.c_str(), s.exit, s.wall_seconds, s.error.empty() ? "" : ": ",
                 s.error.c_str());
+    if (!s.unrecorded.empty())  // the sweep then sees it as not run, and says which task's output tells why
+      std::printf("%s: its status could not be written: %s\n", job.id.c_str(), s.unrecorded.c_str());
     std::fflush(stdout);
-    worst = std::max(worst, s.exit);
+    worst = std::max(worst, s.unrecorded.empty() ? s.exit : 1);
   }
   if (stop_signal != 0) return 128 + stop_signal;
   return worst == 0 ? 0 : 1;

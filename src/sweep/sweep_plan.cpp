@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 
 #include "splitmix.hpp"
 
@@ -94,15 +95,24 @@ SweepPlan plan_sweep(const SweepSpec& spec, const std::string& scene_text, const
       run.point = p.index;
       run.repetition = r;
       run.seed = run_seed(spec.seed, p, r);
-      for (const SweepValue& v : spec.set) run.overrides.push_back(v.path + "=" + v.value);
-      for (const SweepValue& v : p.values) run.overrides.push_back(v.path + "=" + v.value);
-      run.overrides.push_back("simulation.seed=" + std::to_string(run.seed));
-      // A placement the seed does not move gets seeded jitter, else its repetitions would be one run.
-      if (spec.repetitions > 1 && spec.jitter > 0.0)
+      const auto add = [&run](const SweepValue& v) {
+        run.overrides.push_back(v.path + "=" + v.value);
+        if (v.path == kSeedPath) run.seed = std::strtoull(v.value.c_str(), nullptr, 10);  // a given seed wins
+      };
+      for (const SweepValue& v : spec.set) add(v);
+      for (const SweepValue& v : p.values) add(v);
+      if (!spec.seed_given) run.overrides.push_back(std::string(kSeedPath) + "=" + std::to_string(run.seed));
+      // A placement the seed does not move gets seeded jitter, else its repetitions (or its swept seeds)
+      // would be one run.
+      if ((spec.repetitions > 1 || spec.seeds_vary) && spec.jitter > 0.0)
         for (int block : spec.unseeded_placements)
           run.overrides.push_back("robots.placement." + std::to_string(block) + ".jitter=" + shortest(spec.jitter));
-      std::string key = version + "\n" + plan.scene_digest + "\n";
-      for (const std::string& o : run.overrides) key += o + "\n";
+      // Each text with its length in front, so that no newline inside a value can make two lists one key.
+      std::string key;
+      const auto append = [&key](const std::string& text) { key += std::to_string(text.size()) + ":" + text; };
+      append(version);
+      append(plan.scene_digest);
+      for (const std::string& o : run.overrides) append(o);
       run.inputs = digest(key);
       plan.runs.push_back(std::move(run));
     }

@@ -23,8 +23,12 @@ constexpr double kDefaultJitterShare = 0.1;  // the default jitter, as a share o
 
 // A value as the one line of YAML that `--set PATH=VALUE` takes: scalars as written, lists and maps in flow style.
 std::string one_line(const YAML::Node& node) {
-  if (node.IsScalar()) return node.Scalar();
   YAML::Emitter out;
+  if (node.IsScalar()) {  // quoted where the text needs it ("a: b", "x #y"), and a quoted string stays one
+    if (node.Tag() == "!") out << YAML::DoubleQuoted;
+    out << node.Scalar();
+    return out.c_str();
+  }
   out.SetSeqFormat(YAML::Flow);
   out.SetMapFormat(YAML::Flow);
   out << node;
@@ -41,7 +45,42 @@ std::string field_path(const YamlValue& key_holder, const std::string& key) {
 
 SweepValue sweep_value(const std::string& path, const YamlValue& v) {
   if (v.node().IsNull()) v.fail("expected a value for " + path + ", got nothing");
+  const std::string& text = v.node().IsScalar() ? v.node().Scalar() : std::string();
+  if (path == kSeedPath && (text.empty() || text.size() > 16 || !std::all_of(text.begin(), text.end(), ::isdigit) ||
+                            std::stoull(text) > (1ull << 53)))
+    v.fail("expected a seed written as digits, from 0 to 2^53 = 9007199254740992 (runs.csv records it), got " + v.shown());
   return {path, one_line(v.node()), v.location()};
+}
+
+// Every value the spec gives: set, then the grid's.
+std::vector<const SweepValue*> all_values(const SweepSpec& spec) {
+  std::vector<const SweepValue*> out;
+  for (const SweepValue& v : spec.set) out.push_back(&v);
+  for (const SweepAxis& a : spec.grid)
+    for (const SweepValue& v : a.values) out.push_back(&v);
+  return out;
+}
+
+// The field below v.path that the sweep sets after v, if v's value (a mapping or list) holds it:
+// "simulation.seed" in a mapping of simulation, or a placement's jitter in robots, robots.placement or
+// robots.placement.K. Empty if none.
+std::string field_held_below(const SweepValue& v) {
+  const bool entry = v.path.rfind("robots.placement.", 0) == 0 && v.path.size() > 17 &&
+                     v.path.find_first_not_of("0123456789", 17) == std::string::npos;
+  if (v.path != "simulation" && v.path != "robots" && v.path != "robots.placement" && !entry) return "";
+  YAML::Node n;
+  try {
+    n = YAML::Load(v.value);
+  } catch (const YAML::Exception&) {
+    return "";  // the scene check says what is wrong with it
+  }
+  if (v.path == "simulation") return n.IsMap() && n["seed"].IsDefined() ? kSeedPath : "";
+  if (v.path == "robots") n = n.IsMap() ? n["placement"] : YAML::Node();
+  const auto jittered = [](const YAML::Node& e) { return e.IsMap() && e["jitter"].IsDefined(); };
+  bool held = entry ? jittered(n) : false;
+  if (!entry && n.IsSequence())
+    for (const YAML::Node& e : n) held = held || jittered(e);
+  return held ? "robots.placement.K.jitter" : "";
 }
 
 // The message of a SceneError without its location and field, to say again at the spec's place.
@@ -54,11 +93,13 @@ std::string what_of(const SceneError& e) {
 // Loads the scene with the given overrides; an error caused by one of them is moved to its place in the
 // spec ("SPEC:line:col: controller.k4: expected ..."), one in the scene itself keeps the scene's location.
 void check_against_scene(const SweepSpec& spec, const std::vector<const SweepValue*>& values) {
-  std::vector<std::string> overrides;
+  std::vector<Override> overrides;
   for (size_t k = 0; k < values.size(); ++k)
-    overrides.push_back("sweep#" + std::to_string(k) + "\t" + values[k]->path + "=" + values[k]->value);
+    overrides.emplace_back(values[k]->path + "=" + values[k]->value, "sweep#" + std::to_string(k));
   try {
-    load_scene(spec.scene, overrides);
+    SceneLimits limits;
+    limits.load_plugins = spec.load_plugins;
+    load_scene(spec.scene, overrides, limits);
   } catch (const SceneError& e) {
     for (size_t k = 0; k < values.size(); ++k)
       if (e.location() == "command line (sweep#" + std::to_string(k) + ")")
@@ -83,11 +124,11 @@ std::vector<std::string> SweepSpec::parameters() const {
   return names;
 }
 
-SweepSpec load_sweep_spec(const std::string& path) {
-  return load_sweep_spec_text(read_yaml_file(path, "sweep spec"), path);
+SweepSpec load_sweep_spec(const std::string& path, bool load_plugins) {
+  return load_sweep_spec_text(read_yaml_file(path, "sweep spec"), path, load_plugins);
 }
 
-SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file) {
+SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file, bool load_plugins) {
   if (!is_utf8(file))
     throw SceneError("command line (sweep spec " + printable(file) + ")", "", "the file name is not valid UTF-8 text");
   check_yaml_text(text, file);
@@ -106,6 +147,7 @@ SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file)
   m.reject_unknown({"scene", "set", "grid", "random", "repetitions", "seed", "jitter"});
 
   SweepSpec spec;
+  spec.load_plugins = load_plugins;
   spec.file = file;
   spec.text = text;
   const YamlValue scene = m.require("scene", "the scene file, relative to the spec's folder");
@@ -143,13 +185,21 @@ SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file)
       const std::vector<YamlValue> ends = v.is_sequence() ? v.items() : std::vector<YamlValue>{};
       if (ends.size() != 2) v.fail("expected a range [lo, hi] of numbers, got " + v.shown());
       SweepRange range{field_path(ranges, key), ends[0].number(), ends[1].number(), v.location()};
-      if (!(range.hi > range.lo)) v.fail("expected lo < hi, got " + v.shown());
+      if (range.hi == range.lo)
+        v.fail("expected lo < hi, got both ends " + ends[0].node().Scalar() + ": one value is not a range; " +
+               "put it under set");
+      if (!(range.hi > range.lo))
+        v.fail("expected lo < hi, got lo " + ends[0].node().Scalar() + " and hi " + ends[1].node().Scalar());
+      if (range.path == kSeedPath)  // a uniform draw is not a whole number
+        v.fail("a seed is a whole number and is not sampled from a range: sweep it in grid, or leave the seeds "
+               "to the spec's seed");
       spec.ranges.push_back(range);
     }
     if (spec.ranges.empty()) ranges.fail("expected at least one field to sample");
     r.finish();
   }
-  if (auto rep = m.get("repetitions")) spec.repetitions = rep->integer(1, kMaxRepetitions);
+  const std::optional<YamlValue> repetitions = m.get("repetitions");
+  if (repetitions) spec.repetitions = repetitions->integer(1, kMaxRepetitions);
   if (auto seed = m.get("seed")) spec.seed = static_cast<std::uint64_t>(seed->integer(0, 1L << 53));
   std::optional<YamlValue> jitter = m.get("jitter");
   if (jitter) spec.jitter = jitter->at_least(0.0);
@@ -162,6 +212,28 @@ SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file)
       top.fail("the field " + p + " is swept twice (in grid and in random.ranges): sweep each field once");
     seen.push_back(p);
   }
+
+  // A swept or set seed wins over the one the sweep derives; repetitions would then all be one run.
+  const auto names = [&](const std::string& path) {
+    const auto is = [&](const auto& v) { return v.path == path; };
+    return std::any_of(spec.set.begin(), spec.set.end(), is) || std::any_of(spec.grid.begin(), spec.grid.end(), is) ||
+           std::any_of(spec.ranges.begin(), spec.ranges.end(), is);
+  };
+  // A seed or a jitter inside a mapping the spec sets (set: {simulation: {seed: 5}}) would be overridden by
+  // the sweep's own, which comes after: refused, naming the field to give instead.
+  for (const SweepValue* v : all_values(spec))
+    if (const std::string field = field_held_below(*v); !field.empty())
+      throw SceneError(v->location, v->path,
+                       "holds " + field + ", which the sweep sets for each run after this value: give " + field +
+                           " as a field of its own (set: or grid:), so that it wins");
+  spec.seed_given = names(kSeedPath);
+  if (spec.seed_given && spec.repetitions > 1)
+    (repetitions ? *repetitions : top)
+        .fail("simulation.seed is given, so the " + std::to_string(spec.repetitions) +
+              " repetitions of each point would be one run: use repetitions: 1 with the seeds you choose, or " +
+              "leave simulation.seed to the sweep (the spec's seed: derives each run's own)");
+  // Seeds that differ from point to point move the placements the seed does not, through the jitter.
+  for (const SweepAxis& a : spec.grid) spec.seeds_vary = spec.seeds_vary || (a.path == kSeedPath && a.values.size() > 1);
 
   // Bound the work before doing it: points x repetitions, counted without overflow.
   double points = spec.random_count;
@@ -197,14 +269,26 @@ SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file)
   // The jitter that makes repetitions differ, for each placement that the seed does not move.
   std::vector<std::string> fixed_texts;
   for (const SweepValue& v : spec.set) fixed_texts.push_back(v.path + "=" + v.value);
-  const Scene base = load_scene(spec.scene, fixed_texts);
+  SceneLimits limits;
+  limits.load_plugins = load_plugins;
+  const Scene base = load_scene(spec.scene, set_overrides(fixed_texts), limits);
+  // The plugin libraries the runs load: the scene's, and each one the spec names (relative to the scene).
+  if (base.controller.type == ControllerType::Plugin) spec.plugin_files.push_back(base.controller.plugin_path);
+  for (const SweepAxis& a : spec.grid)
+    if (a.path == "controller.plugin")
+      for (const SweepValue& v : a.values) {
+        const fs::path p = v.value;
+        spec.plugin_files.push_back((p.is_relative() ? fs::path(spec.scene).parent_path() / p : p).lexically_normal().string());
+      }
   const double r_s = base.robots.safety_radius;
   if (!jitter) spec.jitter = kDefaultJitterShare * r_s;
   else if (spec.jitter >= r_s)
     jitter->fail("expected a jitter below r_s = " + std::to_string(r_s) +
                  " m (an offset in metres of at most this much per robot), got " + jitter->shown());
+  // ... unless the spec gives that placement's jitter itself, which then wins.
   for (size_t k = 0; k < base.placement_follows_seed.size(); ++k)
-    if (!base.placement_follows_seed[k]) spec.unseeded_placements.push_back(static_cast<int>(k));
+    if (!base.placement_follows_seed[k] && !names("robots.placement." + std::to_string(k) + ".jitter"))
+      spec.unseeded_placements.push_back(static_cast<int>(k));
   return spec;
 }
 

@@ -31,6 +31,8 @@ struct SweepRange {
   std::string location;
 };
 
+inline constexpr const char* kSeedPath = "simulation.seed";
+
 struct SweepSpec {
   std::string file;                  // the spec, as named on the command line
   std::string text;                  // its YAML text, as read
@@ -42,7 +44,12 @@ struct SweepSpec {
   long repetitions = 1;              // runs per point, each with its own seed
   std::uint64_t seed = 1;            // the seeds of every run derive from it
   double jitter = 0.0;               // [m] seeded offsets for placements without randomness (default 0.1 r_s)
-  std::vector<int> unseeded_placements;  // robots.placement entries that simulation.seed does not move
+  std::vector<int> unseeded_placements;  // robots.placement entries that simulation.seed does not move and
+                                         // whose jitter the spec does not give
+  bool seed_given = false;           // simulation.seed is set or swept: it wins over the derived seed
+  bool seeds_vary = false;           // the grid sweeps simulation.seed over several values
+  bool load_plugins = true;          // false (sweep --dry-run): scenes checked without loading plugin code
+  std::vector<std::string> plugin_files;  // every controller.plugin the runs load, for the inputs digest
 
   long point_count() const;          // grid points (1 for an empty grid with no random points) + random
   // The swept fields: the grid's, then the random ranges'.
@@ -51,7 +58,8 @@ struct SweepSpec {
 
 // Reads and checks the spec at `path`, and checks each value against the scene (loaded with the fixed
 // overrides and that value) so that a value the scene refuses is named at its place in the spec.
-SweepSpec load_sweep_spec(const std::string& path);
-SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file);
+// `load_plugins` false checks a plugin scene without loading (running) its library.
+SweepSpec load_sweep_spec(const std::string& path, bool load_plugins = true);
+SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file, bool load_plugins = true);
 
 }  // namespace tubeswarm

@@ -101,7 +101,8 @@ class TrajectoryFile : public RunObserver {
         tmp_(path_ + ".tmp." + std::to_string(::getpid())),
         n_(static_cast<hsize_t>(scene.robot_count())) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported here, by name, not printed by HDF5
-    file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    ::unlink(tmp_.c_str());  // a link left at the name is removed, never written through
+    file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
     if (file_ < 0) throw std::runtime_error("cannot write " + path_ + " (HDF5 could not create " + tmp_ + ")");
     t_ = std::make_unique<Series>(file_, "t", H5T_NATIVE_DOUBLE, 0, 0, "s");
     positions_ = std::make_unique<Series>(file_, "positions", H5T_NATIVE_DOUBLE, n_, 2, "m");

@@ -26,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     at = end + 1;
   }
   try {
-    const tubeswarm::Scene scene = tubeswarm::load_scene_text(text, "fuzz.yaml", overrides, limits);
+    const tubeswarm::Scene scene = tubeswarm::load_scene_text(text, "fuzz.yaml", tubeswarm::set_overrides(overrides), limits);
     (void)scene.robot_count();
   } catch (const tubeswarm::SceneError&) {
   }

@@ -1,0 +1,10 @@
+tube:
+  curve:
+    - line: {from: [0, 0], to: [20, 0]}
+  radius: 2
+robots:
+  placement:
+    - positions: [[2, 0], [4, 0]]
+arena:
+  from: [-1e39, -5]
+  to: [30, 5]

@@ -1,0 +1,8 @@
+tube:
+  curve:
+    - line: {from: [0, 0], to: [20, 0]}
+  radius: 2
+robots:
+  body_radius: 2.5
+  placement:
+    - positions: [[2, 0], [8, 0]]

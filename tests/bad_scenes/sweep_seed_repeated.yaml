@@ -1,0 +1,3 @@
+scene: ../../scenes/paper_narrow.yaml
+grid: {simulation.seed: [1, 2]}
+repetitions: 4
