@@ -473,8 +473,9 @@ void apply_override(YAML::Node root, const Override& given, YamlSource& source) 
     if (node.IsSequence()) {
       if (!std::all_of(part.begin(), part.end(), ::isdigit))
         throw SceneError(where, field_path_of(dotted), quoted(part) + " indexes a list: expected a number");
-      const size_t index = std::stoul(part);
-      if (index >= node.size())
+      size_t index = 0;  // from_chars: a 30-digit index is past the end, not an internal "stoul" error
+      const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), index);
+      if (ec != std::errc() || end != part.data() + part.size() || index >= node.size())
         throw SceneError(where, field_path_of(dotted),
                          "index " + part + " is past the end of a list of " + std::to_string(node.size()));
       if (last) {

@@ -104,6 +104,19 @@ TEST(Output, ThroughputFollowsTheExitsAndUntilAllExitedEndsTheRunAtTheLastOne) {
   EXPECT_EQ(k["throughput"]["ended"], "duration");
 }
 
+// u4_scaling and u4_cap only where the controller reads them: the baseline has no flow-adaptive u4.
+TEST(Output, TheSummaryLeavesOutWhatTheControllerDoesNotRead) {
+  const Scene s = test::scene_from(test::straight_tube_yaml(6, 2, "    - positions: [[2, 0]]\n",
+                                                            "controller: {type: baseline, u4_cap: 0.5}\nsimulation: {duration: 0.1}\n"));
+  State st = initial_state(s);
+  run(s, st);
+  const auto j = nlohmann::json::parse(summary_json(s, st, 0.0, true));
+  EXPECT_FALSE(j.contains("u4_scaling"));
+  EXPECT_FALSE(j.contains("u4_cap"));
+  EXPECT_FALSE(j.contains("plugin"));
+  EXPECT_EQ(j["commands_held_to_v_max"], 0);
+}
+
 TEST(Output, SummaryHasEveryDocumentedField) {
   const Scene s = test::scene_from(test::straight_tube_yaml(6, 2, "    - positions: [[4.5, 0], [2, 0]]\n",
                                                             "simulation: {duration: 3}\n"));

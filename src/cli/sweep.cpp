@@ -271,6 +271,7 @@ void refuse_slurm_options(const std::vector<std::string>& options, const std::st
 }
 
 int run_sweep(SweepOptions o) {
+  if (o.out_dir.empty()) throw SceneError("command line (--out)", "", "expected the sweep's folder, got an empty path");
   const SweepSpec spec = load_sweep_spec(o.spec, !o.dry_run);  // a dry run runs nothing, plugin code included
   refuse_slurm_options(o.slurm_options, o.executor == "slurm" ? fs::absolute(o.out_dir).string() : "");
   if (o.executor == "slurm" && !o.dry_run)

@@ -2,6 +2,7 @@
 // per chunk of jobs, each task `tubeswarm sweep-task DIR SUBMISSION TASK`. The sweep's folder must be on a
 // file system every node sees at the same path: the tasks write their runs and status files into it.
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -194,7 +195,9 @@ std::optional<std::map<int, std::string>> task_states(const std::string& job_id,
     std::string task, state;
     if (!(fields >> task >> state)) continue;
     if (task.empty() || task.find_first_not_of("0123456789") != std::string::npos) continue;  // "N/A": the array's pending rest
-    states[std::stoi(task)] = state;
+    int number = 0;
+    if (std::from_chars(task.data(), task.data() + task.size(), number).ec != std::errc()) continue;  // not one of ours
+    states[number] = state;
   }
   return states;
 }
