@@ -40,48 +40,63 @@ pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 # Threads for the per-robot stages (g++'s libgomp, or clang's libomp); without OpenMP they run serially.
 find_package(OpenMP)
 
-# The simulation: everything but the command line and the renderer. A shared library, so that the renderer
+# The simulation, layers base/ to run/ (docs/architecture.md): everything but the command line, the renderer,
+# the trajectory writer and sweeps. A shared library, so that the renderer
 # module (below) and the executable share one copy of it and of its globals (the stop signal).
 add_library(tubeswarm_core SHARED
-  src/barrier.cpp
-  src/box2d_timer.cpp
-  src/bench.cpp
-  src/contact_recorder.cpp
-  src/contacts.cpp
-  src/consensus.cpp
-  src/controller.cpp
-  src/controllers/baseline.cpp
-  src/controllers/controller_factory.cpp
-  src/controllers/decentralized.cpp
-  src/controllers/flow_adaptive.cpp
-  src/controllers/plugin.cpp
-  src/curve.cpp
-  src/density.cpp
-  src/expression.cpp
-  src/file_system.cpp
-  src/interrupt.cpp
-  src/metrics.cpp
-  src/metrics_rows.cpp
-  src/neighbors.cpp
-  src/output.cpp
-  src/physics.cpp
-  src/scene.cpp
-  src/scene_loader.cpp
-  src/perturbation.cpp
-  src/preflight.cpp
-  src/robot_model.cpp
-  src/robotarium.cpp
-  src/run.cpp
-  src/programs.cpp
-  src/regularity.cpp
-  src/safety.cpp
-  src/safety_filter.cpp
-  src/simulation.cpp
-  src/swarm.cpp
-  src/tube.cpp
-  src/walls.cpp
-  src/width.cpp
-  src/yaml_reader.cpp
+  # the base: geometry, grids, signals, files, processes
+  src/base/file_system.cpp
+  src/base/interrupt.cpp
+  src/base/neighbors.cpp
+  src/base/process.cpp
+  # the tube: curve, widths, walls (model.md sections 2-3)
+  src/tube/barrier.cpp
+  src/tube/curve.cpp
+  src/tube/regularity.cpp
+  src/tube/tube.cpp
+  src/tube/walls.cpp
+  src/tube/width.cpp
+  # the engine: scene, state, the step and its stages, controllers, physics
+  src/engine/box2d_timer.cpp
+  src/engine/consensus.cpp
+  src/engine/contact_recorder.cpp
+  src/engine/contacts.cpp
+  src/engine/controller.cpp
+  src/engine/controllers/baseline.cpp
+  src/engine/controllers/controller_factory.cpp
+  src/engine/controllers/decentralized.cpp
+  src/engine/controllers/flow_adaptive.cpp
+  src/engine/controllers/plugin.cpp
+  src/engine/density.cpp
+  src/engine/metrics.cpp
+  src/engine/perturbation.cpp
+  src/engine/physics.cpp
+  src/engine/robot_model.cpp
+  src/engine/robot_models/double_integrator.cpp
+  src/engine/robot_models/single_integrator.cpp
+  src/engine/robot_models/unicycle.cpp
+  src/engine/robotarium.cpp
+  src/engine/safety.cpp
+  src/engine/safety_filter.cpp
+  src/engine/scene.cpp
+  src/engine/simulation.cpp
+  src/engine/swarm.cpp
+  # loading: YAML scenes, expressions, overrides, preflight
+  src/load/expression.cpp
+  src/load/physics_limits.cpp
+  src/load/placement_reader.cpp
+  src/load/preflight.cpp
+  src/load/scene_loader.cpp
+  src/load/scene_values.cpp
+  src/load/tube_reader.cpp
+  src/load/work_budget.cpp
+  src/load/yaml_reader.cpp
+  # the run: the run loop, observers, every output file, bench
+  src/run/bench.cpp
+  src/run/csv_tables.cpp
+  src/run/metrics_rows.cpp
+  src/run/output.cpp
+  src/run/run.cpp
 )
 target_include_directories(tubeswarm_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tubeswarm_core
@@ -113,13 +128,17 @@ add_library(tubeswarm_render SHARED
   src/render/camera.cpp
   src/render/colour_map.cpp
   src/render/font.cpp
+  src/render/frame_gpu.cpp
   src/render/frame_renderer.cpp
+  src/render/hud.cpp
   src/render/gl_context.cpp
   src/render/image.cpp
   src/render/preview.cpp
   src/render/recording.cpp
+  src/render/robot_layer.cpp
   src/render/renderer_module.cpp
   src/render/shader_program.cpp
+  src/render/tube_layer.cpp
   src/render/video_encoder.cpp
   ${embedded_shaders}
 )
@@ -150,8 +169,12 @@ add_library(tubeswarm_sweep STATIC
 target_link_libraries(tubeswarm_sweep PUBLIC tubeswarm_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers)
 target_compile_options(tubeswarm_sweep PRIVATE -Wall -Wextra -Wpedantic)
 
-add_executable(tubeswarm src/cli/main.cpp src/cli/batch.cpp src/cli/load_module.cpp src/cli/plots.cpp src/cli/sanitizer_options.cpp
-                         src/cli/sweep.cpp)
+# The command line: main.cpp and one file per command, each registering itself (src/cli/command.hpp).
+add_executable(tubeswarm
+  src/cli/main.cpp src/cli/command.cpp src/cli/flags.cpp src/cli/recording.cpp src/cli/load_module.cpp
+  src/cli/plots.cpp src/cli/sanitizer_options.cpp
+  src/cli/batch.cpp src/cli/bench.cpp src/cli/compare.cpp src/cli/preview.cpp src/cli/render.cpp src/cli/run.cpp
+  src/cli/sweep.cpp src/cli/validate.cpp)
 target_link_libraries(tubeswarm PRIVATE tubeswarm_core tubeswarm_sweep CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 add_dependencies(tubeswarm tubeswarm_render tubeswarm_trajectories)  # not linked: loaded from beside the executable
 target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

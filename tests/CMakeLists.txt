@@ -31,7 +31,7 @@ add_executable(tubeswarm_tests
   robotarium_test.cpp
   preflight_test.cpp
   preview_test.cpp
-  programs_test.cpp
+  process_test.cpp
   render_cli_test.cpp
   safety_scenario_test.cpp
   safety_filter_test.cpp
@@ -95,7 +95,7 @@ target_compile_definitions(slurm_test PRIVATE TUBESWARM_SLURM_CONF="${slurm_dir}
 gtest_discover_tests(slurm_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED slurm_cluster
                      ENVIRONMENT "${test_environment}")
 
-# Controller plugins (src/controller_api.hpp): three test plugins, built here, and the documented example,
+# Controller plugins (src/engine/controller_api.hpp): three test plugins, built here, and the documented example,
 # built by its own CMakeLists.txt with this build's compiler, the way its README says.
 foreach(plugin copy_baseline wrong_version no_entry hostile)
   add_library(test_plugin_${plugin} MODULE plugins/${plugin}.cpp)

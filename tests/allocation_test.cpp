@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/simulation.hpp"
 #include "observers.hpp"
-#include "run.hpp"
-#include "simulation.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -35,9 +35,9 @@ TEST(Allocation, StepsAfterAWarmUpAllocateNothing) {
         "robots:\n  placement:\n    - grid: {origin: [2, -32], rows: 50, columns: 50, spacing: 1.3}\n"
         "controller: {h: 1}\nsimulation: {duration: 2, threads: " + std::to_string(threads) + "}\n");
     State state = initial_state(scene);
-    // As a run does: rows and contact events leave the state each step (RunFiles::drain), keeping capacity.
+    // As a run does: contact events leave the state each step (RunFiles::drain), keeping capacity; the
+    // metrics rows never enter it (they go to the observers as they are recorded).
     test::BeforeEachStep drain([](State& st) {
-      st.rows.clear();
       st.contact_events.clear();
       return true;
     });

@@ -1,13 +1,16 @@
-// The tree's structure, read from its #include lines: one concept per file (a .hpp and its .cpp), no cycle
-// between concepts, and Box2D's headers only where the physics is (style.md; issue "one run loop").
+// The tree's structure, read from its #include lines: folders by layer with includes pointing down only
+// (docs/architecture.md), no cycle between concepts (a concept: a file's path without its extension, so a
+// .hpp and its .cpp are one), and Box2D's headers only where the physics is.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <regex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -23,13 +26,38 @@ struct Includes {
   std::map<std::string, std::set<std::string>> system;    // source file -> <...> headers it includes
 };
 
+// The layers of docs/architecture.md, lowest first. A folder includes its own layer's folders and lower ones;
+// folders of one rank (render, trajectories, sweep) are peers and include none of each other.
+const std::map<std::string, int> kLayerRank = {{"base", 0}, {"tube", 1},         {"engine", 2}, {"load", 3},
+                                               {"run", 4},  {"render", 5},       {"trajectories", 5},
+                                               {"sweep", 5}, {"cli", 6}};
+
+bool is_layer_folder(const std::string& first) { return kLayerRank.count(first) > 0; }
+
+// The concept an #include line of `file` (a path under src/) names, if it names one of src/'s: a quoted
+// path relative to src/ or to the file's folder ("../run/output.hpp"), or an angle-bracket path into a
+// layer's folder (<run/output.hpp>, which src/ as an include folder resolves too); any spacing after '#'.
+std::optional<std::string> included_concept(const std::string& line, const std::string& file) {
+  static const std::regex include(R"(^\s*#\s*include\s*([<"])([^">]+)\.(hpp|h|hh|inc)[">])");
+  std::smatch m;
+  if (!std::regex_search(line, m, include)) return std::nullopt;
+  const std::string path = m[2];
+  const std::string first = path.substr(0, path.find('/'));
+  if (m[1] == "<") return is_layer_folder(first) ? std::optional<std::string>(path) : std::nullopt;
+  if (is_layer_folder(first)) return path;
+  // Relative to the file's own folder (the compiler looks there first).
+  const fs::path resolved = (fs::path(file).parent_path() / path).lexically_normal();
+  return resolved.string();
+}
+
 Includes read_includes() {
   Includes in;
   const fs::path src = test::source_path("src");
-  const std::regex local("^#include \"([^\"]+)\\.hpp\""), angle("^#include <([^>]+)>");
+  const std::regex angle("^\\s*#\\s*include\\s*<([^>]+)>");
   for (const auto& entry : fs::recursive_directory_iterator(src)) {
     const fs::path p = entry.path();
-    if (p.extension() != ".hpp" && p.extension() != ".cpp") continue;
+    const std::string ext = p.extension().string();
+    if (ext != ".hpp" && ext != ".cpp" && ext != ".h" && ext != ".inc") continue;
     const std::string file = fs::relative(p, src).string();
     const std::string concept_name = fs::relative(p, src).replace_extension().string();
     in.concepts[concept_name];
@@ -37,11 +65,60 @@ Includes read_includes() {
     std::string line;
     std::smatch m;
     while (std::getline(f, line)) {
-      if (std::regex_search(line, m, local) && m[1] != concept_name) in.concepts[concept_name].insert(m[1]);
+      if (const auto c = included_concept(line, file); c && *c != concept_name) in.concepts[concept_name].insert(*c);
       if (std::regex_search(line, m, angle)) in.system[file].insert(m[1]);
     }
   }
   return in;
+}
+
+TEST(Architecture, TheIncludeReaderSeesRelativeAngledAndSpacedIncludes) {
+  EXPECT_EQ(included_concept("#include \"run/output.hpp\"", "engine/simulation.cpp"), "run/output");
+  EXPECT_EQ(included_concept("#include \"../run/output.hpp\"", "engine/simulation.cpp"), "run/output");
+  EXPECT_EQ(included_concept("#include \"../../run/output.hpp\"", "engine/controllers/baseline.cpp"), "run/output");
+  EXPECT_EQ(included_concept("#include \"state.hpp\"", "engine/simulation.cpp"), "engine/state");
+  EXPECT_EQ(included_concept("#include <run/output.hpp>", "engine/simulation.cpp"), "run/output");
+  EXPECT_EQ(included_concept("#  include \"sweep/job.h\"", "render/recording.cpp"), "sweep/job");
+  EXPECT_EQ(included_concept("#include <box2d/box2d.h>", "engine/physics.cpp"), std::nullopt);
+  EXPECT_EQ(included_concept("// #include \"run/output.hpp\"", "engine/simulation.cpp"), std::nullopt);
+}
+
+std::string layer_of(const std::string& concept_name) { return concept_name.substr(0, concept_name.find('/')); }
+
+// Every include that points up a layer or across to a peer, as "FROM -> TO"; and every concept outside the
+// layers' folders.
+std::vector<std::string> layering_breaches(const Includes& in) {
+  std::vector<std::string> breaches;
+  for (const auto& [c, deps] : in.concepts) {
+    const auto from = kLayerRank.find(layer_of(c));
+    if (from == kLayerRank.end()) {
+      breaches.push_back(c + " is in no layer's folder");
+      continue;
+    }
+    for (const std::string& d : deps) {
+      const auto to = kLayerRank.find(layer_of(d));
+      if (to == kLayerRank.end()) continue;  // generated or outside src/: not a concept
+      if (to->second > from->second || (to->second == from->second && to->first != from->first))
+        breaches.push_back(c + " -> " + d);
+    }
+  }
+  return breaches;
+}
+
+TEST(Architecture, EveryIncludePointsDownTheLayers) {
+  const Includes in = read_includes();
+  ASSERT_GT(in.concepts.size(), 60u);
+  EXPECT_EQ(layering_breaches(in), std::vector<std::string>{});
+}
+
+TEST(Architecture, TheLayerCheckRefusesAnUpwardOrSidewaysInclude) {
+  Includes in = read_includes();
+  in.concepts["engine/simulation"].insert("run/output");             // the engine reaching for a file format
+  in.concepts["render/recording"].insert("sweep/job");               // one peer into another
+  in.concepts["tube/tube"].insert("base/geometry");                  // down: allowed
+  in.concepts["scratch"];                                            // a flat file in src/
+  EXPECT_EQ(layering_breaches(in), (std::vector<std::string>{"engine/simulation -> run/output",
+                                                             "render/recording -> sweep/job", "scratch is in no layer's folder"}));
 }
 
 TEST(Architecture, NoTwoConceptsIncludeEachOtherDirectlyOrThroughOthers) {
@@ -73,15 +150,15 @@ TEST(Architecture, NoTwoConceptsIncludeEachOtherDirectlyOrThroughOthers) {
 }
 
 TEST(Architecture, OnlyThePhysicsSeesBoxTwoDsHeaders) {
-  const std::set<std::string> allowed = {"physics.cpp", "contact_recorder.hpp", "contact_recorder.cpp",
-                                         "box2d_timer.cpp"};
+  const std::set<std::string> allowed = {"engine/physics.cpp", "engine/contact_recorder.hpp",
+                                         "engine/contact_recorder.cpp", "engine/box2d_timer.cpp"};
   const Includes in = read_includes();
   for (const auto& [file, headers] : in.system)
     for (const std::string& h : headers)
       if (h.rfind("box2d/", 0) == 0) EXPECT_TRUE(allowed.count(file)) << file << " includes <" << h << ">";
   for (const auto& [c, deps] : in.concepts)
-    if (deps.count("contact_recorder"))
-      EXPECT_TRUE(c == "physics") << c << " includes contact_recorder.hpp, which carries Box2D's types";
+    if (deps.count("engine/contact_recorder"))
+      EXPECT_TRUE(c == "engine/physics") << c << " includes contact_recorder.hpp, which carries Box2D's types";
 }
 
 }  // namespace

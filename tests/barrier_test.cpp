@@ -1,4 +1,4 @@
-#include "barrier.hpp"
+#include "tube/barrier.hpp"
 
 #include <cmath>
 

@@ -1,8 +1,8 @@
 // Views: a fit view shows its bounds whole; the clip transform agrees with the pixel one; follow eases.
 #include <gtest/gtest.h>
 
+#include "engine/simulation.hpp"
 #include "render/camera.hpp"
-#include "simulation.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {

@@ -1,10 +1,10 @@
-// The reports the decentralized controller's robots exchange (src/consensus.hpp): how far a report travels
+// The reports the decentralized controller's robots exchange (src/engine/consensus.hpp): how far a report travels
 // per step, what loss, a split and a farewell do, and that the losses follow the seed alone.
 #include <algorithm>
 
 #include <gtest/gtest.h>
 
-#include "consensus.hpp"
+#include "engine/consensus.hpp"
 
 namespace tubeswarm {
 namespace {

@@ -1,9 +1,9 @@
-#include "controller.hpp"
+#include "engine/controller.hpp"
 
 #include <cmath>
 
-#include "barrier.hpp"
-#include "density.hpp"
+#include "engine/density.hpp"
+#include "tube/barrier.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "curve.hpp"
+#include "tube/curve.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,14 +1,15 @@
-// The decentralized controller (src/controllers/decentralized.cpp) on the paper's main scenario: with
+// The decentralized controller (src/engine/controllers/decentralized.cpp) on the paper's main scenario: with
 // radii that cover the swarm and no delay it is the flow-adaptive controller; with lossy messages and short
 // radii it stays safe (u2 and u3 do not depend on communication); its estimates reach metrics.csv.
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "metrics_rows.hpp"
-#include "run.hpp"
-#include "scene_loader.hpp"
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
+#include "load/scene_loader.hpp"
+#include "observers.hpp"
+#include "run/metrics_rows.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {
@@ -141,10 +142,11 @@ TEST(Decentralized, WithRadiiThatCoverTheSwarmTheEstimateColumnsAreZero) {
   now.push_back("controller.hop_steps=0");
   const Scene scene = load_scene(paper(), set_overrides(now));
   State s = initial_state(scene);
-  run(scene, s, {}, 500);
-  ASSERT_GT(s.rows.size(), 10u);
-  for (size_t k = 1; k < s.rows.size(); ++k) {  // row 0, at t = 0, precedes any control
-    const MetricsRow& r = s.rows[k];
+  test::RowLog log;
+  run(scene, s, {&log}, 500);
+  ASSERT_GT(log.rows.size(), 10u);
+  for (size_t k = 1; k < log.rows.size(); ++k) {  // row 0, at t = 0, precedes any control
+    const MetricsRow& r = log.rows[k];
     EXPECT_EQ(r.l_b_error_max, 0.0) << "t = " << r.t;
     EXPECT_EQ(r.l_f_error_max, 0.0) << "t = " << r.t;
     EXPECT_LT(r.rho_hat_error_max, 1e-15) << "t = " << r.t;
@@ -152,7 +154,7 @@ TEST(Decentralized, WithRadiiThatCoverTheSwarmTheEstimateColumnsAreZero) {
     EXPECT_EQ(r.n_estimate_max, 25);
     EXPECT_EQ(r.graph_components, 1);
   }
-  EXPECT_TRUE(std::isnan(s.rows.front().l_b_error_mean));
+  EXPECT_TRUE(std::isnan(log.rows.front().l_b_error_mean));
 }
 
 TEST(Decentralized, AStepLongerThanTheDefaultReportLifetimeKeepsReportsForAStep) {

@@ -1,4 +1,4 @@
-#include "density.hpp"
+#include "engine/density.hpp"
 
 #include <cmath>
 #include <numeric>

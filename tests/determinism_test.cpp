@@ -1,4 +1,4 @@
-// The same scene and seed give the same output, bit for bit (style.md 15).
+// The same scene and seed give the same output, bit for bit (docs/reliability.md, "Determinism").
 #include <cstring>
 #include <filesystem>
 #include <regex>
@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "run.hpp"
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {

@@ -1,4 +1,4 @@
-#include "expression.hpp"
+#include "load/expression.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -1,5 +1,5 @@
 // What tubeswarm writes and deletes: never through a link it did not make, never over a device or a FIFO.
-#include "file_system.hpp"
+#include "base/file_system.hpp"
 
 #include <filesystem>
 

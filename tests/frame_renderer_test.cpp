@@ -12,7 +12,7 @@ namespace {
 
 using test::Frame;
 
-const Rgba kRobotColour = {54, 212, 143, 255};  // kRobot of frame_renderer.cpp, in 8-bit sRGB
+const Rgba kRobotColour = {54, 212, 143, 255};  // kRobot of render/palette.hpp, in 8-bit sRGB
 const Rgba kWhite = {255, 255, 255, 255};
 const Rgba kTubeFillColour = {236, 240, 245, 255};
 

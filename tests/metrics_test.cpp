@@ -1,4 +1,5 @@
-#include "metrics.hpp"
+#include "engine/metrics.hpp"
+#include "run/csv_tables.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "neighbors.hpp"
+#include "base/neighbors.hpp"
 
 #include <random>
 

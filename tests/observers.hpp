@@ -3,8 +3,9 @@
 
 #include <functional>
 #include <utility>
+#include <vector>
 
-#include "run.hpp"
+#include "run/run.hpp"
 
 namespace tubeswarm::test {
 
@@ -16,6 +17,19 @@ class BeforeEachStep : public RunObserver {
 
  private:
   std::function<bool(State&)> before_;
+};
+
+// Keeps the metrics rows of one take as the run records them: what metrics.csv gets, in memory.
+class RowLog : public RunObserver {
+ public:
+  explicit RowLog(size_t take = 0) : take_(take) {}
+  void recorded(size_t take, const MetricsRow& row) override {
+    if (take == take_) rows.push_back(row);
+  }
+  std::vector<MetricsRow> rows;
+
+ private:
+  size_t take_;
 };
 
 }  // namespace tubeswarm::test

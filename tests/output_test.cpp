@@ -1,4 +1,5 @@
-#include "output.hpp"
+#include "base/file_system.hpp"
+#include "run/output.hpp"
 
 #include <csignal>
 #include <algorithm>
@@ -14,9 +15,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/simulation.hpp"
 #include "observers.hpp"
-#include "run.hpp"
-#include "simulation.hpp"
+#include "run/csv_tables.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {
@@ -69,7 +71,8 @@ TEST(Output, ThroughputFollowsTheExitsAndUntilAllExitedEndsTheRunAtTheLastOne) {
                                                     "controller: {type: baseline}\noutput: {exit_rate_window: 4}\n");
   const Scene s = test::scene_from(yaml);
   State st = initial_state(s);
-  run(s, st);
+  test::RowLog log;
+  run(s, st, {&log});
   ASSERT_EQ(st.exited(), 3);
   const auto j = nlohmann::json::parse(summary_json(s, st, 0.0, true));
   const auto& t = j["throughput"];
@@ -83,13 +86,13 @@ TEST(Output, ThroughputFollowsTheExitsAndUntilAllExitedEndsTheRunAtTheLastOne) {
   EXPECT_NEAR(t["mean_exit_time"].get<double>(), (exits[0] + exits[1] + exits[2]) / 3.0, 1e-12);
   EXPECT_NEAR(t["exit_rate_mean"].get<double>(), 3.0 / st.time, 1e-12);
   EXPECT_DOUBLE_EQ(t["exit_rate_max"].get<double>(), 2.0 / 4.0);  // exits 2 s apart: two in any 4 s window
-  ASSERT_FALSE(st.rows.empty());
-  EXPECT_EQ(st.rows.back().in_tube, 0);  // the last step has its row
+  ASSERT_FALSE(log.rows.empty());
+  EXPECT_EQ(log.rows.back().in_tube, 0);  // the last step has its row
   // With the tube empty the density error is undefined, as AMD is: NaN, never a 0 that averages in.
-  EXPECT_TRUE(std::isnan(st.rows.back().density_l2_error));
-  EXPECT_TRUE(std::isnan(st.rows.back().amd));
+  EXPECT_TRUE(std::isnan(log.rows.back().density_l2_error));
+  EXPECT_TRUE(std::isnan(log.rows.back().amd));
   EXPECT_TRUE(j["density_l2_error_final"].is_null());
-  EXPECT_DOUBLE_EQ(st.rows.back().t, st.time);
+  EXPECT_DOUBLE_EQ(log.rows.back().t, st.time);
 
   // Cut short at 7 s: the makespan is not reached, and says so with null.
   const Scene shorter = test::scene_from(test::straight_tube_yaml(17, 2, "    - positions: [[0.5, 0], [4.5, 0], [8.5, 0]]\n",
@@ -146,10 +149,13 @@ TEST(Output, SummaryHasEveryDocumentedField) {
 
 TEST(Output, RunOutputsAreTheMetricsTheEventFilesAndTheSummary) {
   const Scene s = test::scene_from(test::straight_tube_yaml(6, 2, "    - positions: [[2, 0]]\n", "simulation: {duration: 0.5}\n"));
-  State st = initial_state(s);
-  run(s, st);
   const fs::path dir = test::temp_dir("outputs");
-  write_run_outputs(dir.string(), s, st, 0.1, true);
+  State st = initial_state(s);
+  RunFiles files(dir.string());
+  run(s, st, {&files});
+  files.publish(s, st, 0.1, true);
+  const std::string metrics = test::read_file(dir / "metrics.csv");
+  EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 1 + 6) << "the header and a row every 0.1 s from 0";
   EXPECT_EQ(test::read_file(dir / "contacts.csv"), "t,step,event,kind,robot,other,wall_side,wall_segment,x,y,depth,impulse\n");
   EXPECT_EQ(test::read_file(dir / "violations.csv"), "kind,level,robot,other,start,end,start_step,end_step,worst,bound,worst_t,x,y\n");
   EXPECT_EQ(test::read_file(dir / "stalls.csv"), "robot,since,until,x,y,l\n");
@@ -165,31 +171,37 @@ TEST(Output, PrepareOutputDirRefusesAFile) {
   fs::remove_all(dir);
 }
 
-// Rows stream out as the run goes: what drain() wrote plus what publish() adds is the whole table, and
-// the state holds none of it afterwards.
-TEST(RunFiles, StreamedRowsAreTheWholeTableAndLeaveTheState) {
+// Rows stream out as they are recorded, through the run loop's observers and never the state: before each
+// step metrics.csv's temporary holds its header and every row so far, and the published file is the whole
+// table that a run without files records.
+TEST(RunFiles, RowsStreamAsRecordedAndThePublishedFileIsTheWholeTable) {
   const Scene s = test::scene_from(test::straight_tube_yaml(20, 2, "    - positions: [[2, 0], [3.2, 0]]\n",
                                                             "simulation: {duration: 6}\noutput: {every: 1}\n"));
   State whole = initial_state(s);
-  run(s, whole);
+  test::RowLog whole_rows;
+  run(s, whole, {&whole_rows});
+  ASSERT_EQ(whole_rows.rows.size(), 601u);
   const fs::path dir = test::temp_dir("stream");
   State streamed = initial_state(s);
   {
     RunFiles files(dir.string());
-    size_t most = 0;
-    test::BeforeEachStep watch([&](State& st) {
-      most = std::max(most, st.rows.size());
-      EXPECT_TRUE(fs::exists(dir / ("metrics.csv.tmp." + std::to_string(::getpid()))));
+    test::RowLog seen;
+    long checked = 0, behind = 0;
+    test::BeforeEachStep watch([&](State&) {
+      const std::string tmp = test::read_file(dir / ("metrics.csv.tmp." + std::to_string(::getpid())));
+      behind += static_cast<size_t>(std::count(tmp.begin(), tmp.end(), '\n')) != seen.rows.size() + 1;
+      ++checked;
       return true;
     });
-    run(s, streamed, {&files, &watch});
-    EXPECT_EQ(most, 0u) << "drained each step";
+    run(s, streamed, {&files, &seen, &watch});
+    EXPECT_EQ(checked, 600);
+    EXPECT_EQ(behind, 0) << "steps before which the file did not hold every row recorded so far";
     files.publish(s, streamed, 0.1, true);
   }
-  EXPECT_TRUE(streamed.rows.empty());
-  EXPECT_EQ(test::read_file(dir / "metrics.csv"), metrics_csv(whole.rows));
-  EXPECT_EQ(streamed.metrics_totals.rows, static_cast<long>(whole.rows.size()));
-  EXPECT_EQ(streamed.metrics_totals.amd_mean(), amd_mean(whole.rows, s.output.amd_window_start)) << "the same sum, bit for bit";
+  EXPECT_EQ(test::read_file(dir / "metrics.csv"), metrics_csv(whole_rows.rows));
+  EXPECT_EQ(streamed.metrics_totals.rows, static_cast<long>(whole_rows.rows.size()));
+  EXPECT_EQ(streamed.metrics_totals.amd_mean(), amd_mean(whole_rows.rows, s.output.amd_window_start))
+      << "the same sum, bit for bit";
   for (const auto& entry : fs::directory_iterator(dir))
     EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
   fs::remove_all(dir);

@@ -1,46 +1,56 @@
 // Perturbations: seeded, deterministic, and nothing at all when off.
-#include "perturbation.hpp"
+#include "engine/perturbation.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "metrics.hpp"
-#include "run.hpp"
-#include "scene_error.hpp"
-#include "scene_loader.hpp"
-#include "simulation.hpp"
+#include "engine/metrics.hpp"
+#include "engine/simulation.hpp"
+#include "load/scene_error.hpp"
+#include "load/scene_loader.hpp"
+#include "observers.hpp"
+#include "run/csv_tables.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {
 namespace {
 
-State run_paper(const std::vector<std::string>& overrides) {
+// A run's last state, and its metrics.csv as the run would write it.
+struct Ran {
+  State state;
+  std::string metrics;
+};
+
+Ran run_paper(const std::vector<std::string>& overrides) {
   const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"), set_overrides(overrides));
-  State st = initial_state(s);
-  EXPECT_EQ(run(s, st), RunOutcome::Completed);
-  return st;
+  Ran r{initial_state(s), {}};
+  test::RowLog log;
+  EXPECT_EQ(run(s, r.state, {&log}), RunOutcome::Completed);
+  r.metrics = metrics_csv(log.rows);
+  return r;
 }
 
 TEST(Perturbations, AtZeroTheRunIsTodaysBitForBit) {
-  const State plain = run_paper({"simulation.duration=10"});
-  const State zero = run_paper({"simulation.duration=10", "robots.latency_steps=0", "robots.dropout=0",
-                                "robots.noise={velocity: 0, position: 0}"});
-  EXPECT_TRUE((plain.pos.array() == zero.pos.array()).all());
-  EXPECT_EQ(metrics_csv(plain.rows), metrics_csv(zero.rows));
+  const Ran plain = run_paper({"simulation.duration=10"});
+  const Ran zero = run_paper({"simulation.duration=10", "robots.latency_steps=0", "robots.dropout=0",
+                              "robots.noise={velocity: 0, position: 0}"});
+  EXPECT_TRUE((plain.state.pos.array() == zero.state.pos.array()).all());
+  EXPECT_EQ(plain.metrics, zero.metrics);
 }
 
 TEST(Perturbations, TheSameSeedGivesTheSameRunAndAnotherSeedAnother) {
   const std::vector<std::string> noisy = {"simulation.duration=10", "robots.noise={velocity: 0.05, position: 0.02}",
                                           "robots.latency_steps=3", "robots.dropout=0.1"};
-  const State a = run_paper(noisy), b = run_paper(noisy);
+  const Ran a = run_paper(noisy), b = run_paper(noisy);
   std::vector<std::string> other = noisy;
   other.push_back("simulation.seed=2");
-  const State c = run_paper(other), plain = run_paper({"simulation.duration=10"});
-  EXPECT_TRUE((a.pos.array() == b.pos.array()).all());
-  EXPECT_EQ(metrics_csv(a.rows), metrics_csv(b.rows));
-  EXPECT_FALSE((a.pos.array() == c.pos.array()).all());
-  EXPECT_FALSE((a.pos.array() == plain.pos.array()).all());
+  const Ran c = run_paper(other), plain = run_paper({"simulation.duration=10"});
+  EXPECT_TRUE((a.state.pos.array() == b.state.pos.array()).all());
+  EXPECT_EQ(a.metrics, b.metrics);
+  EXPECT_FALSE((a.state.pos.array() == c.state.pos.array()).all());
+  EXPECT_FALSE((a.state.pos.array() == plain.state.pos.array()).all());
 }
 
 // The guarantee assumes the controller sees where the robots are. Noise and lost commands of this size
@@ -51,12 +61,12 @@ TEST(Perturbations, TheFilterKeepsThePapersRunSafeUnderEachAndWithoutItLatencyBr
   // component) on top of the clearance; without it, 30 ms of latency lets the bodies touch, which Box2D sees.
   for (const char* perturbation : {"robots.noise={velocity: 0.05}", "robots.noise={position: 0.02}",
                                    "robots.dropout=0.1", "robots.latency_steps=3"}) {
-    const State st = run_paper({perturbation});
+    const State st = run_paper({perturbation}).state;
     EXPECT_EQ(st.contacts_robot_robot + st.contacts_robot_wall, 0) << perturbation;
     EXPECT_GT(st.min_robot_distance, 1.0) << perturbation;
     EXPECT_GE(st.exited(), 2) << perturbation;  // it still moves the swarm through (latency: 2, queued)
   }
-  const State late = run_paper({"robots.latency_steps=3", "safety.filter=none"});
+  const State late = run_paper({"robots.latency_steps=3", "safety.filter=none"}).state;
   EXPECT_GT(late.contacts_robot_robot, 0);
   EXPECT_LT(late.min_robot_distance, 1.0);
 }

@@ -1,9 +1,10 @@
-#include "physics.hpp"
+#include "engine/physics.hpp"
 
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "run/csv_tables.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {

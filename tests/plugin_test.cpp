@@ -1,4 +1,4 @@
-// controller.type: plugin (src/controllers/plugin.cpp): the documented example built on its own and run,
+// controller.type: plugin (src/engine/controllers/plugin.cpp): the documented example built on its own and run,
 // a plugin that copies the baseline giving the baseline's run bit for bit, and every way a library can fail
 // to be a controller named at the scene's field with exit status 2.
 #include <algorithm>
@@ -10,11 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "controllers/plugin.hpp"
-#include "interrupt.hpp"
-#include "run.hpp"
-#include "simulation.hpp"
-#include "scene_loader.hpp"
+#include "base/interrupt.hpp"
+#include "engine/controllers/plugin.hpp"
+#include "engine/simulation.hpp"
+#include "load/scene_loader.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {

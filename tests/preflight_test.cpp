@@ -1,5 +1,5 @@
-// The safety preflight (src/preflight.cpp): Euclidean clearance at d_t = r_s and knife-edge symmetry.
-#include "preflight.hpp"
+// The safety preflight (src/load/preflight.cpp): Euclidean clearance at d_t = r_s and knife-edge symmetry.
+#include "load/preflight.hpp"
 
 #include <cmath>
 #include <numbers>

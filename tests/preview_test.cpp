@@ -14,7 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const Rgba kRobotColour = {54, 212, 143, 255};  // kRobot of frame_renderer.cpp
+const Rgba kRobotColour = {54, 212, 143, 255};  // kRobot of render/palette.hpp
 const Rgba kWallColour = {33, 38, 46, 255};     // kWall
 const Rgba kUpperInk = {31, 92, 191, 255};      // preview.cpp's r_u line
 const Rgba kLowerInk = {217, 115, 26, 255};     // and r_d's

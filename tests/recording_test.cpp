@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "render/image.hpp"
 #include "observers.hpp"
+#include "render/image.hpp"
 #include "render/recording.hpp"
 #include "render_support.hpp"
 

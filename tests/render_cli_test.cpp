@@ -255,6 +255,11 @@ TEST(BatchCommand, AFailingSceneDoesNotStopTheOthersAndTheExitStatusSaysSo) {
   const std::string csv = test::read_file(dir / "out" / "batch.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
   EXPECT_NE(csv.find(",ok,"), std::string::npos);
+  // The renders ran as jobs of the sweep's pool: how each ended in status/, a failed one's whole log in logs/.
+  EXPECT_NE(test::read_file(dir / "out" / "logs" / "bad.log").find("bad.yaml:2:9"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out" / "logs" / "good.log")) << "a render that succeeded leaves no log";
+  EXPECT_EQ(read_json(dir / "out" / "status" / "bad.json").at("exit"), 2);
+  EXPECT_EQ(read_json(dir / "out" / "status" / "good.json").at("exit"), 0);
   fs::remove_all(dir);
 }
 

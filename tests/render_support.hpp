@@ -8,11 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/simulation.hpp"
 #include "render/camera.hpp"
 #include "render/colour_map.hpp"
 #include "render/frame_renderer.hpp"
-#include "run.hpp"
-#include "simulation.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm::test {

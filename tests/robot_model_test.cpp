@@ -1,14 +1,14 @@
 // The robot models (robots.model): what a body does with the controller's command.
-#include "robot_model.hpp"
+#include "engine/robot_model.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "run.hpp"
-#include "scene_error.hpp"
-#include "scene_loader.hpp"
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
+#include "load/scene_error.hpp"
+#include "load/scene_loader.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {

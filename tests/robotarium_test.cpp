@@ -1,12 +1,12 @@
 // The Robotarium's own checks, and the paper's ground-robot experiment (scenes/robotarium_annular.yaml).
-#include "robotarium.hpp"
+#include "engine/robotarium.hpp"
 
 #include <gtest/gtest.h>
 
-#include "run.hpp"
-#include "scene_error.hpp"
-#include "scene_loader.hpp"
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
+#include "load/scene_error.hpp"
+#include "load/scene_loader.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {

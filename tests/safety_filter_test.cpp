@@ -1,13 +1,13 @@
-// The safety filter (src/safety_filter.cpp and the filter_commands stage): the QP's answers, the discrete
+// The safety filter (src/engine/safety_filter.cpp and the filter_commands stage): the QP's answers, the discrete
 // barrier conditions it promises, its identity where nothing binds, and the rule for infeasible cases.
-#include "safety_filter.hpp"
+#include "engine/safety_filter.hpp"
 
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {

@@ -1,8 +1,9 @@
-// The envelope watch and the stall watch (src/safety.cpp), and the event files through whole runs.
-#include "safety.hpp"
+// The envelope watch and the stall watch (src/engine/safety.cpp), and the event files through whole runs.
+#include "engine/safety.hpp"
 
 #include <gtest/gtest.h>
 
+#include "run/csv_tables.hpp"
 #include "scripted.hpp"
 #include "test_support.hpp"
 

@@ -3,11 +3,13 @@
 
 #include <gtest/gtest.h>
 
-#include "metrics.hpp"
-#include "metrics_rows.hpp"
-#include "safety.hpp"
-#include "run.hpp"
-#include "simulation.hpp"
+#include "engine/metrics.hpp"
+#include "engine/safety.hpp"
+#include "engine/simulation.hpp"
+#include "observers.hpp"
+#include "run/csv_tables.hpp"
+#include "run/metrics_rows.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {
@@ -21,27 +23,36 @@ std::string few_hundred(const std::string& extra) {
          "controller:\n  h: 1.5\n" + extra + "simulation: {duration: 20}\noutput: {every: 50}\n";
 }
 
-State run_scene(const std::string& yaml) {
+// A run's last state and the metrics rows it recorded.
+struct Ran {
+  State state;
+  std::vector<MetricsRow> rows;
+};
+
+Ran run_scene(const std::string& yaml) {
   const Scene scene = test::scene_from(yaml);
-  State s = initial_state(scene);
-  run(scene, s);
-  return s;
+  Ran r{initial_state(scene), {}};
+  test::RowLog log;
+  run(scene, r.state, {&log});
+  r.rows = std::move(log.rows);
+  return r;
 }
 
 // At the default cutoff of 8 bandwidths what is left out, exp(-32) = 1.3e-14 of the kernel mass, is below the
 // rounding of the sums: the run matches the exact sum's, exits and all.
 TEST(FastPaths, TheDefaultKdeCutoffGivesTheExactSumsExitsAndMetrics) {
-  const State exact = run_scene(few_hundred("  kde_cutoff: exact\n"));
-  const State cut = run_scene(few_hundred(""));
+  const Ran exact_run = run_scene(few_hundred("  kde_cutoff: exact\n"));
+  const Ran cut_run = run_scene(few_hundred(""));
+  const State &exact = exact_run.state, &cut = cut_run.state;
   ASSERT_GT(exact.exited(), 10);
   EXPECT_EQ(cut.exited(), exact.exited());
   for (size_t i = 0; i < exact.exit_time.size(); ++i)
     EXPECT_EQ(std::isnan(cut.exit_time[i]) ? -1.0 : cut.exit_time[i],
               std::isnan(exact.exit_time[i]) ? -1.0 : exact.exit_time[i]) << "robot " << i;
-  ASSERT_EQ(cut.rows.size(), exact.rows.size());
-  for (size_t k = 0; k < exact.rows.size(); ++k) {
-    EXPECT_NEAR(cut.rows[k].amd, exact.rows[k].amd, 1e-9 * exact.rows[k].amd) << "t = " << exact.rows[k].t;
-    EXPECT_NEAR(cut.rows[k].density_l2_error, exact.rows[k].density_l2_error, 1e-9 * exact.rows[k].density_l2_error);
+  ASSERT_EQ(cut_run.rows.size(), exact_run.rows.size());
+  for (size_t k = 0; k < exact_run.rows.size(); ++k) {
+    EXPECT_NEAR(cut_run.rows[k].amd, exact_run.rows[k].amd, 1e-9 * exact_run.rows[k].amd) << "t = " << exact_run.rows[k].t;
+    EXPECT_NEAR(cut_run.rows[k].density_l2_error, exact_run.rows[k].density_l2_error, 1e-9 * exact_run.rows[k].density_l2_error);
   }
   EXPECT_NEAR(cut.min_robot_distance, exact.min_robot_distance, 1e-9);
 }
@@ -49,18 +60,19 @@ TEST(FastPaths, TheDefaultKdeCutoffGivesTheExactSumsExitsAndMetrics) {
 // A shorter cutoff is a speed-for-exactness trade that a scene may make: at 5 bandwidths (3.7e-6 of the
 // mass left out) the robots still keep apart, but who passes a single-file section first changes.
 TEST(FastPaths, AShortCutoffStaysSafeThoughTrajectoriesDrift) {
-  const State exact = run_scene(few_hundred("  kde_cutoff: exact\n"));
-  const State cut = run_scene(few_hundred("  kde_cutoff: 5\n"));
+  const Ran exact = run_scene(few_hundred("  kde_cutoff: exact\n"));
+  const Ran cut = run_scene(few_hundred("  kde_cutoff: 5\n"));
   EXPECT_NEAR(cut.rows[1].amd, exact.rows[1].amd, 1e-3 * exact.rows[1].amd);  // t = 0.5 s: still close
-  EXPECT_GT(cut.min_robot_distance, 1.0);
-  EXPECT_EQ(cut.contacts_robot_robot, 0);
+  EXPECT_GT(cut.state.min_robot_distance, 1.0);
+  EXPECT_EQ(cut.state.contacts_robot_robot, 0);
 }
 
 TEST(FastPaths, GridMetricsEqualBruteForceOverAllPairsAndAllWallSegments) {
   const Scene scene = test::scene_from(few_hundred("  kde_cutoff: 5\n"));
   State s = initial_state(scene);
-  run(scene, s, {}, 400);  // t = 4 s, a row
-  ASSERT_EQ(s.rows.back().t, s.time);
+  test::RowLog log;
+  run(scene, s, {&log}, 400);  // t = 4 s, a row
+  ASSERT_EQ(log.rows.back().t, s.time);
   double sum = 0.0, min_pair = INFINITY, min_wall = INFINITY;
   auto segment = [](const Vec2& p, const Vec2& a, const Vec2& b) {
     const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
@@ -76,9 +88,9 @@ TEST(FastPaths, GridMetricsEqualBruteForceOverAllPairsAndAllWallSegments) {
       for (size_t k = 0; k + 1 < wall->size(); ++k)
         min_wall = std::min(min_wall, segment(s.pos.col(i), (*wall)[k], (*wall)[k + 1]));
   }
-  EXPECT_NEAR(s.rows.back().amd, sum / s.active.size(), 1e-12);
-  EXPECT_DOUBLE_EQ(s.rows.back().min_robot_distance, min_pair);
-  EXPECT_NEAR(s.rows.back().min_wall_distance, min_wall, 1e-12);
+  EXPECT_NEAR(log.rows.back().amd, sum / s.active.size(), 1e-12);
+  EXPECT_DOUBLE_EQ(log.rows.back().min_robot_distance, min_pair);
+  EXPECT_NEAR(log.rows.back().min_wall_distance, min_wall, 1e-12);
 }
 
 TEST(FastPaths, ResultsDoNotDependOnTheThreadCount) {
@@ -92,10 +104,10 @@ TEST(FastPaths, ResultsDoNotDependOnTheThreadCount) {
     y.replace(y.find("THREADS"), 7, std::to_string(t));
     return run_scene(y);
   };
-  const State one = with(1), two = with(2);
-  EXPECT_EQ(two.threads, 2);
-  EXPECT_TRUE((one.pos.array() == two.pos.array()).all());
-  EXPECT_TRUE((one.vel.array() == two.vel.array()).all());
+  const Ran one = with(1), two = with(2);
+  EXPECT_EQ(two.state.threads, 2);
+  EXPECT_TRUE((one.state.pos.array() == two.state.pos.array()).all());
+  EXPECT_TRUE((one.state.vel.array() == two.state.vel.array()).all());
   EXPECT_EQ(metrics_csv(one.rows), metrics_csv(two.rows));
 }
 
@@ -108,15 +120,20 @@ TEST(FastPaths, MetricsBesideBox2DEqualMetricsInPlace) {
       "robots:\n  placement:\n    - grid: {origin: [2, -32], rows: 50, columns: 50, spacing: 1.3}\n"
       "controller: {h: 1}\nsimulation: {duration: 1, threads: 2}\noutput: {every: 5}\n");
   State in_place = initial_state(scene), beside = initial_state(scene);
-  MetricsRows::record(scene, in_place);  // t = 0
+  std::vector<MetricsRow> in_place_rows;
+  auto record = [&] {
+    if (const auto row = MetricsRows::record(scene, in_place)) in_place_rows.push_back(*row);
+  };
+  record();  // t = 0
   while (in_place.step < scene.total_steps()) {
     step(scene, in_place);
-    MetricsRows::record(scene, in_place);
+    record();
   }
-  EXPECT_EQ(run(scene, beside), RunOutcome::Completed);
+  test::RowLog beside_rows;
+  EXPECT_EQ(run(scene, beside, {&beside_rows}), RunOutcome::Completed);
   EXPECT_FALSE(beside.observation_pending);
-  EXPECT_EQ(metrics_csv(in_place.rows), metrics_csv(beside.rows));
-  EXPECT_EQ(in_place.rows.size(), 21u);
+  EXPECT_EQ(metrics_csv(in_place_rows), metrics_csv(beside_rows.rows));
+  EXPECT_EQ(in_place_rows.size(), 21u);
   EXPECT_EQ(in_place.min_robot_distance, beside.min_robot_distance);
   EXPECT_EQ(in_place.min_wall_distance, beside.min_wall_distance);
   EXPECT_EQ(violations_csv_rows(in_place.envelope.events()), violations_csv_rows(beside.envelope.events()));

@@ -7,9 +7,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "metrics.hpp"
-#include "run.hpp"
-#include "simulation.hpp"
+#include "engine/metrics.hpp"
+#include "engine/simulation.hpp"
+#include "observers.hpp"
+#include "run/run.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {
@@ -17,15 +18,17 @@ namespace {
 
 struct Outcome {
   State state;
+  std::vector<MetricsRow> rows;
   double amd_mean;
 };
 
 Outcome run_paper(const std::string& controller) {
   const Scene scene = load_scene(test::source_path("scenes/paper_narrow.yaml"), {"controller.type=" + controller});
   State state = initial_state(scene);
-  EXPECT_EQ(run(scene, state), RunOutcome::Completed);
-  const double amd = amd_mean(state.rows, 5.0);
-  return {std::move(state), amd};
+  test::RowLog log;
+  EXPECT_EQ(run(scene, state, {&log}), RunOutcome::Completed);
+  const double amd = amd_mean(log.rows, 5.0);
+  return {std::move(state), std::move(log.rows), amd};
 }
 
 // The reference's figures, as its CSVs hold them (its "t = 30" is its last row, t = 29.99). The CSVs are beside
@@ -44,14 +47,14 @@ constexpr double kAmdToleranceFlow[] = {0.03, 0.07, 0.09, 0.15};
 constexpr double kAmdToleranceBaseline = 0.05;
 constexpr double kExitTolerance = 0.4;  // [s]
 
-double amd_at(const State& s, double t) {
+double amd_at(const Outcome& s, double t) {
   for (const MetricsRow& r : s.rows)
     if (std::abs(r.t - t) < 1e-9) return r.amd;
   ADD_FAILURE() << "no metrics row at t = " << t;
   return NAN;
 }
 
-double density_error_at(const State& s, double t) {
+double density_error_at(const Outcome& s, double t) {
   for (const MetricsRow& r : s.rows)
     if (std::abs(r.t - t) < 1e-9) return r.density_l2_error;
   ADD_FAILURE() << "no metrics row at t = " << t;
@@ -109,7 +112,7 @@ TEST_F(PaperScenario, NoRobotLeavesUnderTheBaseline) { EXPECT_EQ(baseline_->stat
 TEST_F(PaperScenario, AmdFollowsTheAuthorsTimeSeriesUnderBothControllers) {
   for (size_t k = 0; k < 4; ++k) {
     const double t = kReferenceTimes[k];
-    const double flow = amd_at(flow_->state, t), base = amd_at(baseline_->state, t);
+    const double flow = amd_at(*flow_, t), base = amd_at(*baseline_, t);
     EXPECT_NEAR(flow / kReferenceAmdFlow[k], 1.0, kAmdToleranceFlow[k]) << "flow_adaptive at t = " << t;
     EXPECT_NEAR(base / kReferenceAmdBaseline[k], 1.0, kAmdToleranceBaseline) << "baseline at t = " << t;
   }
@@ -122,17 +125,17 @@ TEST_F(PaperScenario, MeanAmdFromFiveSecondsIsLargerUnderFlowAdaptive) {
 
 TEST_F(PaperScenario, TheDensityErrorSettlesAndStaysBelowTheBaselines) {
   // Measured: flow-adaptive 0.063 at 10 s, 0.023 at 20 s; the baseline 0.090 and 0.042 (docs/results.md).
-  const double peak = density_error_at(flow_->state, 10.0), settled = density_error_at(flow_->state, 20.0);
+  const double peak = density_error_at(*flow_, 10.0), settled = density_error_at(*flow_, 20.0);
   EXPECT_LT(settled, 0.5 * peak);
   for (double t : {5.0, 10.0, 15.0, 20.0, 25.0})
-    EXPECT_LT(density_error_at(flow_->state, t), density_error_at(baseline_->state, t)) << "t = " << t;
+    EXPECT_LT(density_error_at(*flow_, t), density_error_at(*baseline_, t)) << "t = " << t;
 }
 
 TEST_F(PaperScenario, BothRunTheFullDurationWithARowEveryTenthOfASecond) {
   for (const Outcome* o : {flow_, baseline_}) {
     EXPECT_EQ(o->state.step, 3000);
-    ASSERT_EQ(o->state.rows.size(), 301u);
-    EXPECT_NEAR(o->state.rows.back().t, 30.0, 1e-9);
+    ASSERT_EQ(o->rows.size(), 301u);
+    EXPECT_NEAR(o->rows.back().t, 30.0, 1e-9);
   }
 }
 

@@ -1,4 +1,4 @@
-#include "scene_loader.hpp"
+#include "load/scene_loader.hpp"
 
 #include <cmath>
 

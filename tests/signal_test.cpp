@@ -11,10 +11,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "interrupt.hpp"
-#include "metrics.hpp"
+#include "base/interrupt.hpp"
+#include "engine/metrics.hpp"
+#include "run/csv_tables.hpp"
 #include "test_support.hpp"
-
 
 namespace tubeswarm {
 namespace {

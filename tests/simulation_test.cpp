@@ -1,12 +1,13 @@
-// The step's stages and the run loop (src/simulation.cpp) against values worked out by hand: exit times,
+// The step's stages and the run loop (src/engine/simulation.cpp) against values worked out by hand: exit times,
 // removal from Box2D, a loop without exit, minima taken every step, and contacts counted end to end.
-#include "run.hpp"
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
+#include "run/run.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
+#include "observers.hpp"
 #include "scripted.hpp"
 #include "test_support.hpp"
 
@@ -49,11 +50,12 @@ TEST(Exits, AnExitedRobotNoLongerMovesNorCounts) {
   while (std::isnan(st.exit_time[0])) step(s, st);
   EXPECT_NEAR(st.exit_time[0], 1.0, 0.0101);  // 2 m at 2 m/s
   const Vec2 left_at = st.pos.col(0);
-  run(s, st);
+  test::RowLog log;
+  run(s, st, {&log});
   EXPECT_EQ(st.pos.col(0), left_at);
   EXPECT_EQ(st.active, std::vector<int>{1});
-  EXPECT_EQ(st.rows.back().in_tube, 1);
-  EXPECT_EQ(st.rows.back().exited, 1);
+  EXPECT_EQ(log.rows.back().in_tube, 1);
+  EXPECT_EQ(log.rows.back().exited, 1);
 }
 
 TEST(Exits, NoRobotEverLeavesAClosedLoop) {
@@ -90,17 +92,19 @@ TEST(Minima, AMinimumBetweenOutputStepsIsTheOneReported) {
   const Scene s = test::scene_from(test::straight_tube_yaml(30, 3, "    - positions: [[3, 0], [5.5, 0]]\n",
                                                             "output: {every: 100}\nsimulation: {duration: 3}\n"));
   State st = initial_state(s);
+  std::vector<MetricsRow> rows;
   double true_min = INFINITY;
   while (st.step < s.total_steps()) {
     test::scripted_step(s, st, [](State& state) {
       state.vel.col(0) = Vec2(state.time < 1.37 ? 1.0 : -1.0, 0.0);  // turns at step 137
       state.vel.col(1).setZero();
-    });
+    }, &rows);
     true_min = std::min(true_min, (st.pos.col(0) - st.pos.col(1)).norm());
   }
   EXPECT_NEAR(true_min, 2.5 - 1.37, 0.011);
   EXPECT_DOUBLE_EQ(st.min_robot_distance, true_min);
-  for (const MetricsRow& r : st.rows) EXPECT_GT(r.min_robot_distance, true_min + 0.3) << "t = " << r.t;
+  ASSERT_FALSE(rows.empty());
+  for (const MetricsRow& r : rows) EXPECT_GT(r.min_robot_distance, true_min + 0.3) << "t = " << r.t;
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "swarm.hpp"
+#include "engine/swarm.hpp"
 
 #include <algorithm>
 #include <cmath>

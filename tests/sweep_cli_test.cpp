@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "output.hpp"
+#include "run/output.hpp"
 #include "sweep_support.hpp"
 
 namespace tubeswarm {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "scene_error.hpp"
+#include "load/scene_error.hpp"
 #include "sweep_support.hpp"
 
 namespace tubeswarm {

@@ -20,8 +20,8 @@ extern char** environ;
 
 #include <gtest/gtest.h>
 
-#include "scene_error.hpp"
-#include "scene_loader.hpp"
+#include "load/scene_error.hpp"
+#include "load/scene_loader.hpp"
 
 namespace tubeswarm::test {
 

@@ -1,11 +1,11 @@
-#include "tube.hpp"
+#include "tube/tube.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "regularity.hpp"
-#include "walls.hpp"
+#include "tube/regularity.hpp"
+#include "tube/walls.hpp"
 
 namespace tubeswarm {
 namespace {

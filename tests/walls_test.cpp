@@ -1,4 +1,4 @@
-#include "walls.hpp"
+#include "tube/walls.hpp"
 
 #include <cmath>
 

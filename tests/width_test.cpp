@@ -1,4 +1,4 @@
-#include "width.hpp"
+#include "tube/width.hpp"
 
 #include <cmath>
 

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "scene_error.hpp"
+#include "load/scene_error.hpp"
+#include "load/yaml_reader.hpp"
 #include "test_support.hpp"
-#include "yaml_reader.hpp"
 
 namespace tubeswarm {
 namespace {

@@ -1,149 +1,55 @@
 // tubeswarm batch: every scene rendered by a `tubeswarm render` process of its own, so that a scene that
-// fails (bad input, a fault, a crash) cannot stop the others.
+// fails (bad input, a fault, a crash) cannot stop the others. The processes are jobs of the sweep's
+// executors (sweep/executor.hpp): the local pool, with each render's progress read from a pipe, or Slurm.
 #include <algorithm>
-#include <cerrno>
-#include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include <fcntl.h>
-#include <poll.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "base/digest.hpp"
+#include "base/file_system.hpp"
+#include "base/stopwatch.hpp"
+#include "cli/command.hpp"
 #include "cli/commands.hpp"
-#include "file_system.hpp"
-#include "output.hpp"
-#include "programs.hpp"
+#include "cli/flags.hpp"
+#include "run/output.hpp"
 #include "sweep/executor.hpp"
-#include "sweep/sweep_plan.hpp"
-
-extern char** environ;
+#include "sweep/job.hpp"
 
 namespace tubeswarm::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
-constexpr int kChildProgressFd = 3;     // the descriptor a child writes its progress to
-constexpr int kPollMilliseconds = 200;
-constexpr int kBarWidth = 30;           // [characters] of the progress bar
-constexpr double kStopGraceSeconds = 10.0;  // after a stop signal, before a render that has not stopped is killed
+constexpr int kBarWidth = 30;  // [characters] of the progress bar
+constexpr double kBarSeconds = 0.2;  // between redraws of the bar
 
-struct Job {
-  std::string scene, name, dir, log;
-  pid_t pid = -1;
-  int progress = -1;      // read end of the child's progress pipe
-  std::string pending;    // a progress line read in part
-  double t = 0.0, duration = 0.0;
+// A scene of the batch: its file, its folder, and how its render ended (once it has).
+struct SceneJob {
+  std::string scene, name, dir;
   bool finished = false;
   int status = 0;         // exit status; 128 + signal if killed
-  Clock::time_point start;
   double wall = 0.0;      // [s]
-  std::string error;      // the last line the child printed on stderr, if it failed
+  std::string error;      // the last line the render printed on stderr, if it failed
 };
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-
-// The environment of a child: ours, with llvmpipe's rasteriser threads shared out among the jobs.
-std::vector<std::string> child_environment(int threads) {
-  std::vector<std::string> env;
-  bool has_lp = false;
-  for (char** e = environ; *e != nullptr; ++e) {
-    env.emplace_back(*e);
-    has_lp = has_lp || env.back().rfind("LP_NUM_THREADS=", 0) == 0;
-  }
-  if (!has_lp) env.push_back("LP_NUM_THREADS=" + std::to_string(threads));
-  return env;
-}
-
-void launch(Job& job, const BatchOptions& o, int threads) {
-  prepare_output_dir(job.dir);  // for its log; the render takes the folder over
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
-  std::vector<std::string> args = {self_path(), "render", job.scene, "--out", job.dir, "--quiet",
-                                   "--progress-fd", std::to_string(kChildProgressFd),
-                                   "--threads", std::to_string(threads)};
-  args.insert(args.end(), o.render_args.begin(), o.render_args.end());
-  const int log = create_new_file(job.log);  // whatever stood at the name, a link included, replaced
-  if (log < 0) {
-    const std::string why = std::strerror(errno);
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw std::runtime_error("cannot write " + job.log + ": " + why);
-  }
-  ChildSetup setup;
-  setup.err = log;
-  setup.extra = {{fds[1], kChildProgressFd}};
-  setup.environment = child_environment(threads);
-  try {
-    job.pid = start_child(args, setup);  // SIGTERM if the batch dies: the render stops as a stopped one does
-  } catch (...) {
-    for (int fd : {fds[0], fds[1], log}) ::close(fd);
-    throw;
-  }
-  ::close(fds[1]);
-  ::close(log);
-  ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
-  job.progress = fds[0];
-  job.start = Clock::now();
-}
-
-void read_progress(Job& job) {
-  char buffer[512];
-  for (;;) {
-    const ssize_t n = ::read(job.progress, buffer, sizeof buffer);
-    if (n <= 0) return;
-    job.pending.append(buffer, static_cast<size_t>(n));
-    size_t end;
-    while ((end = job.pending.find('\n')) != std::string::npos) {
-      std::istringstream line(job.pending.substr(0, end));
-      line >> job.t >> job.duration;
-      job.pending.erase(0, end + 1);
-    }
-  }
-}
-
-void reap(Job& job, int status) {
-  read_progress(job);
-  ::close(job.progress);
-  job.progress = -1;
-  job.finished = true;
-  job.wall = since(job.start);
-  job.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  std::ifstream in(job.log);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty()) job.error = line;
-  in.close();
-  if (job.status == 0) {
-    job.error.clear();
-    std::error_code ignored;
-    fs::remove(job.log, ignored);
-  } else if (job.error.empty()) {
-    job.error = WIFSIGNALED(status) ? std::string("killed by signal ") + strsignal(WTERMSIG(status))
-                                    : "exit status " + std::to_string(job.status);
-  }
-}
 
 struct Row {
   std::string scene, robots = "-", exits = "-", contacts = "-", wall, status, output;
 };
 
-Row table_row(const Job& job) {
+Row table_row(const SceneJob& job) {
   Row r;
   r.scene = job.scene;
   r.output = job.status == 0 || fs::exists(job.dir + "/summary.json") ? job.dir : "-";
@@ -197,15 +103,6 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-std::string duration_text(double seconds) {
-  char text[32];
-  const long s = std::lround(seconds);
-  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh %02ldm", s / 3600, s / 60 % 60);
-  else if (s >= 60) std::snprintf(text, sizeof text, "%ldm %02lds", s / 60, s % 60);
-  else std::snprintf(text, sizeof text, "%lds", s);
-  return text;
-}
-
 std::vector<std::string> scene_folder_names(const std::vector<std::string>& scenes) {
   // Taken from the start: what the batch itself writes beside the folders.
   std::set<std::string> taken = {"batch.csv", ".tubeswarm", "status", "logs", "slurm"};
@@ -225,131 +122,124 @@ std::vector<std::string> scene_folder_names(const std::vector<std::string>& scen
 
 namespace {
 
-// The batch on Slurm: each scene's render a job of the array (one scene a task), followed as a sweep's runs
-// are; the same table and batch.csv after.
-int run_batch_on_slurm(const BatchOptions& o, std::vector<Job>& all) {
-  const std::string dir = fs::absolute(o.out_dir).lexically_normal().string();
-  std::vector<tubeswarm::Job> jobs;
-  for (const Job& j : all) {
-    tubeswarm::Job job{j.name, {"render", fs::absolute(j.scene).string(), "--out", dir + "/" + j.name, "--quiet"},
-                       dir + "/" + j.name, ""};
-    job.args.insert(job.args.end(), o.render_args.begin(), o.render_args.end());
-    std::string key;
-    for (const std::string& a : job.args) key += a + "\n";
-    job.inputs = digest(key);
-    jobs.push_back(std::move(job));
+// What the batch shows as its renders go: a line as each ends, and on a terminal a bar with the share of
+// simulated time rendered and an ETA.
+class BatchProgress : public JobProgress {
+ public:
+  BatchProgress(const std::map<std::string, std::string>& scene_of, bool quiet, bool terminal)
+      : scene_of_(scene_of), quiet_(quiet), terminal_(terminal) {}
+  ~BatchProgress() override {
+    if (terminal_) std::fprintf(stderr, "\r%110s\r", "");
   }
-  ExecutorOptions e;
-  e.exe = self_path();
-  e.dir = dir;
-  e.runs_per_task = 1;  // a render lasts minutes
-  e.slurm_options = o.slurm_options;
-  struct Lines : JobProgress {
-    bool quiet;
-    explicit Lines(bool q) : quiet(q) {}
-    void ended(const tubeswarm::Job& job, const JobStatus& s, bool) override {
-      if (!quiet) std::fprintf(stderr, "%s %s in %.1f s%s%s\n", s.exit == 0 ? "done  " : "FAILED", job.id.c_str(),
-                               s.wall_seconds, s.error.empty() ? "" : ": ", s.error.c_str());
-    }
-    void note(const std::string& line) override {
-      if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
-    }
-  } lines(o.quiet);
-  const ExecutionReport report = run_slurm(jobs, e, lines);
-  for (const std::string& p : report.problems) std::fprintf(stderr, "tubeswarm: %s\n", p.c_str());
-  for (size_t k = 0; k < all.size(); ++k) {
-    const std::optional<JobStatus> s = read_status(dir, jobs[k].id);
-    if (!s) continue;  // never ran: left out of the table, as a local batch's unstarted scenes are
-    all[k].finished = true;
-    all[k].status = s->exit < 0 ? 1 : s->exit;
-    all[k].wall = s->wall_seconds;
-    all[k].error = s->error;
+  void started(size_t jobs) override { jobs_ = jobs; }
+  void running(size_t jobs) override {
+    running_ = jobs;
+    draw(false);
   }
-  return 0;
-}
+  void advanced(const Job& job, double t, double duration) override {
+    if (duration > 0) share_[job.id] = std::min(1.0, t / duration);
+    draw(false);
+  }
+  void ended(const Job& job, const JobStatus& s, bool) override {
+    share_.erase(job.id);
+    ++done_;
+    if (running_ > 0) --running_;  // running() follows with the count, within the bar's throttle
+    if (quiet_) return;
+    if (terminal_) std::fprintf(stderr, "\r%100s\r", "");
+    std::fprintf(stderr, "%s %s in %.1f s%s%s\n", s.exit == 0 ? "done  " : "FAILED", scene_of_.at(job.id).c_str(),
+                 s.wall_seconds, s.error.empty() ? "" : ": ", s.error.c_str());
+    draw(true);
+  }
+  void note(const std::string& line) override {
+    if (!quiet_) std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  void waiting() override { draw(false); }  // the elapsed time moves on while renders load their scenes
+
+ private:
+  void draw(bool now) {
+    if (!terminal_ || jobs_ == 0 || (!now && seconds_since(drawn_) < kBarSeconds)) return;
+    drawn_ = Clock::now();
+    double fraction = static_cast<double>(done_);
+    for (const auto& [id, share] : share_) fraction += share;
+    fraction /= static_cast<double>(jobs_);
+    const double elapsed = seconds_since(start_);
+    const int filled = static_cast<int>(fraction * kBarWidth);
+    const std::string eta = fraction > 0.01 ? duration_text(elapsed * (1.0 - fraction) / fraction) : "?";
+    std::fprintf(stderr, "\r[%s%s] %3.0f%%  %zu/%zu scenes done, %zu running, elapsed %s, ETA %s   ",
+                 std::string(filled, '#').c_str(), std::string(kBarWidth - filled, '.').c_str(), 100.0 * fraction, done_,
+                 jobs_, running_, duration_text(elapsed).c_str(), eta.c_str());
+  }
+
+  const std::map<std::string, std::string>& scene_of_;
+  const bool quiet_, terminal_;
+  const Clock::time_point start_ = Clock::now();
+  Clock::time_point drawn_{};
+  size_t jobs_ = 0, running_ = 0, done_ = 0;
+  std::map<std::string, double> share_;  // by job id: how far each running render is
+};
 
 }  // namespace
 
 int run_batch(const BatchOptions& o) {
   refuse_slurm_options(o.slurm_options, o.executor == "slurm" ? fs::absolute(o.out_dir).string() : "");
   const OutputFolder folder(o.out_dir, 0.0);  // one batch at a time in a folder
-  const int cores = std::max(1u, std::thread::hardware_concurrency());
-  const int jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, static_cast<int>(o.scenes.size()));
-  const int threads = std::max(1, cores / jobs);
+  const std::string dir = fs::absolute(o.out_dir).lexically_normal().string();
 
   // Every folder decided, unique and apart from the batch's own files, before anything runs.
-  std::vector<Job> all;
+  std::vector<SceneJob> all;
+  std::vector<Job> jobs;
+  std::map<std::string, std::string> scene_of;  // job id -> scene file, for the progress lines
   const std::vector<std::string> names = scene_folder_names(o.scenes);
   for (size_t k = 0; k < o.scenes.size(); ++k) {
-    Job j;
-    j.scene = o.scenes[k];
-    j.name = names[k];
-    j.dir = (fs::path(o.out_dir) / j.name).string();
-    j.log = (fs::path(j.dir) / "render.log").string();  // kept if the scene fails
-    all.push_back(std::move(j));
+    SceneJob s;
+    s.scene = o.scenes[k];
+    s.name = names[k];
+    s.dir = (fs::path(o.out_dir) / names[k]).string();
+    // On Slurm, the paths as every node sees them; here, as given (outputs and messages name them so).
+    const bool slurm = o.executor == "slurm";
+    const std::string scene = slurm ? fs::absolute(s.scene).string() : s.scene, out = slurm ? dir + "/" + s.name : s.dir;
+    Job job{s.name, {"render", scene, "--out", out, "--quiet"}, out, ""};
+    job.args.insert(job.args.end(), o.render_args.begin(), o.render_args.end());
+    std::string key;
+    for (const std::string& a : job.args) key += a + "\n";
+    job.inputs = digest(key);
+    // A local batch renders every scene again: no status of an earlier one counts. On Slurm a scene an
+    // earlier submission rendered with the same inputs is kept, as a resumed sweep keeps its runs.
+    if (!slurm) clear_status(dir, job.id);
+    scene_of[job.id] = o.executor == "slurm" ? job.id : s.scene;
+    all.push_back(std::move(s));
+    jobs.push_back(std::move(job));
   }
 
+  ExecutorOptions e;
+  e.exe = self_path();
+  e.dir = dir;
+  e.jobs = o.jobs;
+  e.runs_per_task = 1;  // slurm: a render lasts minutes
+  e.slurm_options = o.slurm_options;
+  e.job_progress = true;
+  e.thread_variables = {"LP_NUM_THREADS"};  // llvmpipe's rasteriser threads shared out among the renders
   const bool terminal = !o.quiet && ::isatty(STDERR_FILENO) && o.executor != "slurm";
-  if (o.executor == "slurm") run_batch_on_slurm(o, all);
-  const auto start = Clock::now();
-  size_t next = 0, done = 0;
-  std::vector<size_t> running;
-  int forwarded = 0;                 // the stop signal passed on to the running renders
-  Clock::time_point forwarded_at;
-  while (o.executor != "slurm" && done < all.size()) {
-    if (stop_signal != 0 && forwarded == 0) {  // each render stops as it would alone: outputs marked incomplete
-      forwarded = stop_signal;
-      forwarded_at = Clock::now();
-      for (size_t k : running) ::kill(all[k].pid, forwarded);
-    }
-    if (forwarded != 0 && since(forwarded_at) > kStopGraceSeconds) {  // one that does not stop is killed
-      for (size_t k : running) ::kill(all[k].pid, SIGKILL);
-      forwarded_at = Clock::now();
-    }
-    while (stop_signal == 0 && running.size() < static_cast<size_t>(jobs) && next < all.size()) {
-      launch(all[next], o, threads);
-      running.push_back(next++);
-    }
-    if (running.empty()) break;  // stopped before the rest could start
-    std::vector<pollfd> fds;
-    for (size_t k : running) fds.push_back({all[k].progress, POLLIN, 0});
-    ::poll(fds.data(), fds.size(), kPollMilliseconds);
-    for (size_t k : running) read_progress(all[k]);
-    for (auto it = running.begin(); it != running.end();) {
-      Job& job = all[*it];
-      int status = 0;
-      if (::waitpid(job.pid, &status, WNOHANG) == job.pid) {
-        reap(job, status);
-        ++done;
-        it = running.erase(it);
-        if (!o.quiet) {
-          if (terminal) std::fprintf(stderr, "\r%100s\r", "");
-          std::fprintf(stderr, "%s %s in %.1f s%s%s\n", job.status == 0 ? "done  " : "FAILED", job.scene.c_str(), job.wall,
-                       job.error.empty() ? "" : ": ", job.error.c_str());
-        }
-      } else {
-        ++it;
-      }
-    }
-    if (terminal) {
-      double fraction = static_cast<double>(done);
-      for (size_t k : running)
-        if (all[k].duration > 0) fraction += std::min(1.0, all[k].t / all[k].duration);
-      fraction /= static_cast<double>(all.size());
-      const double elapsed = since(start);
-      const int filled = static_cast<int>(fraction * kBarWidth);
-      const std::string eta = fraction > 0.01 ? duration_text(elapsed * (1.0 - fraction) / fraction) : "?";
-      std::fprintf(stderr, "\r[%s%s] %3.0f%%  %zu/%zu scenes done, %zu running, elapsed %s, ETA %s   ",
-                   std::string(filled, '#').c_str(), std::string(kBarWidth - filled, '.').c_str(), 100.0 * fraction, done,
-                   all.size(), running.size(), duration_text(elapsed).c_str(), eta.c_str());
-    }
+  ExecutionReport report;
+  {
+    BatchProgress progress(scene_of, o.quiet, terminal);
+    report = o.executor == "slurm" ? run_slurm(jobs, e, progress) : run_local(jobs, e, progress);
   }
-  if (terminal) std::fprintf(stderr, "\r%110s\r", "");
+  for (const std::string& p : report.problems) std::fprintf(stderr, "tubeswarm: %s\n", p.c_str());
+  for (size_t k = 0; k < all.size(); ++k) {
+    std::optional<JobStatus> s = read_status(dir, jobs[k].id);
+    if (const auto u = report.unrecorded.find(jobs[k].id); u != report.unrecorded.end()) s = u->second;
+    if (!s) continue;  // never ran (stopped first): left out of the table
+    all[k].finished = true;
+    all[k].status = s->exit < 0 ? 1 : s->exit;
+    all[k].wall = s->wall_seconds;
+    all[k].error = s->error;
+  }
 
   std::vector<Row> rows;
   std::string csv = "scene,robots,exits,contacts,wall_seconds,status,output,error\n";
   bool failed = false;
-  for (const Job& job : all) {
+  for (const SceneJob& job : all) {
     if (!job.finished) continue;
     rows.push_back(table_row(job));
     const Row& r = rows.back();
@@ -361,11 +251,53 @@ int run_batch(const BatchOptions& o) {
   const size_t skipped = all.size() - rows.size();
   write_atomically((fs::path(o.out_dir) / "batch.csv").string(), csv);
   std::printf("%zu of %zu scenes rendered%s; table in %s/batch.csv\n",
-              static_cast<size_t>(std::count_if(all.begin(), all.end(), [](const Job& j) { return j.finished && j.status == 0; })),
+              static_cast<size_t>(std::count_if(all.begin(), all.end(), [](const SceneJob& j) { return j.finished && j.status == 0; })),
               all.size(), skipped > 0 ? (", " + std::to_string(skipped) + " not started (stopped)").c_str() : "",
               o.out_dir.c_str());
   if (stop_signal != 0) return 128 + stop_signal;
   return failed ? kBatchFailed : 0;
 }
+
+namespace {
+
+struct BatchFlags {
+  BatchOptions batch;
+  RenderOptions render;
+  std::vector<std::string> overrides;
+  std::optional<std::string> duration;
+};
+
+const bool registered = register_command({5, true, [](CLI::App& app) {
+  auto f = std::make_shared<BatchFlags>();
+  BatchOptions& b = f->batch;
+  CLI::App* cmd = app.add_subcommand(
+      "batch", "Render many scenes in parallel, each into DIR/<scene>/ as `render` does; a progress bar, then a "
+               "table (also DIR/batch.csv); exit status 1 if any scene failed");
+  cmd->add_option("scenes", b.scenes, "Scene files (YAML)")->required();
+  cmd->add_option("--out", b.out_dir, "Output folder (created if missing)")->required();
+  cmd->add_option("--jobs,-j", b.jobs, "Scenes rendered at once (default: one per core)")->check(whole_number_in(1, 64));
+  cmd->add_option("--set", f->overrides, "Override a field of every scene (repeatable)")->type_name("PATH=VALUE");
+  cmd->add_option("--duration", f->duration, "Override simulation.duration [s] of every scene");
+  add_render_options(*cmd, f->render);
+  cmd->add_flag("--quiet,-q", b.quiet, "Print only the table and errors");
+  cmd->add_option("--executor", b.executor, "local: processes on this machine (default); slurm: a job array, "
+                  "one task per scene (the folder must be shared by the nodes)")
+      ->check(one_of({"local", "slurm"}));
+  cmd->add_option("--slurm-opt", b.slurm_options, "slurm: an sbatch option for every task (repeatable)")
+      ->type_name("KEY=VALUE");
+  return std::pair{cmd, CommandAction([f] {
+    // Each `tubeswarm render` gets the same flags; it checks them (and its scene) itself.
+    std::vector<std::string>& a = f->batch.render_args;
+    for (const std::string& o : f->overrides) a.insert(a.end(), {"--set", o});
+    if (f->duration) a.insert(a.end(), {"--duration", *f->duration});
+    if (f->render.frames) a.push_back("--frames");
+    if (f->render.no_video) a.push_back("--no-video");
+    if (f->render.no_plots) a.push_back("--no-plots");
+    f->render.add_args(a);
+    return run_batch(f->batch);
+  })};
+}});
+
+}  // namespace
 
 }  // namespace tubeswarm::cli

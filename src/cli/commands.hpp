@@ -1,12 +1,12 @@
-// What the command line's files share: the exit statuses, the stop signal, and the commands that live
-// outside main.cpp.
+// What the command line's files share: the exit statuses, the stop signal, and the functions one command's
+// file offers another (batch and sweep, plots, durations).
 #pragma once
 
 #include <csignal>
 #include <string>
 #include <vector>
 
-#include "interrupt.hpp"
+#include "base/interrupt.hpp"
 
 namespace tubeswarm::cli {
 

@@ -10,9 +10,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "base/process.hpp"
 #include "cli/commands.hpp"
-#include "programs.hpp"
-
 
 namespace tubeswarm::cli {
 
@@ -60,9 +59,7 @@ bool run_python_script(const std::string& script, const std::vector<std::string>
     std::fprintf(stderr, "tubeswarm: no plots: %s\n", e.what());
     return false;
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  const int status = *wait_child(pid);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::fprintf(stderr, "tubeswarm: no plots: %s %s failed (see its message above)\n", interpreter.c_str(),
                  args[1].c_str());

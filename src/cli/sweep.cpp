@@ -21,25 +21,27 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/file_system.hpp"
+#include "base/process.hpp"
+#include "base/stopwatch.hpp"
+#include "cli/command.hpp"
 #include "cli/commands.hpp"
-#include "file_system.hpp"
-#include "output.hpp"
-#include "programs.hpp"
-#include "run.hpp"
-#include "scene_error.hpp"
-#include "scene_loader.hpp"
-#include "simulation.hpp"
+#include "cli/flags.hpp"
+#include "engine/simulation.hpp"
+#include "load/scene_error.hpp"
+#include "load/scene_loader.hpp"
+#include "load/yaml_reader.hpp"  // printable()
+#include "run/output.hpp"
+#include "run/run.hpp"
 #include "sweep/aggregate.hpp"
 #include "sweep/executor.hpp"
 #include "sweep/sweep_plan.hpp"
-#include "yaml_reader.hpp"  // printable()
 
 namespace tubeswarm::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 constexpr int kBarWidth = 30;
 constexpr long kCalibrationSteps = 20;      // steps timed to size Slurm tasks
@@ -49,9 +51,6 @@ constexpr const char* kLockName = ".tubeswarm-sweep";
 const std::set<std::string> kSweepNames = {"sweep.json", "runs", "status", "logs", "slurm", "plots", "renders",
                                            "runs.csv", "points.csv", "report.md", kLockName};
 const std::set<std::string> kSweepFolders = {"runs", "status", "logs", "slurm", "plots", "renders"};
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 
 // The sweep's folder, held by one sweep at a time: a flock on DIR/.tubeswarm-sweep.
 class SweepFolder {
@@ -154,7 +153,7 @@ class SweepProgress : public JobProgress {
     if (!terminal_) return;
     const double fraction = total_ > 0 ? static_cast<double>(done_ + failed_) / static_cast<double>(total_) : 1.0;
     const int filled = static_cast<int>(fraction * kBarWidth);
-    const double elapsed = since(start_);
+    const double elapsed = seconds_since(start_);
     const size_t left = to_run_ > ran_ + failed_ ? to_run_ - ran_ - failed_ : 0;
     const std::string eta = ran_ + failed_ > 0 ? duration_text(elapsed / static_cast<double>(ran_ + failed_) * static_cast<double>(left)) : "?";
     std::fprintf(stderr, "\r[%s%s] %zu/%zu done, %zu failed, %zu running, elapsed %s, ETA %s   ",
@@ -176,7 +175,7 @@ double estimate_run_seconds(const SweepSpec& spec, const SweepRun& first) {
   const long steps = std::min(kCalibrationSteps, scene.total_steps());
   const auto start = Clock::now();
   run(scene, state, {}, steps);
-  return since(start) / static_cast<double>(std::max(1L, steps)) * static_cast<double>(scene.total_steps()) +
+  return seconds_since(start) / static_cast<double>(std::max(1L, steps)) * static_cast<double>(scene.total_steps()) +
          kFixedRunSeconds;
 }
 
@@ -265,14 +264,10 @@ std::string command_line(const SweepOptions& o) {
 
 }  // namespace
 
-void refuse_slurm_options(const std::vector<std::string>& options, const std::string& dir) {
-  if (const auto problem = check_slurm_options(options, dir))
-    throw SceneError("command line (" + problem->flag + " " + printable(problem->value) + ")", "", problem->expected);
-}
+namespace {
 
-int run_sweep(SweepOptions o) {
-  if (o.out_dir.empty()) throw SceneError("command line (--out)", "", "expected the sweep's folder, got an empty path");
-  const SweepSpec spec = load_sweep_spec(o.spec, !o.dry_run);  // a dry run runs nothing, plugin code included
+// The executor's own checks, before anything is written: --slurm-opt, and Slurm's client commands on PATH.
+void check_executor(const SweepOptions& o) {
   refuse_slurm_options(o.slurm_options, o.executor == "slurm" ? fs::absolute(o.out_dir).string() : "");
   if (o.executor == "slurm" && !o.dry_run)
     for (const char* program : {"sbatch", "squeue", "scancel"})
@@ -280,17 +275,115 @@ int run_sweep(SweepOptions o) {
         throw SceneError("command line (--executor slurm)", "",
                          std::string(program) + " is not on PATH: run the sweep where Slurm's client commands are "
                          "(a login node), or use --executor local");
-  o.out_dir = fs::absolute(o.out_dir).lexically_normal().string();
-  while (o.out_dir.size() > 1 && o.out_dir.back() == '/') o.out_dir.pop_back();
-  // What decides a run's outputs beyond its overrides: the scene's text and the bytes of every plugin it
-  // loads, so that a library rebuilt between a sweep and its resume runs again.
+}
+
+// --dry-run: the manifest and, for Slurm, its script; nothing written, nothing run.
+int dry_run(const SweepSpec& spec, const SweepPlan& plan, const std::vector<Job>& jobs, const SweepOptions& o,
+            ExecutorOptions e) {
+  std::printf("%s\n", manifest(spec, plan, o, std::vector<RunOutcomeRow>(plan.runs.size(), {"not run", "", 0}), {}).dump(1).c_str());
+  if (o.executor == "slurm") {
+    // Timing a run steps its controller: a dry run does not run plugin code, so it plans one run a task.
+    if (e.runs_per_task == 0)
+      e.seconds_per_job = spec.plugin_files.empty() ? estimate_run_seconds(spec, plan.runs.front()) : kTaskSeconds;
+    JobProgress none;
+    run_slurm(jobs, e, none);
+  }
+  return 0;
+}
+
+// What decides a run's outputs beyond its overrides: the scene's text and the bytes of every plugin it
+// loads, so that a library rebuilt between a sweep and its resume runs again.
+std::string sweep_inputs(const SweepSpec& spec) {
   std::string inputs = read_yaml_file(spec.scene, "scene file");
   for (const std::string& plugin : spec.plugin_files) {
     std::ifstream in(plugin, std::ios::binary);
     if (!in) throw std::runtime_error("cannot read the plugin library " + plugin + ", which the sweep's runs load");
     inputs += "\nplugin " + plugin + " " + digest(std::string(std::istreambuf_iterator<char>(in), {}));
   }
-  const SweepPlan plan = plan_sweep(spec, inputs, TUBESWARM_VERSION);
+  return inputs;
+}
+
+// What an earlier sweep in this folder left that this plan does not have: gone, so the tables are this plan's.
+void forget_other_runs(const std::string& dir, const std::vector<Job>& jobs) {
+  std::set<std::string> ids;
+  for (const Job& j : jobs) ids.insert(j.id);
+  std::error_code ec;
+  for (const char* sub : {"runs", "renders"})
+    for (const fs::directory_entry& d : fs::directory_iterator(dir + "/" + sub, ec))
+      if (!ids.count(d.path().filename().string())) fs::remove_all(d.path());
+  for (const fs::directory_entry& d : fs::directory_iterator(dir + "/status", ec)) {
+    std::string id = d.path().stem().string();
+    if (id.rfind("render-", 0) == 0) id = id.substr(7);
+    if (!ids.count(id)) fs::remove(d.path());
+  }
+}
+
+// Renders of the worst run of each point (--render worst), or of every run (all), as far as not done yet;
+// their failures are added to `report`. Returns every render the sweep has, done or not.
+std::vector<Job> render_runs(const SweepSpec& spec, const SweepPlan& plan, const std::vector<RunOutcomeRow>& outcomes,
+                             const SweepTables& tables, const SweepOptions& o, const ExecutorOptions& e,
+                             ExecutionReport& report) {
+  std::vector<Job> renders;
+  for (size_t k = 0; k < plan.runs.size(); ++k) {
+    const bool worst = std::find(tables.worst.begin(), tables.worst.end(), plan.runs[k].id) != tables.worst.end();
+    if (outcomes[k].status == "done" && (o.render == "all" || worst)) renders.push_back(render_job_of(spec, plan.runs[k], o.out_dir));
+  }
+  std::vector<Job> pending;
+  for (const Job& r : renders)
+    if (!job_done(o.out_dir, r)) pending.push_back(r);
+  if (pending.empty()) return renders;
+  fs::create_directories(o.out_dir + "/renders");
+  if (!o.quiet) std::fprintf(stderr, "rendering %zu runs (--render %s)\n", pending.size(), o.render.c_str());
+  SweepProgress render_progress(renders.size(), renders.size() - pending.size(), o.quiet);
+  ExecutorOptions render_options = e;
+  if (o.runs_per_task == 0) render_options.runs_per_task = 1;  // a render takes minutes: one a task
+  const ExecutionReport r = o.executor == "slurm" ? run_slurm(pending, render_options, render_progress)
+                                                  : run_local(pending, render_options, render_progress);
+  render_progress.finish();
+  report.failed += r.failed;
+  for (const std::string& p : r.problems) std::fprintf(stderr, "tubeswarm: %s\n", p.c_str());
+  return renders;
+}
+
+// Writes runs.csv, points.csv, sweep.json, the plots and report.md. Every table is tried, a full disk or a
+// file-size limit failing one leaves the others; each failure is said, and the unwritten ones returned (the
+// exit status is then kOutputFailed).
+std::vector<std::string> write_sweep_tables(const SweepSpec& spec, const SweepPlan& plan,
+                                            const std::vector<RunOutcomeRow>& outcomes, const SweepTables& tables,
+                                            const std::vector<Job>& renders, const ExecutionReport& report,
+                                            const SweepOptions& o, std::vector<std::string>& plots) {
+  std::vector<std::string> unwritten;
+  const auto write = [&](const std::string& name, const std::string& text) {
+    try {
+      write_atomically(o.out_dir + "/" + name, text);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tubeswarm: %s\n", e.what());
+      unwritten.push_back(name);
+    }
+  };
+  if (!report.unrecorded.empty())
+    std::fprintf(stderr, "tubeswarm: the status of %zu runs could not be written (%s); the tables show how they "
+                 "ended, and the same command again runs them again\n", report.unrecorded.size(),
+                 report.unrecorded.begin()->second.unrecorded.c_str());
+  write("runs.csv", tables.runs_csv);
+  write("points.csv", tables.points_csv);
+  write("sweep.json", manifest(spec, plan, o, outcomes, renders).dump(1) + "\n");
+  plots = sweep_plots(o.out_dir, o.quiet);
+  write("report.md", sweep_report(spec, plan, outcomes, tables, plots, command_line(o)));
+
+  return unwritten;
+}
+
+}  // namespace
+
+// A sweep from end to end: plan, folder, runs, renders, tables, summary; each step a call or a few lines.
+int run_sweep(SweepOptions o) {
+  if (o.out_dir.empty()) throw SceneError("command line (--out)", "", "expected the sweep's folder, got an empty path");
+  const SweepSpec spec = load_sweep_spec(o.spec, !o.dry_run);  // a dry run runs nothing, plugin code included
+  check_executor(o);
+  o.out_dir = fs::absolute(o.out_dir).lexically_normal().string();
+  while (o.out_dir.size() > 1 && o.out_dir.back() == '/') o.out_dir.pop_back();
+  const SweepPlan plan = plan_sweep(spec, sweep_inputs(spec), TUBESWARM_VERSION);
   std::vector<Job> jobs;
   for (const SweepRun& r : plan.runs) jobs.push_back(run_job_of(spec, r, o.out_dir));
 
@@ -302,32 +395,12 @@ int run_sweep(SweepOptions o) {
   e.runs_per_task = o.runs_per_task;
   e.slurm_options = o.slurm_options;
   e.dry_run = o.dry_run;
+  e.owns_job_folders = true;  // the sweep's lock holds runs/ and renders/
 
-  if (o.dry_run) {  // the plan and, for Slurm, its script; nothing written, nothing run
-    std::printf("%s\n", manifest(spec, plan, o, std::vector<RunOutcomeRow>(plan.runs.size(), {"not run", "", 0}), {}).dump(1).c_str());
-    if (o.executor == "slurm") {
-      // Timing a run steps its controller: a dry run does not run plugin code, so it plans one run a task.
-      if (e.runs_per_task == 0)
-        e.seconds_per_job = spec.plugin_files.empty() ? estimate_run_seconds(spec, plan.runs.front()) : kTaskSeconds;
-      JobProgress none;
-      run_slurm(jobs, e, none);
-    }
-    return 0;
-  }
+  if (o.dry_run) return dry_run(spec, plan, jobs, o, e);
 
   const SweepFolder folder(o.out_dir);
-  // What an earlier sweep in this folder left that this plan does not have: gone, so the tables are this plan's.
-  std::set<std::string> ids;
-  for (const Job& j : jobs) ids.insert(j.id);
-  std::error_code ec;
-  for (const char* sub : {"runs", "renders"})
-    for (const fs::directory_entry& d : fs::directory_iterator(o.out_dir + "/" + sub, ec))
-      if (!ids.count(d.path().filename().string())) fs::remove_all(d.path());
-  for (const fs::directory_entry& d : fs::directory_iterator(o.out_dir + "/status", ec)) {
-    std::string id = d.path().stem().string();
-    if (id.rfind("render-", 0) == 0) id = id.substr(7);
-    if (!ids.count(id)) fs::remove(d.path());
-  }
+  forget_other_runs(o.out_dir, jobs);
   fs::create_directories(o.out_dir + "/runs");
 
   std::vector<Job> to_run;
@@ -338,7 +411,8 @@ int run_sweep(SweepOptions o) {
   if (!o.quiet) {
     std::fprintf(stderr, "%s: %zu points x %ld repetitions = %zu runs; %zu done before, %zu to run (%s)\n",
                  spec.file.c_str(), plan.points.size(), spec.repetitions, jobs.size(), kept, to_run.size(),
-                 o.executor == "slurm" ? "on Slurm" : ("local, " + std::to_string(o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))) + " at once").c_str());
+                 o.executor == "slurm" ? "on Slurm"
+                                           : ("local, " + std::to_string(std::clamp<size_t>(o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency()), 1, std::max<size_t>(1, to_run.size()))) + " at once").c_str());
     if (spec.repetitions > 1 && !spec.unseeded_placements.empty())
       std::fprintf(stderr, "  placements the seed does not move are jittered by up to %g m, so that repetitions differ\n",
                    spec.jitter);
@@ -357,50 +431,12 @@ int run_sweep(SweepOptions o) {
   std::vector<RunOutcomeRow> outcomes = outcomes_of(jobs, o.out_dir, report.unrecorded);
   SweepTables tables = sweep_tables(o.out_dir, spec, plan, outcomes);
 
-  // Renders of the worst run of each point, or of every run.
-  std::vector<Job> renders;
-  if (o.render != "none" && stop_signal == 0) {
-    for (size_t k = 0; k < plan.runs.size(); ++k) {
-      const bool worst = std::find(tables.worst.begin(), tables.worst.end(), plan.runs[k].id) != tables.worst.end();
-      if (outcomes[k].status == "done" && (o.render == "all" || worst)) renders.push_back(render_job_of(spec, plan.runs[k], o.out_dir));
-    }
-    std::vector<Job> pending;
-    for (const Job& r : renders)
-      if (!job_done(o.out_dir, r)) pending.push_back(r);
-    if (!pending.empty()) {
-      fs::create_directories(o.out_dir + "/renders");
-      if (!o.quiet) std::fprintf(stderr, "rendering %zu runs (--render %s)\n", pending.size(), o.render.c_str());
-      SweepProgress render_progress(renders.size(), renders.size() - pending.size(), o.quiet);
-      ExecutorOptions render_options = e;
-      if (o.runs_per_task == 0) render_options.runs_per_task = 1;  // a render takes minutes: one a task
-      const ExecutionReport r = o.executor == "slurm" ? run_slurm(pending, render_options, render_progress)
-                                                      : run_local(pending, render_options, render_progress);
-      render_progress.finish();
-      report.failed += r.failed;
-      for (const std::string& p : r.problems) std::fprintf(stderr, "tubeswarm: %s\n", p.c_str());
-    }
-  }
+  const std::vector<Job> renders = o.render != "none" && stop_signal == 0
+                                        ? render_runs(spec, plan, outcomes, tables, o, e, report)
+                                        : std::vector<Job>{};
 
-  // Every table is tried, a full disk or a file-size limit failing one leaves the others; each failure is
-  // said, and the exit status is then kOutputFailed.
-  std::vector<std::string> unwritten;
-  const auto write = [&](const std::string& name, const std::string& text) {
-    try {
-      write_atomically(o.out_dir + "/" + name, text);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "tubeswarm: %s\n", e.what());
-      unwritten.push_back(name);
-    }
-  };
-  if (!report.unrecorded.empty())
-    std::fprintf(stderr, "tubeswarm: the status of %zu runs could not be written (%s); the tables show how they "
-                 "ended, and the same command again runs them again\n", report.unrecorded.size(),
-                 report.unrecorded.begin()->second.unrecorded.c_str());
-  write("runs.csv", tables.runs_csv);
-  write("points.csv", tables.points_csv);
-  write("sweep.json", manifest(spec, plan, o, outcomes, renders).dump(1) + "\n");
-  const std::vector<std::string> plots = sweep_plots(o.out_dir, o.quiet);
-  write("report.md", sweep_report(spec, plan, outcomes, tables, plots, command_line(o)));
+  std::vector<std::string> plots;
+  const std::vector<std::string> unwritten = write_sweep_tables(spec, plan, outcomes, tables, renders, report, o, plots);
 
   size_t done = 0, failed = 0, open = 0;
   for (const RunOutcomeRow& r : outcomes) {
@@ -413,7 +449,7 @@ int run_sweep(SweepOptions o) {
       if (outcomes[k].status == "failed")
         std::printf("FAILED %s (exit %d): %s\n", plan.runs[k].id.c_str(), outcomes[k].exit, outcomes[k].error.c_str());
     std::printf("%zu of %zu runs done (%zu this time, in %s), %zu failed, %zu not finished; ", done, jobs.size(),
-                done - kept, duration_text(since(start)).c_str(), failed, open);
+                done - kept, duration_text(seconds_since(start)).c_str(), failed, open);
     if (unwritten.empty())
       std::printf("wrote %s/runs.csv, points.csv, report.md, sweep.json%s\n", o.out_dir.c_str(), plots.empty() ? "" : " and plots/");
     else
@@ -431,5 +467,49 @@ int run_sweep(SweepOptions o) {
 int run_sweep_task(const std::string& dir, int submission, int task) {
   return run_slurm_task(self_path(), dir, submission, task);
 }
+
+namespace {
+
+const bool registered_sweep = register_command({6, true, [](CLI::App& app) {
+  auto s = std::make_shared<SweepOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "Run a sweep spec (a grid and random points of scene fields, repetitions with their own seeds) "
+               "locally or on Slurm: DIR/sweep.json, DIR/runs/<id>/, DIR/runs.csv, DIR/points.csv, DIR/plots/, "
+               "DIR/report.md (docs/sweeps.md). The same command again resumes it; exit status 1 if a run failed");
+  cmd->add_option("spec", s->spec, "Sweep spec (YAML); see docs/sweeps.md")->required();
+  cmd->add_option("--out", s->out_dir, "Output folder (created if missing; an earlier sweep's is resumed)")->required();
+  cmd->add_option("--executor", s->executor, "local: processes on this machine (default); slurm: a job array")
+      ->check(one_of({"local", "slurm"}));
+  cmd->add_option("--jobs,-j", s->jobs, "local: runs at once (default: one per core)")->check(whole_number_in(1, 256));
+  cmd->add_option("--render", s->render, "none (default), worst: render each point's worst run, all: every run")
+      ->check(one_of({"none", "worst", "all"}));
+  cmd->add_option("--retry", s->retry, "Run a failed run again up to N times (default 0)")->check(whole_number_in(0, 100));
+  cmd->add_option("--runs-per-task", s->runs_per_task,
+                  "slurm: runs per array task (default: about a minute's worth, from 20 timed steps)")
+      ->check(whole_number_in(1, 100000));
+  cmd->add_option("--slurm-opt", s->slurm_options,
+                  "slurm: an sbatch option for every task, e.g. partition=short, time=00:30:00, account=lab, mem=2G "
+                  "(repeatable)")->type_name("KEY=VALUE");
+  cmd->add_flag("--dry-run", s->dry_run, "Print the manifest (and, for slurm, the sbatch script); run nothing");
+  cmd->add_flag("--quiet,-q", s->quiet, "Print only errors");
+  return std::pair{cmd, CommandAction([s] { return run_sweep(*s); })};
+}});
+
+struct TaskFlags {
+  std::string dir;
+  int submission = 0, task = 0;
+};
+
+const bool registered_task = register_command({7, false, [](CLI::App& app) {
+  auto f = std::make_shared<TaskFlags>();
+  CLI::App* cmd = app.add_subcommand("sweep-task", "One Slurm array task of a sweep (the sbatch script runs it)");
+  cmd->group("");
+  cmd->add_option("dir", f->dir)->required();
+  cmd->add_option("submission", f->submission)->required()->check(whole_number_in(0, 1 << 20));
+  cmd->add_option("task", f->task)->required()->check(whole_number_in(0, 1 << 20));
+  return std::pair{cmd, CommandAction([f] { return run_sweep_task(f->dir, f->submission, f->task); })};
+}});
+
+}  // namespace
 
 }  // namespace tubeswarm::cli

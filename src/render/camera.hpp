@@ -4,9 +4,9 @@
 
 #include <array>
 
-#include "geometry.hpp"
-#include "scene.hpp"
-#include "state.hpp"
+#include "base/geometry.hpp"
+#include "engine/scene.hpp"
+#include "engine/state.hpp"
 
 namespace tubeswarm {
 

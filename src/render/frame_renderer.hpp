@@ -2,24 +2,30 @@
 // curve dashed, narrow cross-sections shaded, entrance and exit marked; a density layer under the
 // robots; each robot a disc of radius r_s with an outline and a velocity arrow, red while Box2D sees it
 // touching; and a HUD of time, counts, controller, colour bar and scale bar. One frame may hold several
-// panels (tubeswarm compare draws two).
+// panels (tubeswarm compare draws two). Its parts: the GPU resources (frame_gpu.hpp), the tube layer
+// (tube_layer.cpp), the robot layer (robot_layer.cpp) and the HUD (hud.cpp).
 #pragma once
 
-#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "base/stopwatch.hpp"
+#include "engine/scene.hpp"
+#include "engine/state.hpp"
 #include "render/camera.hpp"
 #include "render/colour_map.hpp"
 #include "render/font.hpp"
 #include "render/gl_context.hpp"
 #include "render/image.hpp"
 #include "render/shader_program.hpp"
-#include "scene.hpp"
-#include "state.hpp"
 
 namespace tubeswarm {
+
+namespace frame {
+struct Text;      // palette.hpp
+struct FrameGpu;  // frame_gpu.hpp
+}  // namespace frame
 
 // Drawing in frame pixels over the panels (the preview's plot): lines and text in any colour.
 struct OverlayColour {
@@ -93,27 +99,33 @@ class FrameRenderer {
   int view_margin(const PixelRect& panel) const;
 
  private:
-  struct Gpu;
-  struct Batch;
+  // The tube layer (tube_layer.cpp).
   void splat_density(const State& state, const View& view, const PixelRect& rect);
   void draw_interior(const OccupiedRegion& region, bool empty, const View& view);
+  void draw_tube_lines(const State& state, const View& view);
+  // The robot layer (robot_layer.cpp).
+  void draw_robots(const State& state, const View& view);
+  // The HUD (hud.cpp).
   void draw_hud(const State& state, const std::string& label, const View& view, const PixelRect& rect);
-  struct Text;
-  void draw_texts(const std::vector<Text>& texts);
+  void hud_top_line(const State& state, const std::string& label, const PixelRect& rect, std::vector<frame::Text>& out) const;
+  void hud_robot_ids(const State& state, const View& view, const PixelRect& rect, std::vector<frame::Text>& out) const;
+  void hud_bands(const View& view, const PixelRect& rect, std::vector<frame::Text>& out);
+  void draw_colour_bar_gradient(float x0, float x1, float y, float height);
+  float hud_pad() const;
+  void draw_texts(const std::vector<frame::Text>& texts);
 
   const Scene& scene_;
   int width_, height_;
   OffscreenContext context_;  // first: every member below needs its GL context
   Font font_;
-  std::unique_ptr<Gpu> gpu_;
+  std::unique_ptr<frame::FrameGpu> gpu_;
   Image image_;
-  std::vector<double> robot_l_;  // [m] l of the robots in the tube, for R_O
   std::vector<NarrowSection> narrow_;  // shaded light blue
   std::vector<Rgba> estimate_fill_;    // render.estimates: the density colour map, robots filled by rho_hat_i
   FrameTimes times_;
   double density_scale_ = 1.0;
   View last_view_;
-  std::chrono::steady_clock::time_point frame_start_;
+  Clock::time_point frame_start_;
 };
 
 // 1.25 x the largest rho_hat at a robot of `state`: a colour-bar top that the swarm's starting block,

@@ -8,7 +8,7 @@
 
 #include <png.h>
 
-#include "file_system.hpp"
+#include "base/file_system.hpp"
 
 namespace tubeswarm {
 

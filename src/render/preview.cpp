@@ -6,10 +6,11 @@
 #include <cstdio>
 #include <sstream>
 
-#include "preflight.hpp"
+#include "base/stopwatch.hpp"
+#include "engine/simulation.hpp"
+#include "load/preflight.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/image.hpp"
-#include "simulation.hpp"
 
 namespace tubeswarm {
 
@@ -62,8 +63,10 @@ RegularityMargin regularity_margin(const Tube& tube) {
   return m;
 }
 
+// Longer than most: one picture drawn in order (the panel, the width plot, its axes and labels, the
+// findings), each part a few lines that share the layout's numbers.
 PreviewReport preview(const Scene& given, const PreviewOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
+  const Clock::time_point start = Clock::now();
   Scene scene = given;
   scene.render.labels = o.labels ? RobotLabels::Ids : RobotLabels::None;
   scene.render.camera = CameraMode::Fit;
@@ -173,7 +176,7 @@ PreviewReport preview(const Scene& given, const PreviewOptions& o) {
   plot.lines.push_back({{Vec2(0, plot_top), Vec2(o.width, plot_top)}, 1.0f, kGridInk});
   renderer.draw_overlay(plot);
   write_png(o.path, renderer.end_frame());
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = seconds_since(start);
   return report;
 }
 

@@ -6,8 +6,8 @@
 
 #include <string>
 
+#include "engine/scene.hpp"
 #include "render/camera.hpp"
-#include "scene.hpp"
 
 namespace tubeswarm {
 

@@ -8,16 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "metrics_rows.hpp"
+#include "base/stopwatch.hpp"
 #include "render/video_encoder.hpp"
+#include "run/metrics_rows.hpp"
 
 namespace tubeswarm {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 }  // namespace
 
@@ -97,7 +94,7 @@ class FrameRecorder : public RunObserver {
         char name[32];
         std::snprintf(name, sizeof name, "/frame_%05ld.png", next_);
         write_png(options_.frames_dir + name, image);
-        report_.png_seconds += since(writing);
+        report_.png_seconds += seconds_since(writing);
       }
       report_.frames += 1;
     }
@@ -126,17 +123,18 @@ RecordingReport record(std::vector<Take>& takes, const RecordingOptions& options
   report.layer = to_string(r.layer);
   report.camera = to_string(r.camera);
   FrameRecorder frames(takes, options, report);
-  MetricsRows rows;
+  std::vector<RunObserver*> watching = observers;
+  watching.push_back(&frames);
+  MetricsRows rows(watching);
   std::vector<RunObserver*> all = {&rows};
-  all.insert(all.end(), observers.begin(), observers.end());
-  all.push_back(&frames);
+  all.insert(all.end(), watching.begin(), watching.end());
   run(takes, all);
   for (const Take& t : takes) {
     report.stopped = report.stopped || t.outcome == RunOutcome::Stopped;
     report.fault = report.fault || t.outcome == RunOutcome::Fault;
   }
   report.frame_times = frames.times();
-  report.wall_seconds = since(start);
+  report.wall_seconds = seconds_since(start);
   return report;
 }
 

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "engine/scene.hpp"
 #include "render/camera.hpp"
 #include "render/frame_renderer.hpp"
-#include "run.hpp"
-#include "scene.hpp"
+#include "run/run.hpp"
 
 namespace tubeswarm {
 

@@ -13,16 +13,14 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "interrupt.hpp"
-#include "programs.hpp"
-#include "file_system.hpp"
-
-extern char** environ;
+#include "base/file_system.hpp"
+#include "base/interrupt.hpp"
+#include "base/process.hpp"
+#include "base/stopwatch.hpp"
 
 namespace tubeswarm {
 
@@ -40,10 +38,6 @@ double stall_seconds() {
   const char* s = std::getenv("TUBESWARM_FFMPEG_STALL_SECONDS");
   const double v = s ? std::atof(s) : 0.0;
   return v > 0.0 ? v : kStallSeconds;
-}
-
-double since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 }  // namespace
@@ -70,38 +64,26 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int f
                                    "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size, "-framerate", rate, "-i", "pipe:0",
                                    "-c:v", "libx264", "-preset", kEncoderPreset, "-crf", kQuality,
                                    "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", output};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  args[0] = *ffmpeg;
   const int log = create_new_file(log_);
   std::error_code stale;
   fs::remove(partial_, stale);  // a link or file left at the name: ffmpeg then creates the file anew
-  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
-  const pid_t parent = ::getpid();
-  // fork + exec rather than posix_spawn, for PR_SET_PDEATHSIG: ffmpeg dies with us, even by kill -9. Between
-  // the two, only async-signal-safe calls.
-  pid_ = ::fork();
-  if (pid_ == 0) {
-    ::setpgid(0, 0);  // its own process group: a Ctrl-C at the terminal reaches tubeswarm only, which finishes the video
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);  // we died before the line above took effect
-    ::dup2(fds[0], STDIN_FILENO);
-    if (null >= 0) ::dup2(null, STDOUT_FILENO);
-    if (log >= 0) ::dup2(log, STDERR_FILENO);
-    ::signal(SIGPIPE, SIG_DFL);
-    ::execve(ffmpeg->c_str(), argv.data(), environ);
-    ::_exit(127);
-  }
-  const int error = pid_ < 0 ? errno : 0;
-  ::close(fds[0]);
-  if (log >= 0) ::close(log);
-  if (null >= 0) ::close(null);
-  if (pid_ < 0) {
-    ::close(fds[1]);
+  ChildSetup setup;
+  setup.in = fds[0];
+  setup.err = log;  // -1 (not made): /dev/null
+  setup.death_signal = SIGKILL;
+  setup.own_process_group = true;  // a Ctrl-C at the terminal reaches tubeswarm only, which finishes the video
+  try {
+    pid_ = start_child(args, setup);
+  } catch (...) {
+    for (int fd : {fds[0], fds[1], log})
+      if (fd >= 0) ::close(fd);
     std::error_code ignored;
     fs::remove(log_, ignored);
-    throw std::runtime_error("cannot start " + *ffmpeg + ": " + std::strerror(error));
+    throw;
   }
+  ::close(fds[0]);
+  if (log >= 0) ::close(log);
   pipe_ = fds[1];
   ::fcntl(pipe_, F_SETFL, O_NONBLOCK);  // writes wait in poll(), with a deadline
 }
@@ -113,8 +95,11 @@ void VideoEncoder::abandon() {
   pipe_ = -1;
   if (pid_ > 0) {
     ::kill(pid_, SIGKILL);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
+    try {
+      wait_child(pid_);
+    } catch (const std::exception&) {
+      // Already waited for: nothing is left to reap (abandon() runs from the destructor too, and must not throw).
+    }
     pid_ = -1;
   }
   std::error_code ignored;
@@ -133,23 +118,23 @@ void VideoEncoder::write(const Image& frame) {
   if (pipe_ < 0) throw std::runtime_error(path_ + ": the video is already finished");
   if (frame.width != width_ || frame.height != height_)
     throw std::runtime_error(path_ + ": a frame of the wrong size");
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   const auto* data = frame.rgba.data();
   size_t left = frame.rgba.size();
   // An ffmpeg that takes nothing for stall_seconds() (or for a few seconds once a stop was asked for) has
   // hung: give up rather than wait for ever.
-  auto last_progress = std::chrono::steady_clock::now();
+  auto last_progress = Clock::now();
   while (left > 0) {
     const ssize_t n = ::write(pipe_, data, left);
     if (n > 0) {
       data += n;
       left -= static_cast<size_t>(n);
-      last_progress = std::chrono::steady_clock::now();
+      last_progress = Clock::now();
       continue;
     }
     if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
       const double limit = stop_signal != 0 ? std::min(stall_seconds(), kStoppingSeconds) : stall_seconds();
-      if (since(last_progress) < limit) {
+      if (seconds_since(last_progress) < limit) {
         pollfd p{pipe_, POLLOUT, 0};
         ::poll(&p, 1, 100);
         continue;
@@ -164,30 +149,29 @@ void VideoEncoder::write(const Image& frame) {
     throw std::runtime_error(message);
   }
   frames_ += 1;
-  seconds_ += since(start);
+  seconds_ += seconds_since(start);
 }
 
 void VideoEncoder::finish() {
   if (pipe_ < 0) return;
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   ::close(pipe_);
   pipe_ = -1;
-  int status = 0;
   struct rusage usage {};
   // ffmpeg finishes the file once its input ends; one that does not within a deadline has hung.
-  pid_t done = 0;
-  while ((done = ::wait4(pid_, &status, WNOHANG, &usage)) == 0) {
+  std::optional<int> ended;
+  while (!(ended = wait_child(pid_, {.deadline_seconds = 0.01, .usage = &usage}))) {
     const double limit = stop_signal != 0 ? std::max(kStoppingSeconds, 2.0 * stall_seconds()) : 2.0 * stall_seconds();
-    if (since(start) > limit) {
+    if (seconds_since(start) > limit) {
       const std::string message =
           failure("ffmpeg did not finish the video within " + std::to_string(static_cast<int>(limit)) + " s of its last frame");
       abandon();
       throw std::runtime_error(message);
     }
-    ::usleep(10'000);
   }
+  const int status = *ended;
   pid_ = -1;
-  seconds_ += since(start);
+  seconds_ += seconds_since(start);
   ffmpeg_cpu_ = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
                 1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {

@@ -1,4 +1,4 @@
-// Executors: what runs a sweep's (or a batch's) jobs. `local` keeps a pool of processes on this machine;
+// Executors: what runs a sweep's (or a batch's) jobs. `local` keeps the one pool of processes on this machine;
 // `slurm` submits a job array to the cluster's scheduler and follows it. Both leave each job's status
 // file (job.hpp), retry failed jobs, stop cleanly on SIGINT/SIGTERM and report through JobProgress.
 #pragma once
@@ -18,6 +18,11 @@ struct ExecutorOptions {
   std::string dir;              // the sweep's folder: status/, logs/, slurm/
   int jobs = 0;                 // local: processes at once; 0: one per core
   int retry = 0;                // a failed job runs again up to this many times
+  bool job_progress = false;    // local: each job also gets --progress-fd and reports "t duration" lines (renders)
+  bool owns_job_folders = false;  // local: the caller's lock covers the jobs' folders (a sweep's does), so a
+                                  // tubeswarm still writing one was left by an earlier, killed call and is stopped
+  std::vector<std::string> thread_variables;  // local: set to each job's share of the cores unless already set
+                                              // (LP_NUM_THREADS, for llvmpipe's rasteriser threads)
   long runs_per_task = 0;       // slurm: jobs per array task; 0: about kTaskSeconds' worth
   double seconds_per_job = 0.0; // slurm: the estimate that sizes tasks
   std::vector<std::string> slurm_options;  // KEY=VALUE, each one --KEY=VALUE argument of sbatch
@@ -33,9 +38,13 @@ class JobProgress {
   virtual ~JobProgress() = default;
   virtual void started(size_t jobs) { (void)jobs; }
   virtual void running(size_t jobs) { (void)jobs; }
+  // How far a running job is: its simulated time t of `duration` (ExecutorOptions::job_progress).
+  virtual void advanced(const Job& job, double t, double duration) { (void)job, (void)t, (void)duration; }
   // A job ended; `again` if it will run again (--retry).
   virtual void ended(const Job& job, const JobStatus& status, bool again) { (void)job, (void)status, (void)again; }
   virtual void note(const std::string& line) { (void)line; }
+  // Between looks at the jobs (local: every 50 ms), for a display that shows the time.
+  virtual void waiting() {}
 };
 
 struct ExecutionReport {

@@ -13,11 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "file_system.hpp"
-#include "interrupt.hpp"
-#include "output.hpp"
-#include "programs.hpp"
-
+#include "base/file_system.hpp"
+#include "base/process.hpp"
+#include "base/stopwatch.hpp"
 
 namespace tubeswarm {
 
@@ -70,15 +68,16 @@ void clear_status(const std::string& dir, const std::string& id) {
   fs::remove(status_path(dir, id), ignored);
 }
 
-pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, int threads) {
+pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, int threads,
+                const std::vector<std::string>& extra_args, ChildSetup setup) {
   std::vector<std::string> args = {exe};
   args.insert(args.end(), job.args.begin(), job.args.end());
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
   args.insert(args.end(), {"--threads", std::to_string(threads)});
   fs::create_directories(dir + "/logs");
   const std::string log = log_path(dir, job.id);
   const int fd = create_new_file(log);  // whatever stood at the name, a link included, replaced, never written through
   if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
-  ChildSetup setup;
   setup.out = setup.err = fd;
   try {
     const pid_t pid = start_child(args, setup);  // SIGTERM if the sweep dies: the run stops, marked incomplete
@@ -92,7 +91,7 @@ pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, 
 
 JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, double wall_seconds) {
   JobStatus s;
-  s.exit = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : 128 + WTERMSIG(wait_status);
+  s.exit = exit_code(wait_status);
   s.wall_seconds = wall_seconds;
   s.inputs = job.inputs;
   s.host = host_name();
@@ -104,9 +103,7 @@ JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, do
     std::ifstream in(log);
     for (std::string line; std::getline(in, line);)
       if (!line.empty()) s.error = line;
-    if (s.error.empty())
-      s.error = WIFSIGNALED(wait_status) ? std::string("killed by signal ") + strsignal(WTERMSIG(wait_status))
-                                         : "exit status " + std::to_string(s.exit);
+    if (s.error.empty()) s.error = ended_how(wait_status);
   }
   try {
     write_status(dir, job.id, s);
@@ -118,19 +115,10 @@ JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, do
 
 JobStatus run_job(const std::string& exe, const Job& job, const std::string& dir, int threads) {
   clear_status(dir, job.id);
-  const auto start = std::chrono::steady_clock::now();
+  const Clock::time_point start = Clock::now();
   const pid_t pid = spawn_job(exe, job, dir, threads);
-  int status = 0;
-  bool passed_on = false;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw std::runtime_error(std::string("waiting for a run: ") + std::strerror(errno));
-    if (stop_signal != 0 && !passed_on) {  // the run stops as it would alone, its outputs marked incomplete
-      ::kill(pid, stop_signal);
-      passed_on = true;
-    }
-  }
-  return finish_job(dir, job, status,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  const int status = *wait_child(pid, {.pass_on_stop = true});  // the run stops as it would alone
+  return finish_job(dir, job, status, seconds_since(start));
 }
 
 }  // namespace tubeswarm

@@ -9,6 +9,8 @@
 
 #include <sys/types.h>
 
+#include "base/process.hpp"
+
 namespace tubeswarm {
 
 struct Job {
@@ -39,9 +41,11 @@ void write_status(const std::string& dir, const std::string& id, const JobStatus
 // Forgets an ended job (before it runs again).
 void clear_status(const std::string& dir, const std::string& id);
 
-// Starts `exe` with the job's arguments and `--threads N`, its stdout and stderr in DIR/logs/ID.log.
-// Throws std::runtime_error if it cannot be started.
-pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, int threads);
+// Starts `exe` with the job's arguments, `extra_args` and `--threads N`, its stdout and stderr in
+// DIR/logs/ID.log, with `setup`'s other descriptors and environment. Throws std::runtime_error if it cannot
+// be started.
+pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, int threads,
+                const std::vector<std::string>& extra_args = {}, ChildSetup setup = {});
 
 // After the job's process ended with the wait status `wait_status`: its status (the error line read from
 // its log, the log removed if it succeeded), written to DIR/status/ID.json. A status that cannot be written

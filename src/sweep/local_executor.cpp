@@ -1,18 +1,23 @@
-// The local executor: a pool of `jobs` processes on this machine.
+// The local executor: the one pool of `jobs` processes on this machine, for sweeps and batches alike.
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <thread>
 
-#include <sys/wait.h>
+#include <fcntl.h>
+#include <poll.h>
 #include <unistd.h>
 
-#include "interrupt.hpp"
-#include "output.hpp"
+#include "base/interrupt.hpp"
+#include "base/process.hpp"
+#include "base/stopwatch.hpp"
+#include "run/output.hpp"
 #include "sweep/executor.hpp"
 
 namespace tubeswarm {
@@ -20,20 +25,20 @@ namespace tubeswarm {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-constexpr auto kPoll = std::chrono::milliseconds(50);
+constexpr int kPollMilliseconds = 50;
 constexpr double kStopGraceSeconds = 10.0;  // after a stop, before a job that has not stopped is killed
+constexpr int kChildProgressFd = 3;         // the descriptor a job writes its progress lines to
 
 struct Running {
   size_t job;
   Clock::time_point start;
+  int progress = -1;    // read end of its progress pipe (job_progress), else -1
+  std::string pending;  // a progress line read in part
 };
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 // A run that an earlier, killed call of this sweep left still writing a job's folder (the sweep's lock says
-// no other sweep is here): asked to stop (SIGTERM), killed after the grace, and waited for, so that the
-// job can run again. Only a tubeswarm is stopped: the same executable, by /proc/PID/exe.
+// no other sweep is here, and owns_job_folders that no one else writes there): asked to stop (SIGTERM),
+// killed after the grace, and waited for, so that the job can run again. Only a tubeswarm is stopped: the same executable, by /proc/PID/exe.
 void stop_earlier_runs(const std::vector<Job>& jobs, const ExecutorOptions& o, JobProgress& progress) {
   std::error_code ec;
   const fs::path self = fs::canonical(o.exe, ec);
@@ -47,12 +52,52 @@ void stop_earlier_runs(const std::vector<Job>& jobs, const ExecutorOptions& o, J
     ::kill(*pid, SIGTERM);  // (else the job fails, saying the folder is in use)
     const Clock::time_point asked = Clock::now();
     bool killed = false;
-    while (output_folder_holder(j.out_dir) && stop_signal == 0 && since(asked) < 2 * kStopGraceSeconds) {
-      if (!killed && since(asked) > kStopGraceSeconds) {
+    while (output_folder_holder(j.out_dir) && stop_signal == 0 && seconds_since(asked) < 2 * kStopGraceSeconds) {
+      if (!killed && seconds_since(asked) > kStopGraceSeconds) {
         ::kill(*pid, SIGKILL);
         killed = true;
       }
-      std::this_thread::sleep_for(kPoll);
+      std::this_thread::sleep_for(std::chrono::milliseconds(kPollMilliseconds));
+    }
+  }
+}
+
+// Starts job k; with job_progress, its progress pipe's read end is kept in `r`.
+pid_t start_job(const Job& job, const ExecutorOptions& o, int threads, Running& r) {
+  ChildSetup setup;
+  std::vector<std::string> extra_args;
+  std::vector<std::string> defaults;
+  for (const std::string& name : o.thread_variables) defaults.push_back(name + "=" + std::to_string(threads));
+  if (!defaults.empty()) setup.environment = environment_with_defaults(defaults);
+  int fds[2] = {-1, -1};
+  if (o.job_progress) {
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
+    setup.extra = {{fds[1], kChildProgressFd}};
+    extra_args = {"--progress-fd", std::to_string(kChildProgressFd)};
+  }
+  try {
+    const pid_t pid = spawn_job(o.exe, job, o.dir, threads, extra_args, setup);
+    if (fds[1] >= 0) ::close(fds[1]);
+    if (fds[0] >= 0) ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+    r.progress = fds[0];
+    return pid;
+  } catch (...) {
+    for (int fd : fds)
+      if (fd >= 0) ::close(fd);
+    throw;
+  }
+}
+
+// Reads what a job's progress pipe holds: "t duration" lines, each told to `progress`.
+void read_progress(const Job& job, Running& r, JobProgress& progress) {
+  if (r.progress < 0) return;
+  char buffer[512];
+  for (ssize_t n; (n = ::read(r.progress, buffer, sizeof buffer)) > 0;) {
+    r.pending.append(buffer, static_cast<size_t>(n));
+    for (size_t end; (end = r.pending.find('\n')) != std::string::npos; r.pending.erase(0, end + 1)) {
+      std::istringstream line(r.pending.substr(0, end));
+      double t = 0.0, duration = 0.0;
+      if (line >> t >> duration) progress.advanced(job, t, duration);
     }
   }
 }
@@ -62,23 +107,23 @@ void stop_earlier_runs(const std::vector<Job>& jobs, const ExecutorOptions& o, J
 ExecutionReport run_local(const std::vector<Job>& jobs, const ExecutorOptions& o, JobProgress& progress) {
   ExecutionReport report;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int pool = std::max(1, o.jobs > 0 ? o.jobs : cores);
-  const int threads = std::max(1, cores / pool);  // each run's share of the cores; results do not depend on it
+  const int pool = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, std::max<int>(1, static_cast<int>(jobs.size())));
+  const int threads = std::max(1, cores / pool);  // each job's share of the cores; results do not depend on it
   std::deque<size_t> queue;
   for (size_t k = 0; k < jobs.size(); ++k) queue.push_back(k);
   std::map<size_t, int> attempts;
   std::map<pid_t, Running> running;
   progress.started(jobs.size());
-  stop_earlier_runs(jobs, o, progress);
+  if (o.owns_job_folders) stop_earlier_runs(jobs, o, progress);
   int passed_on = 0;
   Clock::time_point stop_at;
   while (!running.empty() || (!queue.empty() && stop_signal == 0)) {
-    if (stop_signal != 0 && passed_on == 0) {  // each run stops as it would alone
+    if (stop_signal != 0 && passed_on == 0) {  // each job stops as it would alone
       passed_on = stop_signal;
       stop_at = Clock::now();
       for (const auto& [pid, r] : running) ::kill(pid, passed_on);
     }
-    if (passed_on != 0 && since(stop_at) > kStopGraceSeconds) {
+    if (passed_on != 0 && seconds_since(stop_at) > kStopGraceSeconds) {  // one that does not stop is killed
       for (const auto& [pid, r] : running) ::kill(pid, SIGKILL);
       stop_at = Clock::now();
     }
@@ -86,8 +131,10 @@ ExecutionReport run_local(const std::vector<Job>& jobs, const ExecutorOptions& o
       const size_t k = queue.front();
       queue.pop_front();
       clear_status(o.dir, jobs[k].id);
+      Running r{k, Clock::now(), -1, {}};
       try {
-        running[spawn_job(o.exe, jobs[k], o.dir, threads)] = {k, Clock::now()};
+        const pid_t pid = start_job(jobs[k], o, threads, r);
+        running[pid] = std::move(r);
       } catch (const std::exception& e) {  // its log cannot be made (a full disk): this job fails, the rest go on
         JobStatus s;
         s.exit = -1;
@@ -100,25 +147,35 @@ ExecutionReport run_local(const std::vector<Job>& jobs, const ExecutorOptions& o
       }
       progress.running(running.size());
     }
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-    if (pid <= 0) {
-      std::this_thread::sleep_for(kPoll);
-      continue;
+    // Wait for progress lines, or a while: then look for jobs that ended.
+    progress.waiting();
+    std::vector<pollfd> fds;
+    for (const auto& [pid, r] : running)
+      if (r.progress >= 0) fds.push_back({r.progress, POLLIN, 0});
+    if (fds.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(kPollMilliseconds));
+    else ::poll(fds.data(), fds.size(), kPollMilliseconds);
+    for (auto& [pid, r] : running) read_progress(jobs[r.job], r, progress);
+    for (auto it = running.begin(); it != running.end();) {
+      const std::optional<int> status = wait_child(it->first, {.deadline_seconds = 0.0});
+      if (!status) {
+        ++it;
+        continue;
+      }
+      Running& r = it->second;
+      read_progress(jobs[r.job], r, progress);
+      if (r.progress >= 0) ::close(r.progress);
+      const size_t k = r.job;
+      const JobStatus s = finish_job(o.dir, jobs[k], *status, seconds_since(r.start));
+      it = running.erase(it);
+      if (!s.unrecorded.empty()) report.unrecorded[jobs[k].id] = s;  // the tables still show how it ended
+      else report.unrecorded.erase(jobs[k].id);                       // a later attempt's status is on disk
+      const bool again = s.exit != 0 && stop_signal == 0 && attempts[k]++ < o.retry;
+      if (again) queue.push_back(k);
+      else if (s.exit == 0) ++report.done;
+      else ++report.failed;
+      progress.ended(jobs[k], s, again);
+      progress.running(running.size());
     }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;  // not one of ours
-    const size_t k = it->second.job;
-    const JobStatus s = finish_job(o.dir, jobs[k], status, since(it->second.start));
-    running.erase(it);
-    if (!s.unrecorded.empty()) report.unrecorded[jobs[k].id] = s;  // the tables still show how it ended
-    else report.unrecorded.erase(jobs[k].id);                       // a later attempt's status is on disk
-    const bool again = s.exit != 0 && stop_signal == 0 && attempts[k]++ < o.retry;
-    if (again) queue.push_back(k);
-    else if (s.exit == 0) ++report.done;
-    else ++report.failed;
-    progress.ended(jobs[k], s, again);
-    progress.running(running.size());
   }
   report.not_run = queue.size();
   report.stopped = stop_signal != 0;

@@ -24,18 +24,17 @@
 
 #include <nlohmann/json.hpp>
 
-#include "interrupt.hpp"
-#include "output.hpp"
-#include "programs.hpp"
+#include "base/file_system.hpp"
+#include "base/interrupt.hpp"
+#include "base/process.hpp"
+#include "base/stopwatch.hpp"
 #include "sweep/executor.hpp"
-
 
 namespace tubeswarm {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 constexpr long kMaxArrayTasks = 1000;        // Slurm's MaxArraySize is 1001 unless a cluster raises it
 constexpr double kCancelWaitSeconds = 60.0;  // after scancel, for the tasks to leave
@@ -43,57 +42,6 @@ constexpr double kSqueueSilenceSeconds = 300.0;  // squeue failing this long end
 constexpr double kListingGraceSeconds = 30.0;    // a job squeue does not list yet, after sbatch
 const std::set<std::string> kEndedStates = {"COMPLETED", "FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL",
                                             "OUT_OF_MEMORY", "PREEMPTED", "BOOT_FAIL", "DEADLINE", "REVOKED"};
-
-// Runs a Slurm client command; its standard output, and whether it succeeded. Its stderr is kept for messages.
-struct CommandResult {
-  bool ok = false;
-  std::string out, err;
-};
-
-CommandResult run_command(const std::vector<std::string>& args) {
-  CommandResult r;
-  const std::optional<std::string> program = find_program(args[0]);
-  if (!program) {
-    r.err = args[0] + " is not on PATH";
-    return r;
-  }
-  int out[2], err[2];
-  if (::pipe2(out, O_CLOEXEC) != 0 || ::pipe2(err, O_CLOEXEC) != 0)
-    throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
-  std::vector<std::string> with_path = args;
-  with_path[0] = *program;
-  ChildSetup setup;
-  setup.out = out[1];
-  setup.err = err[1];
-  pid_t pid = -1;
-  try {
-    pid = start_child(with_path, setup);
-  } catch (const std::exception& e) {
-    for (int fd : {out[0], out[1], err[0], err[1]}) ::close(fd);
-    r.err = e.what();
-    return r;
-  }
-  ::close(out[1]);
-  ::close(err[1]);
-  // Slurm's clients print little; read stdout, then stderr (neither fills a pipe).
-  char buffer[4096];
-  for (int fd : {out[0], err[0]}) {
-    std::string& into = fd == out[0] ? r.out : r.err;
-    for (ssize_t n; (n = ::read(fd, buffer, sizeof buffer)) != 0;) {
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) break;
-      into.append(buffer, static_cast<size_t>(n));
-    }
-    ::close(fd);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  r.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  return r;
-}
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string shell_quoted(const std::string& s) {
   std::string q = "'";
@@ -183,7 +131,7 @@ namespace {
 // ended); nullopt if squeue failed for another reason than not knowing the job (the error in `error`).
 std::optional<std::map<int, std::string>> task_states(const std::string& job_id, std::string& error) {
   std::map<int, std::string> states;
-  const CommandResult r = run_command({"squeue", "-h", "-r", "-j", job_id, "--states=all", "-o", "%K %T"});
+  const Captured r = capture({"squeue", "-h", "-r", "-j", job_id, "--states=all", "-o", "%K %T"});
   if (!r.ok) {
     if (r.err.find("Invalid job id") != std::string::npos) return states;
     error = trimmed(r.err);
@@ -224,9 +172,9 @@ std::vector<std::string> cancel_earlier_jobs(const ExecutorOptions& o, JobProgre
     };
     if (!live()) continue;
     progress.note("cancelling Slurm job " + job_id + ", left running by an earlier call of this sweep");
-    run_command({"scancel", job_id});
+    capture({"scancel", job_id});
     const Clock::time_point asked = Clock::now();
-    while (live() && stop_signal == 0 && since(asked) < kCancelWaitSeconds)
+    while (live() && stop_signal == 0 && seconds_since(asked) < kCancelWaitSeconds)
       std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * o.poll_seconds)));
     if (live())
       problems.push_back("Slurm job " + job_id + " of an earlier call of this sweep did not leave within " +
@@ -235,8 +183,96 @@ std::vector<std::string> cancel_earlier_jobs(const ExecutorOptions& o, JobProgre
   return problems;
 }
 
+// The jobs in chunks of about kTaskSeconds each (or runs_per_task), and no more tasks than an array may have.
+std::vector<std::vector<Job>> array_tasks(const std::vector<Job>& jobs, const ExecutorOptions& o, long& per_task) {
+  per_task = o.runs_per_task > 0 ? o.runs_per_task
+                                 : std::max(1L, static_cast<long>(kTaskSeconds / std::max(o.seconds_per_job, 1e-3)));
+  per_task = std::max(per_task, (static_cast<long>(jobs.size()) + kMaxArrayTasks - 1) / kMaxArrayTasks);
+  std::vector<std::vector<Job>> tasks;
+  for (size_t k = 0; k < jobs.size(); k += static_cast<size_t>(per_task))
+    tasks.emplace_back(jobs.begin() + static_cast<long>(k),
+                       jobs.begin() + static_cast<long>(std::min(jobs.size(), k + static_cast<size_t>(per_task))));
+  return tasks;
+}
+
+// Once every task has ended: each job done, failed with a status, or never run by a task that ended (its
+// status then says so); a task that ended badly without finishing any run is a problem of the report.
+// Returns the jobs to run again (--retry).
+std::vector<Job> collect_ended(const std::vector<std::vector<Job>>& tasks, const std::map<int, std::string>& states,
+                               const std::string& job_id, const ExecutorOptions& o, std::map<std::string, int>& attempts,
+                               JobProgress& progress, ExecutionReport& report) {
+  std::vector<Job> retry;
+  for (size_t t = 0; t < tasks.size(); ++t) {
+    const auto it = states.find(static_cast<int>(t));
+    const std::string state = it == states.end() ? "ENDED" : it->second;
+    for (const Job& j : tasks[t]) {
+      const std::optional<JobStatus> s = read_status(o.dir, j.id);
+      if (s && s->exit == 0) {
+        ++report.done;
+        continue;
+      }
+      if (!s) {
+        JobStatus lost;
+        lost.exit = -1;
+        lost.inputs = j.inputs;
+        lost.error = "array task " + job_id + "_" + std::to_string(t) + " ended (" + state +
+                     ") before this run finished; its log: " + o.dir + "/slurm/task-" + job_id + "_" +
+                     std::to_string(t) + ".out";
+        write_status(o.dir, j.id, lost);  // the table shows why it did not finish
+        const bool again = stop_signal == 0 && attempts[j.id] < o.retry;
+        progress.ended(j, lost, again);
+      }
+      if (stop_signal == 0 && attempts[j.id]++ < o.retry) retry.push_back(j);
+      else ++report.failed;
+    }
+    if (state != "COMPLETED" && state != "ENDED") {
+      bool wrote = false;
+      for (const Job& j : tasks[t]) wrote = wrote || read_status(o.dir, j.id).has_value();
+      if (!wrote)
+        report.problems.push_back("array task " + job_id + "_" + std::to_string(t) + " ended " + state +
+                                  " without finishing a run: if it was not cancelled, check that " + o.dir +
+                                  " is on a file system every node shares (" + o.dir + "/slurm/task-" + job_id +
+                                  "_" + std::to_string(t) + ".out says more)");
+    }
+  }
+  return retry;
+}
+
+// Writes the submission's description (slurm/submission-N.json: its tasks' jobs and sbatch's command line,
+// which the script alone no longer holds) and its script, submits it, and keeps its job id for a resume
+// after a kill -9. Returns the job id.
+std::string submit(const std::vector<std::vector<Job>>& tasks, const std::vector<Job>& jobs, int submission,
+                   const std::string& script, const std::string& script_path, const std::vector<std::string>& sbatch,
+                   const ExecutorOptions& o, JobProgress& progress, ExecutionReport& report) {
+  nlohmann::json description = {{"submission", submission}, {"sbatch", sbatch}, {"tasks", nlohmann::json::array()}};
+  for (const auto& t : tasks) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const Job& j : t) list.push_back(job_json(j));
+    description["tasks"].push_back(list);
+  }
+  fs::create_directories(o.dir + "/slurm");
+  write_atomically(submission_file(o.dir, submission), description.dump(1) + "\n");
+  write_atomically(script_path, script);
+  for (const Job& j : jobs) clear_status(o.dir, j.id);
+
+  const Captured submitted = capture(sbatch);
+  if (!submitted.ok)
+    throw std::runtime_error("sbatch refused " + script_path + ": " + trimmed(submitted.err.empty() ? submitted.out : submitted.err));
+  const std::string job_id = trimmed(submitted.out.substr(0, submitted.out.find(';')));  // "ID;cluster" on federations
+  try {
+    write_atomically(job_id_file(o.dir, submission), job_id + "\n");  // for a resume after a kill -9
+  } catch (const std::exception& e) {  // the job runs on: follow it, but a resume cannot find it
+    report.problems.push_back(std::string(e.what()) + ": a resume after a kill -9 would not find Slurm job " + job_id);
+  }
+  progress.note("submitted Slurm job " + job_id + ": " + std::to_string(jobs.size()) + " runs in " +
+                std::to_string(tasks.size()) + " array tasks (squeue -j " + job_id + ")");
+  return job_id;
+}
+
 }  // namespace
 
+// Longer than most: the following loop keeps its ways to end (every task ended, squeue silent too long, a
+// stop whose scancel did not take) beside the one poll of squeue that decides them.
 ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o, JobProgress& progress) {
   ExecutionReport report;
   std::vector<Job> jobs = all;
@@ -249,14 +285,8 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
     jobs.erase(std::remove_if(jobs.begin(), jobs.end(), finished), jobs.end());
   }
   while (!jobs.empty() && stop_signal == 0) {
-    // Chunks of about kTaskSeconds each, and no more tasks than an array may have.
-    long per_task = o.runs_per_task > 0 ? o.runs_per_task
-                                        : std::max(1L, static_cast<long>(kTaskSeconds / std::max(o.seconds_per_job, 1e-3)));
-    per_task = std::max(per_task, (static_cast<long>(jobs.size()) + kMaxArrayTasks - 1) / kMaxArrayTasks);
-    std::vector<std::vector<Job>> tasks;
-    for (size_t k = 0; k < jobs.size(); k += static_cast<size_t>(per_task))
-      tasks.emplace_back(jobs.begin() + static_cast<long>(k),
-                         jobs.begin() + static_cast<long>(std::min(jobs.size(), k + static_cast<size_t>(per_task))));
+    long per_task = 0;
+    const std::vector<std::vector<Job>> tasks = array_tasks(jobs, o, per_task);
 
     const int submission = o.dry_run ? 0 : next_submission(o.dir);
     const std::string script = sbatch_script(o, submission, tasks.size());
@@ -270,29 +300,7 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
       report.not_run = jobs.size();
       return report;
     }
-    // The command line too: the script alone no longer holds the options a resubmission by hand needs.
-    nlohmann::json description = {{"submission", submission}, {"sbatch", sbatch}, {"tasks", nlohmann::json::array()}};
-    for (const auto& t : tasks) {
-      nlohmann::json list = nlohmann::json::array();
-      for (const Job& j : t) list.push_back(job_json(j));
-      description["tasks"].push_back(list);
-    }
-    fs::create_directories(o.dir + "/slurm");
-    write_atomically(submission_file(o.dir, submission), description.dump(1) + "\n");
-    write_atomically(script_path, script);
-    for (const Job& j : jobs) clear_status(o.dir, j.id);
-
-    const CommandResult submitted = run_command(sbatch);
-    if (!submitted.ok)
-      throw std::runtime_error("sbatch refused " + script_path + ": " + trimmed(submitted.err.empty() ? submitted.out : submitted.err));
-    const std::string job_id = trimmed(submitted.out.substr(0, submitted.out.find(';')));  // "ID;cluster" on federations
-    try {
-      write_atomically(job_id_file(o.dir, submission), job_id + "\n");  // for a resume after a kill -9
-    } catch (const std::exception& e) {  // the job runs on: follow it, but a resume cannot find it
-      report.problems.push_back(std::string(e.what()) + ": a resume after a kill -9 would not find Slurm job " + job_id);
-    }
-    progress.note("submitted Slurm job " + job_id + ": " + std::to_string(jobs.size()) + " runs in " +
-                  std::to_string(tasks.size()) + " array tasks (squeue -j " + job_id + ")");
+    const std::string job_id = submit(tasks, jobs, submission, script, script_path, sbatch, o, progress, report);
 
     // Follow it: each job's status file as it appears, each task's state from squeue.
     std::set<std::string> reported;
@@ -302,14 +310,14 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
     Clock::time_point cancelled_at;
     for (;;) {
       if (stop_signal != 0 && !cancelled) {
-        run_command({"scancel", job_id});  // a stopped sweep leaves nothing running on the cluster
+        capture({"scancel", job_id});  // a stopped sweep leaves nothing running on the cluster
         cancelled = true;
         cancelled_at = Clock::now();
       }
       std::string squeue_error;
       const std::optional<std::map<int, std::string>> seen = task_states(job_id, squeue_error);
       if (!seen) {  // the controller may be restarting: keep asking, for a while
-        if (since(last_answer) > kSqueueSilenceSeconds) {
+        if (seconds_since(last_answer) > kSqueueSilenceSeconds) {
           report.problems.push_back("squeue has failed for " + std::to_string(static_cast<int>(kSqueueSilenceSeconds)) +
                                     " s (" + squeue_error + "); Slurm job " + job_id + " may still be running: "
                                     "run the same sweep again later to collect and resume it");
@@ -339,47 +347,12 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
             }
       progress.running(running);
       // A job not yet listed right after sbatch is not one that ended.
-      if (states.empty() && since(submitted_at) < kListingGraceSeconds) all_ended = false;
+      if (states.empty() && seconds_since(submitted_at) < kListingGraceSeconds) all_ended = false;
       if (all_ended) {
-        // Collect: every job done, failed with a status, or never run by a task that ended.
-        std::vector<Job> retry;
-        for (size_t t = 0; t < tasks.size(); ++t) {
-          const auto it = states.find(static_cast<int>(t));
-          const std::string state = it == states.end() ? "ENDED" : it->second;
-          for (const Job& j : tasks[t]) {
-            const std::optional<JobStatus> s = read_status(o.dir, j.id);
-            if (s && s->exit == 0) {
-              ++report.done;
-              continue;
-            }
-            if (!s) {
-              JobStatus lost;
-              lost.exit = -1;
-              lost.inputs = j.inputs;
-              lost.error = "array task " + job_id + "_" + std::to_string(t) + " ended (" + state +
-                           ") before this run finished; its log: " + o.dir + "/slurm/task-" + job_id + "_" +
-                           std::to_string(t) + ".out";
-              write_status(o.dir, j.id, lost);  // the table shows why it did not finish
-              const bool again = stop_signal == 0 && attempts[j.id] < o.retry;
-              progress.ended(j, lost, again);
-            }
-            if (stop_signal == 0 && attempts[j.id]++ < o.retry) retry.push_back(j);
-            else ++report.failed;
-          }
-          if (state != "COMPLETED" && state != "ENDED") {
-            bool wrote = false;
-            for (const Job& j : tasks[t]) wrote = wrote || read_status(o.dir, j.id).has_value();
-            if (!wrote)
-              report.problems.push_back("array task " + job_id + "_" + std::to_string(t) + " ended " + state +
-                                        " without finishing a run: if it was not cancelled, check that " + o.dir +
-                                        " is on a file system every node shares (" + o.dir + "/slurm/task-" + job_id +
-                                        "_" + std::to_string(t) + ".out says more)");
-          }
-        }
-        jobs = std::move(retry);
+        jobs = collect_ended(tasks, states, job_id, o, attempts, progress, report);
         break;
       }
-      if (cancelled && since(cancelled_at) > kCancelWaitSeconds) {
+      if (cancelled && seconds_since(cancelled_at) > kCancelWaitSeconds) {
         report.problems.push_back("Slurm job " + job_id + " did not end within " +
                                   std::to_string(static_cast<int>(kCancelWaitSeconds)) + " s of scancel");
         report.not_run += jobs.size() - reported.size();

@@ -4,22 +4,14 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "splitmix.hpp"
+#include "base/splitmix.hpp"
 
 namespace tubeswarm {
 
 namespace {
 
-constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
-constexpr std::uint64_t kFnvPrime = 1099511628211ull;
 constexpr std::uint64_t kSeedMask = (1ull << 53) - 1;  // seeds the scene accepts
 constexpr std::uint64_t kRandomPointsStream = 0x72616e646f6dull;  // "random": the random points' own stream
-
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = kFnvOffset;
-  for (unsigned char c : text) h = (h ^ c) * kFnvPrime;
-  return h;
-}
 
 std::string padded(long value, long count, int min_width) {
   int width = 1;
@@ -37,12 +29,6 @@ std::string shortest(double v) {
 }
 
 }  // namespace
-
-std::string digest(const std::string& text) {
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
-  return hex;
-}
 
 std::uint64_t run_seed(std::uint64_t spec_seed, const SweepPoint& point, long repetition) {
   std::string key;

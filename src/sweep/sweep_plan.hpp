@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "base/digest.hpp"
 #include "sweep/sweep_spec.hpp"
 
 namespace tubeswarm {
@@ -29,9 +30,6 @@ struct SweepPlan {
   std::vector<SweepRun> runs;        // point-major: every repetition of p000, then of p001, ...
   std::string spec_digest, scene_digest;
 };
-
-// The 64-bit FNV-1a digest of `text`, as 16 hex digits: a fingerprint for change detection, not security.
-std::string digest(const std::string& text);
 
 // A run's seed: from the spec's seed, the point's values and the repetition only, so that it does not
 // depend on the executor, the job count, the order or the point's place in the list. Below 2^53.

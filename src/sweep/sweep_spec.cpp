@@ -6,9 +6,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "scene.hpp"
-#include "scene_loader.hpp"
-#include "yaml_reader.hpp"
+#include "engine/scene.hpp"
+#include "load/scene_loader.hpp"
+#include "load/yaml_reader.hpp"
 
 namespace tubeswarm {
 
@@ -128,6 +128,58 @@ SweepSpec load_sweep_spec(const std::string& path, bool load_plugins) {
   return load_sweep_spec_text(read_yaml_file(path, "sweep spec"), path, load_plugins);
 }
 
+namespace {
+
+// Whether the spec sets or sweeps the field at `path`.
+bool names(const SweepSpec& spec, const std::string& path) {
+  const auto is = [&](const auto& v) { return v.path == path; };
+  return std::any_of(spec.set.begin(), spec.set.end(), is) || std::any_of(spec.grid.begin(), spec.grid.end(), is) ||
+         std::any_of(spec.ranges.begin(), spec.ranges.end(), is);
+}
+
+// The spec's fields among themselves, before any scene is loaded: each swept once, no seed or jitter the
+// sweep would override, a given seed with one repetition, and at most kMaxSweepRuns runs.
+void check_sweep_fields(SweepSpec& spec, const YamlValue& top, const std::optional<YamlValue>& repetitions) {
+  // Each field swept once: a path in the grid and in the ranges would be set twice per run.
+  std::vector<std::string> seen;
+  for (const std::string& p : spec.parameters()) {
+    if (std::find(seen.begin(), seen.end(), p) != seen.end())
+      top.fail("the field " + p + " is swept twice (in grid and in random.ranges): sweep each field once");
+    seen.push_back(p);
+  }
+
+  // A swept or set seed wins over the one the sweep derives; repetitions would then all be one run.
+  // A seed or a jitter inside a mapping the spec sets (set: {simulation: {seed: 5}}) would be overridden by
+  // the sweep's own, which comes after: refused, naming the field to give instead.
+  for (const SweepValue* v : all_values(spec))
+    if (const std::string field = field_held_below(*v); !field.empty())
+      throw SceneError(v->location, v->path,
+                       "holds " + field + ", which the sweep sets for each run after this value: give " + field +
+                           " as a field of its own (set: or grid:), so that it wins");
+  spec.seed_given = names(spec, kSeedPath);
+  if (spec.seed_given && spec.repetitions > 1)
+    (repetitions ? *repetitions : top)
+        .fail("simulation.seed is given, so the " + std::to_string(spec.repetitions) +
+              " repetitions of each point would be one run: use repetitions: 1 with the seeds you choose, or " +
+              "leave simulation.seed to the sweep (the spec's seed: derives each run's own)");
+  // Seeds that differ from point to point move the placements the seed does not, through the jitter.
+  for (const SweepAxis& a : spec.grid) spec.seeds_vary = spec.seeds_vary || (a.path == kSeedPath && a.values.size() > 1);
+
+  // Bound the work before doing it: points x repetitions, counted without overflow.
+  double points = spec.random_count;
+  double grid_points = 1.0;
+  for (const SweepAxis& a : spec.grid) grid_points *= static_cast<double>(a.values.size());
+  if (!(spec.grid.empty() && spec.random_count > 0)) points += grid_points;
+  if (points * static_cast<double>(spec.repetitions) > static_cast<double>(kMaxSweepRuns))
+    top.fail("the spec asks for " + std::to_string(static_cast<long long>(points)) + " points x " +
+             std::to_string(spec.repetitions) + " repetitions, more than the " + std::to_string(kMaxSweepRuns) +
+             " runs a sweep may have: split it into several sweeps");
+}
+
+}  // namespace
+
+// Longer than most: the spec's sections in one pass, in the order their checks need (set, grid and random,
+// then repetitions and the seed rules, then each value against the scene), each a few lines.
 SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file, bool load_plugins) {
   if (!is_utf8(file))
     throw SceneError("command line (sweep spec " + printable(file) + ")", "", "the file name is not valid UTF-8 text");
@@ -205,45 +257,7 @@ SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file,
   if (jitter) spec.jitter = jitter->at_least(0.0);
   m.finish();
 
-  // Each field swept once: a path in the grid and in the ranges would be set twice per run.
-  std::vector<std::string> seen;
-  for (const std::string& p : spec.parameters()) {
-    if (std::find(seen.begin(), seen.end(), p) != seen.end())
-      top.fail("the field " + p + " is swept twice (in grid and in random.ranges): sweep each field once");
-    seen.push_back(p);
-  }
-
-  // A swept or set seed wins over the one the sweep derives; repetitions would then all be one run.
-  const auto names = [&](const std::string& path) {
-    const auto is = [&](const auto& v) { return v.path == path; };
-    return std::any_of(spec.set.begin(), spec.set.end(), is) || std::any_of(spec.grid.begin(), spec.grid.end(), is) ||
-           std::any_of(spec.ranges.begin(), spec.ranges.end(), is);
-  };
-  // A seed or a jitter inside a mapping the spec sets (set: {simulation: {seed: 5}}) would be overridden by
-  // the sweep's own, which comes after: refused, naming the field to give instead.
-  for (const SweepValue* v : all_values(spec))
-    if (const std::string field = field_held_below(*v); !field.empty())
-      throw SceneError(v->location, v->path,
-                       "holds " + field + ", which the sweep sets for each run after this value: give " + field +
-                           " as a field of its own (set: or grid:), so that it wins");
-  spec.seed_given = names(kSeedPath);
-  if (spec.seed_given && spec.repetitions > 1)
-    (repetitions ? *repetitions : top)
-        .fail("simulation.seed is given, so the " + std::to_string(spec.repetitions) +
-              " repetitions of each point would be one run: use repetitions: 1 with the seeds you choose, or " +
-              "leave simulation.seed to the sweep (the spec's seed: derives each run's own)");
-  // Seeds that differ from point to point move the placements the seed does not, through the jitter.
-  for (const SweepAxis& a : spec.grid) spec.seeds_vary = spec.seeds_vary || (a.path == kSeedPath && a.values.size() > 1);
-
-  // Bound the work before doing it: points x repetitions, counted without overflow.
-  double points = spec.random_count;
-  double grid_points = 1.0;
-  for (const SweepAxis& a : spec.grid) grid_points *= static_cast<double>(a.values.size());
-  if (!(spec.grid.empty() && spec.random_count > 0)) points += grid_points;
-  if (points * static_cast<double>(spec.repetitions) > static_cast<double>(kMaxSweepRuns))
-    top.fail("the spec asks for " + std::to_string(static_cast<long long>(points)) + " points x " +
-             std::to_string(spec.repetitions) + " repetitions, more than the " + std::to_string(kMaxSweepRuns) +
-             " runs a sweep may have: split it into several sweeps");
+  check_sweep_fields(spec, top, repetitions);
 
   // Every value against the scene: the fixed overrides together, then each swept value with them (the
   // other axes at their first values), then each range's ends. A combination the scene refuses still
@@ -287,7 +301,7 @@ SweepSpec load_sweep_spec_text(const std::string& text, const std::string& file,
                  " m (an offset in metres of at most this much per robot), got " + jitter->shown());
   // ... unless the spec gives that placement's jitter itself, which then wins.
   for (size_t k = 0; k < base.placement_follows_seed.size(); ++k)
-    if (!base.placement_follows_seed[k] && !names("robots.placement." + std::to_string(k) + ".jitter"))
+    if (!base.placement_follows_seed[k] && !names(spec, "robots.placement." + std::to_string(k) + ".jitter"))
       spec.unseeded_placements.push_back(static_cast<int>(k));
   return spec;
 }

@@ -11,7 +11,8 @@
 
 #include <hdf5.h>
 
-#include "metrics_rows.hpp"
+#include "engine/robot_model.hpp"
+#include "run/metrics_rows.hpp"
 
 namespace tubeswarm {
 

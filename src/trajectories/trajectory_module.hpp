@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "observer.hpp"
+#include "run/observer.hpp"
 
 namespace tubeswarm {
 

@@ -2,7 +2,7 @@
 // run through the plugin seam can be compared bit for bit with the built-in baseline.
 #include <cmath>
 
-#include "controller_api.hpp"
+#include "engine/controller_api.hpp"
 
 namespace {
 

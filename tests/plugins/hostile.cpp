@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "controller_api.hpp"
+#include "engine/controller_api.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // A test plugin built as if for another version of the seam: the loader must refuse it.
-#include "controller_api.hpp"
+#include "engine/controller_api.hpp"
 
 namespace {
 using namespace tubeswarm::api;

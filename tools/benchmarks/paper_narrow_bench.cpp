@@ -3,9 +3,9 @@
 // and runs to the end, metrics included. Run: build/tools/benchmarks/paper_narrow_bench
 #include <benchmark/benchmark.h>
 
-#include "bench.hpp"
-#include "scene_loader.hpp"
-#include "simulation.hpp"
+#include "run/bench.hpp"
+#include "load/scene_loader.hpp"
+#include "engine/simulation.hpp"
 
 namespace {
 
@@ -19,7 +19,7 @@ void PaperNarrow30s(benchmark::State& bench, const char* controller) {
     State state = initial_state(scene);
     run(scene, state);
     exited = state.exited();
-    benchmark::DoNotOptimize(state.rows.data());
+    benchmark::DoNotOptimize(state.metrics_totals);
   }
   bench.counters["exited"] = exited;
   bench.counters["steps_per_second"] =

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "scene_error.hpp"
-#include "scene_loader.hpp"
+#include "load/scene_error.hpp"
+#include "load/scene_loader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

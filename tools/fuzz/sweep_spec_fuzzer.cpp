@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "scene_error.hpp"
+#include "load/scene_error.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_spec.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string_view>
 
-#include "controller_api.hpp"
+#include "engine/controller_api.hpp"
 
 namespace {
 

@@ -1,0 +1,20 @@
+#include "engine/controllers/controller_factory.hpp"
+
+#include "engine/controllers/baseline.hpp"
+#include "engine/controllers/decentralized.hpp"
+#include "engine/controllers/flow_adaptive.hpp"
+#include "engine/controllers/plugin.hpp"
+
+namespace tubeswarm {
+
+std::unique_ptr<api::Controller> make_controller(const Scene& scene, int threads) {
+  switch (scene.controller.type) {
+    case ControllerType::FlowAdaptive: return make_flow_adaptive(scene.controller, threads);
+    case ControllerType::Baseline: return make_baseline(scene.controller, threads);
+    case ControllerType::Decentralized: return make_decentralized(scene, threads);
+    case ControllerType::Plugin: return make_plugin_controller(scene);
+  }
+  return make_flow_adaptive(scene.controller, threads);
+}
+
+}  // namespace tubeswarm
