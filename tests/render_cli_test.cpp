@@ -263,6 +263,27 @@ TEST(BatchCommand, AFailingSceneDoesNotStopTheOthersAndTheExitStatusSaysSo) {
   fs::remove_all(dir);
 }
 
+// A batch's status/ or logs/ that is a link is refused before any render, and what it points at is left
+// as it was: a status is never deleted, nor a log written, through a link tubeswarm did not make.
+TEST(BatchCommand, AStatusOrLogFolderThatIsALinkIsRefusedAndItsTargetLeftAlone) {
+  for (const char* sub : {"status", "logs"}) {
+    const fs::path dir = test::temp_dir(std::string("batch_link_") + sub);
+    const std::string bad = test::write_file(dir / "bad.yaml", "tube: {curve: [{line: {to: [10, 0]}}], radius: 2}\nrobots: 3\n");
+    fs::create_directories(dir / "elsewhere");
+    test::write_file(dir / "elsewhere" / "bad.json", "theirs");
+    test::write_file(dir / "elsewhere" / "bad.log", "theirs");
+    fs::create_directories(dir / "out");
+    fs::create_directory_symlink(dir / "elsewhere", dir / "out" / sub);
+    const auto r = test::run_tubeswarm("batch '" + bad + "' --out '" + (dir / "out").string() + "' --no-plots -q");
+    EXPECT_NE(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("symbolic link"), std::string::npos) << sub << ": " << r.output;
+    EXPECT_EQ(test::read_file(dir / "elsewhere" / "bad.json"), "theirs") << sub;
+    EXPECT_EQ(test::read_file(dir / "elsewhere" / "bad.log"), "theirs") << sub;
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir / "elsewhere"), fs::directory_iterator()), 2) << sub;
+    fs::remove_all(dir);
+  }
+}
+
 TEST(BatchCommand, AllGoodScenesExitZero) {
   const fs::path dir = test::temp_dir("batch_ok");
   const auto r = test::run_tubeswarm("batch '" + short_scene(dir) + "' --out '" + (dir / "out").string() +

@@ -184,6 +184,7 @@ int run_batch(const BatchOptions& o) {
   refuse_slurm_options(o.slurm_options, o.executor == "slurm" ? fs::absolute(o.out_dir).string() : "");
   const OutputFolder folder(o.out_dir, 0.0);  // one batch at a time in a folder
   const std::string dir = fs::absolute(o.out_dir).lexically_normal().string();
+  check_job_folders(dir);  // before any status is cleared or render started
 
   // Every folder decided, unique and apart from the batch's own files, before anything runs.
   std::vector<SceneJob> all;

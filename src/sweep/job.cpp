@@ -29,7 +29,21 @@ std::string host_name() {
   return name;
 }
 
+// DIR/NAME, a real folder, made if missing: a status or log is never written or deleted through a link
+// standing there (a batch's folder is not refused for one beforehand, as a sweep's is).
+std::string job_folder(const std::string& dir, const char* name, const char* what) {
+  const std::string folder = dir + "/" + name;
+  check_folder_target(folder, what);
+  fs::create_directories(folder);
+  return folder;
+}
+
 }  // namespace
+
+void check_job_folders(const std::string& dir) {
+  check_folder_target(dir + "/status", "the status folder");
+  check_folder_target(dir + "/logs", "the log folder");
+}
 
 std::string status_path(const std::string& dir, const std::string& id) { return dir + "/status/" + id + ".json"; }
 std::string log_path(const std::string& dir, const std::string& id) { return dir + "/logs/" + id + ".log"; }
@@ -59,11 +73,12 @@ bool job_done(const std::string& dir, const Job& job) {
 void write_status(const std::string& dir, const std::string& id, const JobStatus& s) {
   const nlohmann::json j = {{"id", id}, {"exit", s.exit}, {"wall_seconds", s.wall_seconds}, {"inputs", s.inputs},
                             {"host", s.host}, {"error", s.error}};
-  fs::create_directories(dir + "/status");
+  job_folder(dir, "status", "the status folder");
   write_atomically(status_path(dir, id), j.dump(1) + "\n");
 }
 
 void clear_status(const std::string& dir, const std::string& id) {
+  check_folder_target(dir + "/status", "the status folder");
   std::error_code ignored;
   fs::remove(status_path(dir, id), ignored);
 }
@@ -74,7 +89,7 @@ pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, 
   args.insert(args.end(), job.args.begin(), job.args.end());
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   args.insert(args.end(), {"--threads", std::to_string(threads)});
-  fs::create_directories(dir + "/logs");
+  job_folder(dir, "logs", "the log folder");
   const std::string log = log_path(dir, job.id);
   const int fd = create_new_file(log);  // whatever stood at the name, a link included, replaced, never written through
   if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));

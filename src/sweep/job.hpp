@@ -33,6 +33,10 @@ struct JobStatus {
 std::string status_path(const std::string& dir, const std::string& id);
 std::string log_path(const std::string& dir, const std::string& id);
 
+// Throws std::runtime_error unless DIR/status and DIR/logs are real folders or missing (never a link): the
+// check every status and log write makes, made once before any job starts.
+void check_job_folders(const std::string& dir);
+
 // The job's status in DIR, if it has ended there.
 std::optional<JobStatus> read_status(const std::string& dir, const std::string& id);
 // Whether it ended there with exit status 0 for the same inputs.
