@@ -1,66 +1,67 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One file per source file (and per scenario); all of them in one executable, which links once.
+# The folders mirror src/'s layers (docs/architecture.md): one file per source file, the paper's and the
+# tool's whole-run claims in scenarios/, the helpers in support/. All in one executable, which links once.
 add_executable(tubeswarm_tests
   architecture_test.cpp
-  barrier_test.cpp
-  box2d_timer_test.cpp
-  camera_test.cpp
-  cli_test.cpp
-  colour_map_test.cpp
-  consensus_test.cpp
-  controller_test.cpp
-  decentralized_test.cpp
-  curve_test.cpp
-  density_test.cpp
-  determinism_test.cpp
-  expression_test.cpp
-  file_system_test.cpp
-  font_test.cpp
-  gallery_test.cpp
-  frame_renderer_test.cpp
-  image_test.cpp
-  metrics_test.cpp
-  neighbors_test.cpp
-  output_test.cpp
-  perturbation_test.cpp
-  physics_test.cpp
-  recording_test.cpp
-  robot_model_test.cpp
-  robotarium_test.cpp
-  preflight_test.cpp
-  preview_test.cpp
-  process_test.cpp
-  render_cli_test.cpp
-  safety_scenario_test.cpp
-  safety_filter_test.cpp
-  safety_test.cpp
-  scale_test.cpp
-  scenario_test.cpp
-  scene_loader_test.cpp
-  signal_test.cpp
-  simulation_test.cpp
-  statistics_test.cpp
-  sweep_cli_test.cpp
-  sweep_plan_test.cpp
-  sweep_spec_test.cpp
-  swarm_test.cpp
-  trajectory_file_test.cpp
-  tube_test.cpp
-  walls_test.cpp
-  video_encoder_test.cpp
-  width_test.cpp
-  yaml_reader_test.cpp
+  base/file_system_test.cpp
+  base/interrupt_test.cpp
+  base/neighbors_test.cpp
+  base/process_test.cpp
+  cli/main_test.cpp
+  cli/render_test.cpp
+  cli/sweep_test.cpp
+  engine/box2d_timer_test.cpp
+  engine/consensus_test.cpp
+  engine/controller_test.cpp
+  engine/controllers/decentralized_test.cpp
+  engine/density_test.cpp
+  engine/metrics_test.cpp
+  engine/perturbation_test.cpp
+  engine/physics_test.cpp
+  engine/robot_model_test.cpp
+  engine/robotarium_test.cpp
+  engine/safety_filter_test.cpp
+  engine/safety_test.cpp
+  engine/simulation_test.cpp
+  engine/swarm_test.cpp
+  load/expression_test.cpp
+  load/preflight_test.cpp
+  load/scene_loader_test.cpp
+  load/yaml_reader_test.cpp
+  render/camera_test.cpp
+  render/colour_map_test.cpp
+  render/font_test.cpp
+  render/frame_renderer_test.cpp
+  render/image_test.cpp
+  render/preview_test.cpp
+  render/recording_test.cpp
+  render/video_encoder_test.cpp
+  run/output_test.cpp
+  scenarios/determinism_test.cpp
+  scenarios/gallery_test.cpp
+  scenarios/safety_scenario_test.cpp
+  scenarios/scale_test.cpp
+  scenarios/scenario_test.cpp
+  sweep/statistics_test.cpp
+  sweep/sweep_plan_test.cpp
+  sweep/sweep_spec_test.cpp
+  trajectories/trajectory_file_test.cpp
+  tube/barrier_test.cpp
+  tube/curve_test.cpp
+  tube/tube_test.cpp
+  tube/walls_test.cpp
+  tube/width_test.cpp
 )
 # allocation_test replaces the global operator new, so it is an executable of its own.
-add_executable(allocation_test allocation_test.cpp)
+add_executable(allocation_test scenarios/allocation_test.cpp)
 # slurm_test needs the test cluster, which the fixture below starts: an executable of its own, so that only
 # its tests require the fixture.
-add_executable(slurm_test slurm_test.cpp)
+add_executable(slurm_test sweep/slurm_executor_test.cpp)
 # plugin_test loads controller plugins: the example of docs/examples/plugin_controller, built on its own by the
 # fixture below as a user would build it, and the test plugins of tests/plugins.
-add_executable(plugin_test plugin_test.cpp)
+add_executable(plugin_test engine/controllers/plugin_test.cpp)
 target_link_libraries(tubeswarm_tests PRIVATE tubeswarm_sweep)
 
 # box2d: for Box2dTimer, which steps a bare b2World.
@@ -73,6 +74,7 @@ if(TUBESWARM_SANITIZE)
 endif()
 foreach(target tubeswarm_tests allocation_test slurm_test plugin_test)
   target_link_libraries(${target} PRIVATE tubeswarm_core GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${target} PRIVATE
     TUBESWARM_EXE="$<TARGET_FILE:tubeswarm>"
     TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

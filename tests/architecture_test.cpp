@@ -161,5 +161,43 @@ TEST(Architecture, OnlyThePhysicsSeesBoxTwoDsHeaders) {
       EXPECT_TRUE(c == "engine/physics") << c << " includes contact_recorder.hpp, which carries Box2D's types";
 }
 
+
+// Tests mirror the sources (tests/CMakeLists.txt): tests/F/X_test.cpp tests src/F/X, and whole runs, which no
+// one source owns, are in tests/scenarios/. A test whose source moved or was renamed is found here.
+std::vector<std::string> unmirrored_tests(const std::filesystem::path& tests, const std::filesystem::path& src) {
+  std::vector<std::string> out;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(tests)) {
+    const std::string name = entry.path().filename().string();
+    const std::string suffix = "_test.cpp";
+    if (!entry.is_regular_file() || name.size() <= suffix.size() ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::filesystem::path rel = std::filesystem::relative(entry.path(), tests);
+    const std::string top = rel.begin()->string();
+    if (rel.parent_path().empty() || top == "scenarios") continue;  // the tree's test, and whole runs
+    const std::filesystem::path concept_path = src / rel.parent_path() / name.substr(0, name.size() - suffix.size());
+    if (!std::filesystem::exists(concept_path.string() + ".cpp") &&
+        !std::filesystem::exists(concept_path.string() + ".hpp"))
+      out.push_back(rel.string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Architecture, EveryTestFileMirrorsASourceFile) {
+  EXPECT_EQ(unmirrored_tests(test::source_path("tests"), test::source_path("src")), std::vector<std::string>{});
+}
+
+TEST(Architecture, TheMirrorCheckFindsATestWithoutItsSource) {
+  const std::filesystem::path root = test::temp_dir("mirror");
+  std::filesystem::create_directories(root / "tests/engine");
+  std::filesystem::create_directories(root / "tests/scenarios");
+  std::filesystem::create_directories(root / "src/engine");
+  test::write_file((root / "src/engine/density.hpp").string(), "");
+  for (const char* t : {"engine/density_test.cpp", "engine/gone_test.cpp", "scenarios/paper_test.cpp", "a_test.cpp"})
+    test::write_file((root / "tests" / t).string(), "");
+  EXPECT_EQ(unmirrored_tests(root / "tests", root / "src"), std::vector<std::string>{"engine/gone_test.cpp"});
+}
+
 }  // namespace
 }  // namespace tubeswarm
