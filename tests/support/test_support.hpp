@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -129,6 +130,31 @@ inline bool process_alive(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return !stat.empty() && stat.find(") Z") == std::string::npos;
+}
+
+// Waits for an event the test can see (a file, its content, a process state): `happened` is checked until it
+// holds or `seconds` pass. The test goes on only on the event; the result says which event did not come, and
+// `watched` (a pid, if given) ending first fails it at once with its exit status, instead of at the deadline.
+// The 5 ms between checks is the poll's period, not a guess at how long anything takes.
+template <class Condition>
+::testing::AssertionResult await(Condition happened, const std::string& what, double seconds, pid_t watched = -1) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (;;) {
+    if (happened()) return ::testing::AssertionSuccess();
+    if (watched > 0) {
+      int status = 0;
+      if (::waitpid(watched, &status, WNOHANG) == watched) {
+        if (happened()) return ::testing::AssertionSuccess();  // the event and the end came together
+        return ::testing::AssertionFailure()
+               << "the process ended (" << (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
+                                                              : "signal " + std::to_string(WTERMSIG(status)))
+               << ") before " << what;
+      }
+    }
+    if (std::chrono::steady_clock::now() >= deadline)
+      return ::testing::AssertionFailure() << what << " did not happen within " << seconds << " s";
+    ::usleep(5'000);
+  }
 }
 
 inline std::string source_path(const std::string& relative) {
