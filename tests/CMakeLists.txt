@@ -99,7 +99,7 @@ gtest_discover_tests(slurm_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXT
 
 # Controller plugins (src/engine/controller_api.hpp): three test plugins, built here, and the documented example,
 # built by its own CMakeLists.txt with this build's compiler, the way its README says.
-foreach(plugin copy_baseline wrong_version no_entry hostile)
+foreach(plugin copy_baseline wrong_version no_entry hostile config_echo)
   add_library(test_plugin_${plugin} MODULE plugins/${plugin}.cpp)
   target_include_directories(test_plugin_${plugin} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   add_dependencies(plugin_test test_plugin_${plugin})

@@ -6,6 +6,7 @@
 
 #include <spawn.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 
 #include <gtest/gtest.h>
@@ -40,8 +41,10 @@ int run_and_signal(const std::string& scene, const fs::path& out, int signo, std
         return true;
     return false;
   };
-  for (int k = 0; k < 6000 && !begun(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(delay);
+  const ::testing::AssertionResult started = test::await(begun, "the row of t = 0 in metrics.csv", 60, pid);
+  EXPECT_TRUE(started);
+  if (!started) return -1;
+  std::this_thread::sleep_for(delay);  // where in the run the signal lands: the test's parameter, not a wait
   kill(pid, signo);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -166,7 +169,7 @@ TEST(Interrupt, AFifoThatNeverDeliversDoesNotBlockTheSignal) {
   for (const int signo : {SIGINT, SIGTERM}) {
     const pid_t pid = test::spawn_tubeswarm({"run", fifo, "--out", (dir / "out").string()});
     ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ASSERT_TRUE(test::await([&] { return test::in_system_call(pid, SYS_openat); }, "tubeswarm blocked opening the FIFO", 30, pid));
     kill(pid, signo);
     EXPECT_EQ(test::wait_exit(pid, 5.0), 128 + signo) << "-1: still blocked 5 s after the signal";
     EXPECT_FALSE(fs::exists(dir / "out"));
@@ -179,7 +182,8 @@ TEST(Interrupt, BenchStopsOnTheSignal) {
   for (const int signo : {SIGINT, SIGTERM}) {
     const pid_t pid = test::spawn_tubeswarm({"bench", test::source_path("scenes/wide_10k.yaml"), "--steps", "2000"});
     ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    // Loading wide_10k takes about 0.2 s of CPU here; 1 s is past it, into the steps (which print nothing).
+    ASSERT_TRUE(test::await([&] { return test::cpu_seconds(pid) >= 1.0; }, "bench's first second of CPU", 60, pid));
     kill(pid, signo);
     EXPECT_EQ(test::wait_exit(pid, 10.0), 128 + signo) << "-1: still running 10 s after the signal";
   }
@@ -194,7 +198,8 @@ TEST(Interrupt, StopsLongPlacementWhileLoading) {
       "robots:\n  placement:\n    - random: {count: 1000000}\n");
   const pid_t pid = test::spawn_tubeswarm({"run", scene, "--out", (dir / "out").string()});
   ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Reading the scene takes milliseconds of CPU; a second of it is the placement (tens of seconds in all).
+  ASSERT_TRUE(test::await([&] { return test::cpu_seconds(pid) >= 1.0; }, "a second of placing robots", 60, pid));
   kill(pid, SIGTERM);
   EXPECT_EQ(test::wait_exit(pid, 30.0), 128 + SIGTERM) << "-1: still loading 30 s after SIGTERM";
   EXPECT_FALSE(fs::exists(dir / "out"));

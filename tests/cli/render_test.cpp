@@ -5,6 +5,7 @@
 
 #include <spawn.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 
 #include <gtest/gtest.h>
@@ -132,9 +133,11 @@ TEST(RenderCommand, CtrlCFinishesTheVideoSoFarAndMarksTheSummaryIncomplete) {
   argv.push_back(nullptr);
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  for (int k = 0; k < 6000 && !fs::exists(out / "video.mp4.partial"); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // ffmpeg writes the file's header once it has the first frame: frames are being rendered.
+  ASSERT_TRUE(test::await([&] {
+    std::error_code ec;
+    return fs::file_size(out / "video.mp4.partial", ec) > 0 && !ec;
+  }, "ffmpeg writing video.mp4.partial", 60, pid));
   ::kill(pid, SIGINT);
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -310,12 +313,18 @@ TEST(BatchCommand, CtrlCStopsEveryRenderPrintsTheTableAndExits130) {
   ASSERT_NE(std::fgets(pid_text, sizeof pid_text, p), nullptr);
   ::pclose(p);
   const pid_t group = static_cast<pid_t>(std::stol(pid_text));
-  for (int k = 0; k < 6000 && !(fs::exists(out / "a" / "video.mp4.partial") && fs::exists(out / "b" / "video.mp4.partial")); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const auto writing = [&](const char* name) {
+    std::error_code ec;
+    return fs::file_size(out / name / "video.mp4.partial", ec) > 0 && !ec;
+  };
+  ASSERT_TRUE(test::await([&] { return writing("a") && writing("b"); }, "ffmpeg writing a's and b's videos", 60));
   ::kill(-group, SIGINT);
-  for (int k = 0; k < 6000 && !fs::exists(dir / "status"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // The shell writes the status line once batch has ended: the event is the whole line.
+  ASSERT_TRUE(test::await([&] {
+    std::ifstream in(dir / "status");
+    std::string line;
+    return std::getline(in, line) && !in.eof();
+  }, "the batch's exit status in " + (dir / "status").string(), 60));
   const std::string status = test::read_file(dir / "status"), log = test::read_file(dir / "log");
   EXPECT_EQ(status, "130\n") << log;
   EXPECT_NE(log.find("not started (stopped)"), std::string::npos) << log;
@@ -388,19 +397,18 @@ TEST(RenderCommand, AKilledRenderTakesFfmpegAlongAndTheNextRunClearsItsLeftovers
   const std::string o = out.string();
   const pid_t pid = test::spawn_tubeswarm({"render", scene, "--out", o, "--no-plots", "-q"});
   ASSERT_GT(pid, 0);
-  for (int k = 0; k < 6000 && !fs::exists(out / "video.mp4.partial"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(test::await([&] {
+    std::error_code ec;
+    return fs::file_size(out / "video.mp4.partial", ec) > 0 && !ec;
+  }, "ffmpeg writing video.mp4.partial", 60, pid));
   // ffmpeg is the child of tubeswarm.
-  std::ifstream kids("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
-  const std::string children((std::istreambuf_iterator<char>(kids)), std::istreambuf_iterator<char>());
-  ASSERT_FALSE(children.empty());
-  const pid_t ffmpeg = static_cast<pid_t>(std::stol(children));
+  const std::vector<pid_t> children = test::children(pid);
+  ASSERT_EQ(children.size(), 1u);
+  const pid_t ffmpeg = children[0];
   ::kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
-  bool gone = false;
-  for (int k = 0; k < 300 && !(gone = !test::process_alive(ffmpeg)); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  EXPECT_TRUE(gone) << "ffmpeg outlived tubeswarm's kill -9 by 3 s";
+  EXPECT_TRUE(test::await([&] { return !test::process_alive(ffmpeg); }, "ffmpeg ending after tubeswarm's kill -9", 3));
   EXPECT_TRUE(fs::exists(out / "video.mp4.partial"));
   const auto r = test::run_tubeswarm("run '" + short_scene(dir) + "' --out '" + o + "' -q");
   ASSERT_EQ(r.status, 0) << r.output;
@@ -449,8 +457,19 @@ TEST(BatchCommand, SigtermReachesEveryRenderEvenOneBlockedOnItsScene) {
   const fs::path out = dir / "out";
   const pid_t pid = test::spawn_tubeswarm({"batch", a, fifo, "--out", out.string(), "--jobs", "2", "--no-plots", "-q"});
   ASSERT_GT(pid, 0);
-  for (int k = 0; k < 6000 && !fs::exists(out / "a" / "video.mp4.partial"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // The second render is blocked opening its FIFO scene, and the first is rendering: both are under way.
+  const auto blocked_on_fifo = [&] {
+    for (pid_t child : test::children(pid)) {
+      std::ifstream in("/proc/" + std::to_string(child) + "/cmdline");
+      const std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (cmdline.find("blocked.yaml") != std::string::npos && test::in_system_call(child, SYS_openat)) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(test::await([&] {
+    std::error_code ec;
+    return fs::file_size(out / "a" / "video.mp4.partial", ec) > 0 && !ec && blocked_on_fifo();
+  }, "a's video under way and the other render blocked opening its FIFO", 60, pid));
   ::kill(pid, SIGTERM);
   ASSERT_EQ(test::wait_exit(pid, 30.0), 128 + SIGTERM) << "-1: batch still running 30 s after SIGTERM";
   const std::string csv = test::read_file(out / "batch.csv");

@@ -1,5 +1,7 @@
 // `tubeswarm sweep` with the local executor, as a user runs it; the Slurm executor's tests, which need the
 // test cluster, are in slurm_test.cpp.
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <set>
@@ -99,6 +101,74 @@ TEST(SweepCommand, ResumingKeepsDoneRunsAndRunsWhatChanged) {
   fs::remove_all(dir);
 }
 
+// A run is done only for the inputs it ran with: a changed `set:` reruns every run, though no id changes.
+TEST(SweepCommand, ResumingAfterTheSpecsSetChangedRunsEveryRunAgain) {
+  const auto dir = test::temp_dir("sweep_set");
+  const auto spec_with = [&](double duration) {
+    return test::write_file(dir / "spec.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+                                                   "\nset: {simulation.duration: " + std::to_string(duration) +
+                                                   "}\ngrid: {controller.k4: [0, 4]}\nrepetitions: 1\n");
+  };
+  ASSERT_EQ(run_tubeswarm(sweep(spec_with(0.5), dir / "out")).status, 0);
+  const auto again = run_tubeswarm(sweep(spec_with(0.25), dir / "out"));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("2 runs; 0 done before, 2 to run"), std::string::npos) << again.output;
+  for (const char* run : {"p000-r00", "p001-r00"})
+    EXPECT_EQ(nlohmann::json::parse(read_file(dir / "out/runs" / run / "summary.json"))["duration"], 0.25) << run;
+  fs::remove_all(dir);
+}
+
+// points.csv recomputed from the runs' own summary.json files: the mean, the sample standard deviation and
+// Student's t interval of a metric (t(0.975, 4) = 2.7764, from the published table), and P(contact) with
+// Wilson's interval (z = 1.96), on a sweep where some runs touch and some do not (no filter, weak u2).
+TEST(SweepCommand, ThePointsTableIsTheRunsOwnSummariesWithTheirIntervals) {
+  const auto dir = test::temp_dir("sweep_points");
+  const std::string spec = test::write_file(dir / "spec.yaml",
+      "scene: " + test::source_path("scenes/paper_narrow.yaml") + "\nset: {safety.filter: none, simulation.duration: 8}\n"
+      "grid: {controller.k2: [0.006, 1]}\nrepetitions: 5\n");
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "out", "-q")).status, 0);
+  const auto rows = test::csv_rows(read_file(dir / "out/points.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  const auto at = [&](size_t row, const std::string& name) {
+    const auto it = std::find(rows[0].begin(), rows[0].end(), name);
+    EXPECT_NE(it, rows[0].end()) << "no column " << name;
+    return it == rows[0].end() ? NAN : std::stod(rows[row][it - rows[0].begin()]);
+  };
+  const double t4 = 2.7764451051977987, z = 1.959963984540054;
+  long touching_points = 0, clean_points = 0;
+  for (size_t p = 1; p < rows.size(); ++p) {
+    std::vector<double> closest;
+    long touched = 0;
+    for (int r = 0; r < 5; ++r) {
+      const nlohmann::json s = nlohmann::json::parse(
+          read_file(dir / "out/runs" / (rows[p][0] + "-r0" + std::to_string(r)) / "summary.json"));
+      closest.push_back(s["min_robot_distance"]);
+      touched += s["contacts"]["robot_robot"].get<long>() + s["contacts"]["robot_wall"].get<long>() > 0;
+    }
+    double mean = 0, squares = 0;
+    for (double d : closest) mean += d / 5.0;
+    for (double d : closest) squares += (d - mean) * (d - mean);
+    const double sd = std::sqrt(squares / 4.0), half = t4 * sd / std::sqrt(5.0);
+    EXPECT_NEAR(at(p, "min_robot_distance_mean"), mean, 1e-12);
+    EXPECT_NEAR(at(p, "min_robot_distance_sd"), sd, 1e-12);
+    EXPECT_NEAR(at(p, "min_robot_distance_ci95_lo"), mean - half, 1e-9);
+    EXPECT_NEAR(at(p, "min_robot_distance_ci95_hi"), mean + half, 1e-9);
+    const double n = 5, k = static_cast<double>(touched), q = k / n;
+    const double centre = (q + z * z / (2 * n)) / (1 + z * z / n);
+    const double w = z * std::sqrt(q * (1 - q) / n + z * z / (4 * n * n)) / (1 + z * z / n);
+    EXPECT_EQ(at(p, "contact_runs"), k);
+    EXPECT_NEAR(at(p, "p_contact"), q, 1e-12);
+    EXPECT_NEAR(at(p, "p_contact_ci95_lo"), std::max(0.0, centre - w), 1e-9);
+    EXPECT_NEAR(at(p, "p_contact_ci95_hi"), std::min(1.0, centre + w), 1e-9);
+    touching_points += touched > 0 && touched < 5;
+    clean_points += touched == 0;
+  }
+  // The sweep is the one meant: a point whose runs differ in touching, and one that touches nothing.
+  EXPECT_EQ(touching_points, 1);
+  EXPECT_EQ(clean_points, 1);
+  fs::remove_all(dir);
+}
+
 TEST(SweepCommand, AFailedRunIsShownRetriedAndLosesNoOther) {
   const auto dir = test::temp_dir("sweep_fail");
   // Each value is valid with the other axis's first value; one combination (r_a below r_s) is not.
@@ -129,7 +199,7 @@ TEST(SweepCommand, CtrlCStopsCleanlyAndTheSameCommandFinishesTheSweep) {
       "\nset: {simulation.duration: 10}\ngrid: {controller.k4: [2, 4]}\nrepetitions: 8\n");
   const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--jobs", "1", "-q"});
   ASSERT_GT(pid, 0);
-  for (int k = 0; k < 3000 && !fs::exists(dir / "out/status/p000-r02.json"); ++k) ::usleep(10'000);
+  ASSERT_TRUE(test::await([&] { return fs::exists(dir / "out/status/p000-r02.json"); }, "the third run's status", 60, pid));
   ::kill(pid, SIGINT);
   EXPECT_EQ(test::wait_exit(pid, 30), 128 + SIGINT);
   const nlohmann::json m = nlohmann::json::parse(read_file(dir / "out/sweep.json"));
@@ -158,12 +228,10 @@ TEST(SweepCommand, AfterKillNineNoRunIsLeftWritingAndOneResumeFinishes) {
   const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--jobs", "2", "-q"});
   ASSERT_GT(pid, 0);
   const auto writing = [&] { return output_folder_holder((dir / "out/runs/p000-r00").string()).has_value(); };
-  for (int k = 0; k < 3000 && !writing(); ++k) ::usleep(10'000);
-  ASSERT_TRUE(writing());
+  ASSERT_TRUE(test::await(writing, "a run of the sweep holding p000-r00", 30, pid));
   ::kill(pid, SIGKILL);
   EXPECT_EQ(test::wait_exit(pid, 10), 128 + SIGKILL);
-  for (int k = 0; k < 500 && writing(); ++k) ::usleep(10'000);
-  EXPECT_FALSE(writing()) << "a run of the killed sweep still writes";
+  EXPECT_TRUE(test::await([&] { return !writing(); }, "the killed sweep's run letting p000-r00 go", 5));
   const auto again = run_tubeswarm(sweep(spec, dir / "out"));
   EXPECT_EQ(again.status, 0) << again.output;
   EXPECT_NE(again.output.find("4 of 4 runs done"), std::string::npos) << again.output;
@@ -181,8 +249,7 @@ TEST(SweepCommand, AResumeStopsARunLeftWritingAndRunsTheJob) {
   const std::string slow = test::write_file(dir / "slow.yaml", scene);
   const pid_t orphan = test::spawn_tubeswarm({"run", slow, "--out", (dir / "out/runs/p000-r00").string(), "-q"});
   const auto writing = [&] { return output_folder_holder((dir / "out/runs/p000-r00").string()).has_value(); };
-  for (int k = 0; k < 3000 && !writing(); ++k) ::usleep(10'000);
-  ASSERT_TRUE(writing());
+  ASSERT_TRUE(test::await(writing, "the hand-started run holding p000-r00", 30, orphan));
   const auto r = run_tubeswarm(sweep(test::small_spec(dir, 0.6), dir / "out"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("stopping run p000-r00 (pid " + std::to_string(orphan) + ")"), std::string::npos) << r.output;
@@ -296,9 +363,22 @@ TEST(SweepCommand, RenderWorstRendersEachPointsWorstRun) {
       "grid: {controller.k4: [0, 4]}\nrepetitions: 2\n");
   const auto r = run_tubeswarm(sweep(spec, dir / "out", "--render worst"));
   ASSERT_EQ(r.status, 0) << r.output;
-  size_t videos = 0;
-  for (const auto& e : fs::directory_iterator(dir / "out/renders")) videos += fs::exists(e.path() / "video.mp4");
-  EXPECT_EQ(videos, 2u);
+  // The worst run of a point, from the runs' own summaries: fewest exits, then the closest approach.
+  std::set<std::string> worst;
+  for (const std::string& point : {"p000", "p001"}) {
+    std::string id;
+    double exits = 0, closest = 0;
+    for (const std::string& r : {"-r00", "-r01"}) {
+      const nlohmann::json s = nlohmann::json::parse(read_file(dir / "out/runs" / (point + r) / "summary.json"));
+      const double e = s["exited"], d = s["min_robot_distance"];
+      if (id.empty() || e < exits || (e == exits && d < closest)) id = point + r, exits = e, closest = d;
+    }
+    worst.insert(id);
+  }
+  std::set<std::string> rendered;
+  for (const auto& e : fs::directory_iterator(dir / "out/renders"))
+    if (fs::exists(e.path() / "video.mp4")) rendered.insert(e.path().filename().string());
+  EXPECT_EQ(rendered, worst);
   const nlohmann::json m = nlohmann::json::parse(read_file(dir / "out/sweep.json"));
   EXPECT_EQ(m["renders"].size(), 2u);
   fs::remove_all(dir);

@@ -71,6 +71,19 @@ TEST(Consensus, ASplitSwarmForgetsTheOtherPartAfterTheLifetime) {
   EXPECT_EQ(connected_components(4, line.active, links), 2);
 }
 
+// The lifetime to the step: the last report robot 0 heard of robot 1 was measured at step 9, so with a
+// lifetime of 5 steps it is believed through step 14 (14 - 9 = 5) and forgotten at step 15.
+TEST(Consensus, AReportIsBelievedForExactlyItsLifetimeAndForgottenTheStepAfter) {
+  Line line(2, 1.0);
+  ReportConsensus c(2, {.comm_radius = 1.5, .hop_steps = 0, .lifetime_steps = 5});
+  for (long step = 0; step < 10; ++step) exchange(c, step, line);
+  line.pos(0, 1) += 10.0;  // out of reach from step 10 on
+  for (long step = 10; step <= 16; ++step) {
+    exchange(c, step, line);
+    EXPECT_EQ(heard_by(c, 0, step), step <= 14 ? 2u : 1u) << "step " << step;
+  }
+}
+
 TEST(Consensus, ARobotThatLeavesSaysSoAndIsNoLongerCounted) {
   Line line(3, 1.0);
   ReportConsensus c(3, {.comm_radius = 1.5, .hop_steps = 0, .lifetime_steps = 1000});

@@ -12,6 +12,7 @@
 #include "observers.hpp"
 #include "run/csv_tables.hpp"
 #include "run/run.hpp"
+#include "scripted.hpp"
 #include "test_support.hpp"
 
 namespace tubeswarm {
@@ -100,6 +101,62 @@ TEST(Perturbations, GaussianDrawsHaveMeanZeroAndUnitVarianceAndChanceItsProbabil
   EXPECT_NEAR(sum / (2 * n), 0.0, 0.01);
   EXPECT_NEAR(squares / (2 * n), 1.0, 0.02);
   EXPECT_NEAR(static_cast<double>(hits) / n, 0.3, 0.01);
+}
+
+// One robot on a long straight tube driven by a script, with `robots_extra` in its robots block.
+Scene lone_robot(const std::string& robots_extra) {
+  std::string y = test::straight_tube_yaml(200, 3, "    - positions: [[2, 0]]\n");
+  y.replace(y.find("robots:\n"), 8, "robots:\n" + robots_extra);
+  return test::scene_from(y);
+}
+
+// A lost command repeats the one the robot executed the step before (zero before its first), with the
+// dropout's probability: over 4000 steps, within 4.5 binomial standard deviations of 0.3 x 4000.
+TEST(Perturbations, ADroppedCommandRepeatsTheLastExecutedOneAtTheDropoutsRate) {
+  const Scene scene = lone_robot("  dropout: 0.3\n");
+  State s = initial_state(scene);
+  Vec2 executed = Vec2::Zero();
+  const int steps = 4000;
+  int kept = 0;
+  for (int k = 0; k < steps; ++k) {
+    const Vec2 command(0.5 + 0.001 * (k % 97), 0.0);  // a different command every step
+    test::scripted_step(scene, s, [&](State& st) { st.vel.col(0) = command; });
+    const Vec2 now = s.vel.col(0);
+    if (now != command) {
+      ++kept;
+      EXPECT_EQ(now, executed) << "step " << k << ": a lost command is the last executed one";
+    }
+    EXPECT_EQ(Vec2(s.body_velocity.col(0)), now) << "step " << k << ": the body moves at what it executes";
+    executed = now;
+  }
+  const double sd = std::sqrt(steps * 0.3 * 0.7);
+  EXPECT_NEAR(kept, 0.3 * steps, 4.5 * sd);
+}
+
+// Velocity noise is what the body executes minus the command, N(0, sigma^2) on each component; position noise
+// is what the controller sees minus where the robot is. Their measured spread, over 8000 draws each, within
+// 10 % of sigma (the sample standard deviation's own spread is 0.8 % here).
+TEST(Perturbations, TheNoisesMeasuredSpreadIsItsSigma) {
+  const double sigma_v = 0.05, sigma_p = 0.02;
+  const Scene scene = lone_robot("  noise: {velocity: 0.05, position: 0.02}\n");
+  State s = initial_state(scene);
+  double sum_v = 0, squares_v = 0, sum_p = 0, squares_p = 0;
+  const int steps = 4000;
+  for (int k = 0; k < steps; ++k) {
+    test::scripted_step(scene, s, [&](State& st) { st.vel.col(0) = Vec2(0.5, 0.0); });
+    const Vec2 dv = Vec2(s.body_velocity.col(0)) - Vec2(0.5, 0.0);
+    sum_v += dv.x() + dv.y();
+    squares_v += dv.squaredNorm();
+    s.perturbation.sense(scene.robots, s.pos, s.active);
+    const Vec2 dp = Vec2(s.perturbation.seen.col(0)) - Vec2(s.pos.col(0));
+    sum_p += dp.x() + dp.y();
+    squares_p += dp.squaredNorm();
+  }
+  const double n = 2.0 * steps;
+  EXPECT_NEAR(sum_v / n, 0.0, 5.0 * sigma_v / std::sqrt(n));
+  EXPECT_NEAR(std::sqrt(squares_v / n), sigma_v, 0.1 * sigma_v);
+  EXPECT_NEAR(sum_p / n, 0.0, 5.0 * sigma_p / std::sqrt(n));
+  EXPECT_NEAR(std::sqrt(squares_p / n), sigma_p, 0.1 * sigma_p);
 }
 
 std::string refusal(const std::string& field) {

@@ -65,6 +65,31 @@ TEST(Unicycle, ScalingTheWheelsKeepsTheTurnRatioAndClippingDoesNot) {
   EXPECT_LE(std::max(std::abs(c.left), std::abs(c.right)), r.max_wheel_speed + 1e-9);
 }
 
+// The speed and turn limits by themselves (wheels far from theirs): the GRITSbot's 0.2 m/s and 3.64 rad/s,
+// forwards, backwards and both turns, while a command within them passes as it is.
+TEST(Unicycle, ItsSpeedAndTurnRateStopAtTheirLimits) {
+  RobotParams r = unicycle();
+  r.max_wheel_speed = 1e6;  // only max_speed and max_turn_rate limit here
+  const BodyState ahead{0.0, Vec2::Zero()};
+  for (double sign : {1.0, -1.0}) {
+    bool limited = false;
+    // Along the heading at 1 m/s: the centre goes at 0.2 m/s and does not turn.
+    const BodyMotion fast = body_motion(r, {Vec2(sign * 1.0, 0.0)}, ahead, 0.033, &limited);
+    EXPECT_DOUBLE_EQ(fast.velocity.x(), sign * r.max_speed);
+    EXPECT_EQ(fast.velocity.y(), 0.0);
+    EXPECT_EQ(fast.turn_rate, 0.0);
+    EXPECT_FALSE(limited) << "no wheel limit acts";
+    // Sideways at 1 m/s: omega = u_y / d = 20 rad/s wanted, 3.64 given, and the centre does not move.
+    const BodyMotion turn = body_motion(r, {Vec2(0.0, sign * 1.0)}, ahead, 0.033);
+    EXPECT_DOUBLE_EQ(turn.turn_rate, sign * r.max_turn_rate);
+    EXPECT_EQ(turn.velocity.norm(), 0.0);
+  }
+  // Within both: v = 0.15 m/s and omega = 0.1 / 0.05 = 2 rad/s, as commanded.
+  const BodyMotion within = body_motion(r, {Vec2(0.15, 0.1)}, ahead, 0.033);
+  EXPECT_DOUBLE_EQ(within.velocity.x(), 0.15);
+  EXPECT_DOUBLE_EQ(within.turn_rate, 2.0);
+}
+
 TEST(Unicycle, WheelsAndBodyVelocityConvertBothWays) {
   const RobotParams r = unicycle();
   const Wheels w = wheel_speeds(r, 0.1, 1.5);

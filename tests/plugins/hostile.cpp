@@ -1,7 +1,8 @@
 // A test plugin that misbehaves on purpose, chosen by controller.params.mode: 1 throws a std::exception
 // at step 5, 2 throws an int there, 3 never returns from step 5, 4 commands 1000 x v_max every step.
 // Loading it touches the file named by TUBESWARM_TEST_PLUGIN_MARKER (if set): a test sees whether the
-// library was loaded, that is whether its code ran.
+// library was loaded, that is whether its code ran. Mode 3 touches TUBESWARM_TEST_PLUGIN_STUCK (if set) as it
+// begins the step it never ends.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,6 +29,9 @@ class Hostile final : public Controller {
     if (in.step >= 5 && mode_ == 1) throw std::runtime_error("hostile plugin: mode 1");
     if (in.step >= 5 && mode_ == 2) throw 42;
     volatile bool stuck = in.step >= 5 && mode_ == 3;  // volatile: the loop must not be optimised away
+    if (stuck)  // the event a test waits on: the step that never returns has begun
+      if (const char* path = std::getenv("TUBESWARM_TEST_PLUGIN_STUCK"))
+        if (FILE* f = std::fopen(path, "w")) std::fclose(f);
     while (stuck) {
     }
     const double scale = mode_ == 4 ? 1000.0 : 1.0;

@@ -132,6 +132,42 @@ inline bool process_alive(pid_t pid) {
   return !stat.empty() && stat.find(") Z") == std::string::npos;
 }
 
+// The CPU time process `pid` has used so far, from /proc/PID/stat (utime + stime): an event a test can wait
+// on when the work it means to interrupt prints nothing (a placement of a million robots, bench's steps).
+inline double cpu_seconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t close = stat.rfind(')');
+  if (close == std::string::npos) return 0.0;
+  std::istringstream fields(stat.substr(close + 2));
+  std::string field;
+  unsigned long long utime = 0, stime = 0;
+  for (int k = 3; k <= 15 && fields >> field; ++k) {  // fields 14 and 15 (1-based), after state (3)
+    if (k == 14) utime = std::stoull(field);
+    if (k == 15) stime = std::stoull(field);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+// The children of process `pid` (every thread's), from /proc.
+inline std::vector<pid_t> children(pid_t pid) {
+  std::vector<pid_t> out;
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
+    std::ifstream in(task.path() / "children");
+    for (long child; in >> child;) out.push_back(static_cast<pid_t>(child));
+  }
+  return out;
+}
+
+// Whether process `pid` is blocked in system call `number` now (/proc/PID/syscall's first field), e.g.
+// SYS_openat for an open() of a FIFO that no writer opens.
+inline bool in_system_call(pid_t pid, long number) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/syscall");
+  long current = -2;
+  return in >> current && current == number;
+}
+
 // Waits for an event the test can see (a file, its content, a process state): `happened` is checked until it
 // holds or `seconds` pass. The test goes on only on the event; the result says which event did not come, and
 // `watched` (a pid, if given) ending first fails it at once with its exit status, instead of at the deadline.

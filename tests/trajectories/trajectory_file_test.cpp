@@ -63,6 +63,34 @@ TEST(TrajectoryFile, HoldsEveryRobotAtEveryOutputStepAsMetricsCsvDoes) {
   fs::remove_all(dir);
 }
 
+// The velocities by value: with a row every step, each robot in the tube at both ends of a step moved by
+// dt x the velocity the file gives for that step (single integrators, no noise; Box2D keeps positions in
+// floats, so to 1e-5 m), and never faster than v_max.
+constexpr const char* kVelocities = R"PY(
+import sys
+import h5py, numpy as np
+with h5py.File(sys.argv[1] + "/trajectories.h5") as f:
+    t, pos, vel, in_tube = f["t"][:], f["positions"][:], f["velocities"][:], f["in_tube"][:].astype(bool)
+both = in_tube[1:] & in_tube[:-1]
+dt = np.diff(t)[:, None, None]
+moved = (pos[1:] - pos[:-1]) - dt * vel[1:]
+assert both.sum() > 1000, both.sum()
+assert np.abs(moved[both]).max() < 1e-5, np.abs(moved[both]).max()
+assert np.linalg.norm(vel[1:][both], axis=1).max() <= 3.0 + 1e-12
+assert np.linalg.norm(vel[1:][both], axis=1).max() > 1.0, "the robots move"
+print("ok")
+)PY";
+
+TEST(TrajectoryFile, EachStepMovesARobotByDtTimesItsVelocity) {
+  const fs::path dir = test::temp_dir("trajectory_velocities");
+  const auto r = test::run_tubeswarm("run " + test::source_path("scenes/paper_narrow.yaml") + " -q --duration 5 --out '" +
+                                     (dir / "run").string() + "' --set output.trajectories=true --set output.every=1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string script = test::write_file(dir / "velocities.py", kVelocities);
+  EXPECT_EQ(test::run_shell("/usr/bin/python3 '" + script + "' '" + (dir / "run").string() + "' 2>&1").output, "ok\n");
+  fs::remove_all(dir);
+}
+
 TEST(TrajectoryFile, IsWrittenOnlyWhenAskedFor) {
   const fs::path dir = test::temp_dir("no_trajectories");
   const auto r = test::run_tubeswarm("run " + test::source_path("scenes/paper_narrow.yaml") + " -q --duration 1 --out '" +

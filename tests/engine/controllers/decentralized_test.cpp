@@ -137,6 +137,30 @@ TEST(Decentralized, TwoGroupsOutOfReachEachCountOnlyThemselves) {
   EXPECT_GT(row.rho_hat_error_max, 0.0);  // N_i < N: each group's rho_hat_i is too high
 }
 
+// The two radii act apart: sensing_radius chooses whose kernels robot i sums, comm_radius whose reports it
+// holds (and so N_i). Three robots 2 m apart, h = 1: robot 0's rho_hat_i, worked by hand from model.md
+// section 4 with its own N_i, rho_hat_i = (N / N_i) x 1/(2 pi N h^2) x the sum over the robots it senses.
+TEST(Decentralized, SensingRadiusChoosesTheKernelsAndCommRadiusTheCount) {
+  const double k0 = 1.0, k2 = std::exp(-2.0), k4 = std::exp(-8.0);  // exp(-d^2 / 2h^2) at d = 0, 2, 4
+  const double kernel = 1.0 / (2.0 * M_PI * 3.0);                     // 1/(2 pi N h^2), N = 3
+  struct Case {
+    double sensing, comm, n_i, rho_0;
+  };
+  for (const Case& c : {Case{2.5, 10, 3, kernel * (k0 + k2)},           // senses robot 1, hears both
+                        Case{10, 10, 3, kernel * (k0 + k2 + k4)},       // senses both, hears both
+                        Case{10, 1.5, 1, 3.0 * kernel * (k0 + k2 + k4)},  // senses both, hears none
+                        Case{2.5, 1.5, 1, 3.0 * kernel * (k0 + k2)}}) {
+    const Scene scene = test::scene_from(test::straight_tube_yaml(
+        60, 3, "    - positions: [[10, 0], [12, 0], [14, 0]]\n",
+        "controller: {type: decentralized, k1: 0.2, h: 1, hop_steps: 0, sensing_radius: " + std::to_string(c.sensing) +
+            ", comm_radius: " + std::to_string(c.comm) + "}\nsimulation: {duration: 1}\n"));
+    State s = initial_state(scene);
+    step(scene, s);
+    EXPECT_EQ(s.estimate[0].n, c.n_i) << "sensing " << c.sensing << ", comm " << c.comm;
+    EXPECT_NEAR(s.estimate[0].rho_hat, c.rho_0, 1e-12) << "sensing " << c.sensing << ", comm " << c.comm;
+  }
+}
+
 TEST(Decentralized, WithRadiiThatCoverTheSwarmTheEstimateColumnsAreZero) {
   std::vector<std::string> now = kCoverAll;
   now.push_back("controller.hop_steps=0");

@@ -2,6 +2,7 @@
 // a plugin that copies the baseline giving the baseline's run bit for bit, and every way a library can fail
 // to be a controller named at the scene's field with exit status 2.
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <csignal>
 #include <string>
@@ -127,6 +128,62 @@ TEST(Plugin, ThePluginsOwnRefusalOfItsParametersIsShownAtTheParameters) {
   expect_refused(sets, "controller.params", "unknown parameter controller.params.v_lmit");
 }
 
+// What a plugin is given is the scene's: every constant of ControllerConfig as config_echo reads it, with
+// the gains, bandwidth, step and seed set to values no default has, and the paper's 25 robots.
+TEST(Plugin, ThePluginReadsTheScenesGainsBandwidthStepSeedAndRobotCount) {
+  std::vector<std::string> sets = plugin_overrides(TEST_PLUGIN_config_echo);
+  for (const char* s : {"controller.k1=1.25", "controller.k2=0.75", "controller.k3=1.5", "controller.k4=2.5",
+                        "controller.h=1.75", "simulation.dt=0.005", "simulation.seed=12345"})
+    sets.push_back(s);
+  const Scene scene = load_scene(paper(), set_overrides({"simulation.dt=0.005"}));
+  char length[64];
+  std::snprintf(length, sizeof length, "L=%.17g", scene.tube.length());
+  expect_refused(sets, "controller.plugin",  // the field that named the library, with no params given
+                 "config_echo refused the scene: k1=1.25 k2=0.75 k3=1.5 k4=2.5 h=1.75 v_max=3 eps_s=9.9999999999999995e-07 "
+                 "r_s=0.5 r_a=0.69999999999999996 " + std::string(length) + " closed=0 dt=0.0050000000000000001 "
+                 "seed=12345 robots=25 params=0");
+}
+
+// create() returning no controller, with or without a reason, or throwing anything, is the plugin refusing
+// the scene: exit 2 at controller.params with what it said, never a crash or a run without a controller.
+TEST(Plugin, ACreateThatReturnsNothingOrThrowsIsARefusalWithItsReason) {
+  const auto answered = [](int answer) {
+    std::vector<std::string> sets = plugin_overrides(TEST_PLUGIN_config_echo);
+    sets.push_back("controller.params={answer: " + std::to_string(answer) + "}");
+    return sets;
+  };
+  expect_refused(answered(1), "controller.params", "config_echo refused the scene: (it gave no reason)");
+  expect_refused(answered(2), "controller.params",
+                 "config_echo threw while creating its controller: config_echo: create was told to throw");
+  expect_refused(answered(3), "controller.params", "config_echo threw while creating its controller (something that is not a std::exception)");
+  // And the same library, told to create, runs.
+  const fs::path dir = test::temp_dir("plugin_create");
+  std::string args = "run " + paper() + " --duration 0.1 -q --out " + (dir / "out").string();
+  for (const std::string& s : answered(4)) args += " --set '" + s + "'";
+  const test::CommandResult r = test::run_tubeswarm(args);
+  EXPECT_EQ(r.status, 0) << r.output;
+  fs::remove_all(dir);
+}
+
+// A relative controller.plugin is found beside the scene, from whatever folder tubeswarm is started in, and
+// not in the folder it is started in.
+TEST(Plugin, ARelativePluginPathIsTheScenesFolders) {
+  const fs::path dir = test::temp_dir("plugin_relative");
+  fs::create_directories(dir / "scenes/lib");
+  fs::create_directories(dir / "elsewhere/lib");
+  fs::copy_file(TEST_PLUGIN_copy_baseline, dir / "scenes/lib/controller.so");
+  fs::copy_file(TEST_PLUGIN_copy_baseline, dir / "elsewhere/lib/other.so");
+  const std::string scene = test::read_file(paper());
+  test::write_file(dir / "scenes/s.yaml", scene);
+  const std::string run = " --duration 0.1 -q --out ../out --set controller.type=plugin --set controller.plugin=";
+  const auto beside = test::run_tubeswarm_in((dir / "elsewhere").string(), "run ../scenes/s.yaml" + run + "lib/controller.so");
+  EXPECT_EQ(beside.status, 0) << beside.output;
+  const auto here = test::run_tubeswarm_in((dir / "elsewhere").string(), "run ../scenes/s.yaml" + run + "lib/other.so");
+  EXPECT_EQ(here.status, 2) << here.output;
+  EXPECT_NE(here.output.find("no such file: ../scenes/lib/other.so"), std::string::npos) << here.output;
+  fs::remove_all(dir);
+}
+
 TEST(Plugin, PluginFieldsUnderAnotherControllerAreRefused) {
   expect_refused({"controller.plugin=" + std::string(EXAMPLE_PLUGIN)}, "controller.plugin",
                  "is read only by controller.type: plugin");
@@ -185,11 +242,13 @@ TEST(PluginTrust, APluginThatThrowsAnythingIsARuntimeFaultThatKeepsTheStepsBefor
 // exits 128 + 15, publishing nothing; the next command in the folder clears the temporaries it left.
 TEST(PluginTrust, APluginThatNeverReturnsStillStopsOnSigtermWithinTheStatedTime) {
   const fs::path dir = test::temp_dir("plugin_stuck");
+  ::setenv("TUBESWARM_TEST_PLUGIN_STUCK", (dir / "stuck").c_str(), 1);  // inherited by the process started here
   const pid_t pid = test::spawn_tubeswarm({"run", paper(), "--out", (dir / "out").string(), "-q", "--set",
                                            "controller.type=plugin", "--set", std::string("controller.plugin=") + TEST_PLUGIN_hostile,
                                            "--set", "controller.params={mode: 3}"});
+  ::unsetenv("TUBESWARM_TEST_PLUGIN_STUCK");
   ASSERT_GT(pid, 0);
-  ::sleep(2);  // loading, then stuck at step 5
+  ASSERT_TRUE(test::await([&] { return fs::exists(dir / "stuck"); }, "the plugin's step 5, which never returns", 30, pid));
   const auto asked = std::chrono::steady_clock::now();
   ::kill(pid, SIGTERM);
   EXPECT_EQ(test::wait_exit(pid, kStuckStepSeconds + 10), 128 + SIGTERM);
