@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Mutation check of the test suite: applies each small source mutation of tools/mutants.tsv, one at a time,
-# to a scratch copy of the checkout, rebuilds it incrementally, runs the whole suite (ctest, stopping at the
-# first failure) and prints whether the mutant was killed (some test failed) or survived (every test passed).
+# to a scratch copy of the checkout, rebuilds it incrementally, and runs the tests: first those the list names
+# as the mutant's guard (its sixth column, a ctest -R pattern), then, if they all pass, the whole suite
+# (stopping at the first failure). It prints whether the mutant was killed (some test failed) or survived
+# (every test of the suite passed): a survivor has always run the whole suite.
 # A mutation whose text is not found once, exactly, in its file is reported as "stale" (the source moved on).
-# Not part of CI: about a minute per mutant on 2 cores. docs/testing.md records the last run.
+# Not part of CI: about half a minute per mutant on 2 cores, the scratch build from nothing ten minutes more.
+# docs/testing.md records the last run. The mutations are applied by /usr/bin/python3 (the standard library only).
 # Usage: tools/mutants.sh [NAME ...]    (default: every mutation in the list)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,12 +27,12 @@ wanted=" $* "
 killed=0 survived=0 stale=0
 results=()
 # The list on its own descriptor: cmake and ctest inside the loop must not eat it from stdin.
-while IFS=$'\t' read -r name file from to why <&3; do
+while IFS=$'\t' read -r name file from to why guard <&3; do
   [ -z "$name" ] || [ "${name:0:1}" = "#" ] && continue
   [ $# -gt 0 ] && [[ "$wanted" != *" $name "* ]] && continue
   target="$scratch/src/$file"
   cp "$target" "$target.orig"
-  if ! python3 - "$target" "$from" "$to" <<'PY'
+  if ! /usr/bin/python3 - "$target" "$from" "$to" <<'PY'
 import sys
 path, old, new = sys.argv[1], sys.argv[2].encode().decode("unicode_escape"), sys.argv[3].encode().decode("unicode_escape")
 new = "" if new == "-" else new  # a tab-separated field cannot be empty: read would merge the tabs
@@ -44,7 +47,8 @@ PY
   elif ! cmake --build "$scratch/build" -j "$(nproc)" >/dev/null 2>&1; then
     verdict="killed (does not compile)"
     killed=$((killed + 1))
-  elif ctest --test-dir "$scratch/build" -j "$(nproc)" --stop-on-failure >"$scratch/$name.log" 2>&1; then
+  elif { [ -z "$guard" ] || ctest --test-dir "$scratch/build" -j "$(nproc)" -R "$guard" >"$scratch/$name.log" 2>&1; } &&
+       ctest --test-dir "$scratch/build" -j "$(nproc)" --stop-on-failure >"$scratch/$name.log" 2>&1; then
     verdict=SURVIVED
     survived=$((survived + 1))
   else

@@ -113,11 +113,12 @@ TEST_P(EveryStopSignal, StopsTheRunCleanlyAndNamesTheSignal) {
   fs::remove_all(dir);
 }
 
+// The signals whose default action ends a process (signal(7): "Term" and "Core") that a user, a terminal, a
+// scheduler or a limit sends, written here from the manual rather than read from kStopSignals, so that a
+// signal dropped from the code's list fails its test. SIGINT and SIGTERM have tests of their own above;
+// SIGPIPE and SIGXFSZ are failed writes (WriteSignals); the faults (SIGSEGV, ...) are not stops.
 std::vector<int> other_stop_signals() {
-  std::vector<int> out;
-  for (int s : kStopSignals)
-    if (s != SIGINT && s != SIGTERM) out.push_back(s);
-  return out;
+  return {SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGPWR, SIGIO, SIGSTKFLT};
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, EveryStopSignal, ::testing::ValuesIn(other_stop_signals()),
