@@ -179,10 +179,17 @@ target_link_libraries(tubeswarm PRIVATE tubeswarm_core tubeswarm_sweep CLI11::CL
 add_dependencies(tubeswarm tubeswarm_render tubeswarm_trajectories)  # not linked: loaded from beside the executable
 target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            TUBESWARM_VERSION="${PROJECT_VERSION}")
-# The plotting scripts beside the executable, so they are found wherever the executable is run from.
-add_custom_command(TARGET tubeswarm POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/tools/plots.py $<TARGET_FILE_DIR:tubeswarm>/plots.py
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/tools/sweep_plots.py $<TARGET_FILE_DIR:tubeswarm>/sweep_plots.py)
+# The plotting scripts beside the executable, so they are found wherever the executable is run from; copied
+# whenever a script changes (a POST_BUILD step would copy only when the executable relinks).
+set(plot_scripts)
+foreach(script plots.py sweep_plots.py)
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/${script}
+    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/${script} ${CMAKE_BINARY_DIR}/${script}
+    DEPENDS ${PROJECT_SOURCE_DIR}/tools/${script})
+  list(APPEND plot_scripts ${CMAKE_BINARY_DIR}/${script})
+endforeach()
+add_custom_target(tubeswarm_plot_scripts ALL DEPENDS ${plot_scripts})
+add_dependencies(tubeswarm tubeswarm_plot_scripts)
 target_compile_options(tubeswarm PRIVATE -Wall -Wextra -Wpedantic)
 
 if(TUBESWARM_FUZZ)

@@ -7,7 +7,9 @@ Reads SWEEP_DIR/sweep.json (the swept parameters) and SWEEP_DIR/points.csv, and 
 points.csv and each swept parameter, SWEEP_DIR/plots/<metric>_vs_<parameter>.png: the metric's mean against
 the parameter with its 95 % interval as a band, one line per combination of the other parameters' values
 (grid sweeps), or points with interval bars (random points, where the other fields keep the scene's values).
-The probability of any contact is plotted the same way, with its Wilson interval.
+The probability of any contact is plotted the same way, with its Wilson interval. Each PNG carries the numbers
+it draws as JSON in its "Description" text chunk ({"x": parameter, "metric": ..., "lines": [{"name", "x",
+"mean", "lo", "hi"}]}, NaN as null), so that a script, or a test, reads what the picture shows.
 Exit status 2 with a message if the files are missing or malformed, 3 if matplotlib is not installed.
 """
 import csv
@@ -89,6 +91,7 @@ def main():
         for metric, label in METRICS:
             mean_c, lo_c, hi_c = columns(metric)
             fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
+            drawn = []
             for k, (key, group) in enumerate(sorted(groups.items())[:MAX_LINES] if not random_points else [((), [r for g in groups.values() for r in g])]):
                 group = sorted(group, key=lambda r: number(r[x]))
                 xs = [number(r[x]) for r in group]
@@ -97,6 +100,7 @@ def main():
                 his = [number(r[hi_c]) for r in group]
                 colour = COLOURS[k % len(COLOURS)]
                 name = ", ".join(f"{o} = {v if v else '(scene)'}" for o, v in zip(others, key)) or None
+                drawn.append({"name": name, "x": xs, "mean": ms, "lo": los, "hi": his})
                 if random_points:
                     err = [[m - lo if not math.isnan(lo) else 0 for m, lo in zip(ms, los)],
                            [hi - m if not math.isnan(hi) else 0 for m, hi in zip(ms, his)]]
@@ -114,7 +118,8 @@ def main():
             if len(groups) > 1 and not random_points:
                 ax.legend(fontsize=7)
             fig.tight_layout()
-            fig.savefig(os.path.join(plots, f"{metric}_vs_{x.replace('.', '_')}.png"))
+            numbers = json.dumps({"x": x, "metric": metric, "lines": drawn}).replace("NaN", "null")
+            fig.savefig(os.path.join(plots, f"{metric}_vs_{x.replace('.', '_')}.png"), metadata={"Description": numbers})
             plt.close(fig)
 
 

@@ -9,7 +9,7 @@ ctest --test-dir build --output-on-failure -j "$(nproc)"
 
 echo "== the same tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/, clang)"
 # clang, -O1 and no NDEBUG: clang compiles instrumented code about twice as fast as g++ (the whole tree in
-# 2.6 minutes here; render_cli_test.cpp alone 14 s against 24 s), a second compiler checks the code, and the
+# 2.6 minutes here; cli/render_test.cpp alone 14 s against 24 s), a second compiler checks the code, and the
 # assertions are checked too.
 if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang' build-asan/CMakeCache.txt; then
   rm -rf build-asan  # configured with another compiler by an older version of this script

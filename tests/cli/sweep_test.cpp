@@ -1,10 +1,11 @@
 // `tubeswarm sweep` with the local executor, as a user runs it; the Slurm executor's tests, which need the
-// test cluster, are in slurm_test.cpp.
+// test cluster, are in sweep/slurm_executor_test.cpp.
 #include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <set>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -166,6 +167,28 @@ TEST(SweepCommand, ThePointsTableIsTheRunsOwnSummariesWithTheirIntervals) {
   // The sweep is the one meant: a point whose runs differ in touching, and one that touches nothing.
   EXPECT_EQ(touching_points, 1);
   EXPECT_EQ(clean_points, 1);
+  // The plots draw these numbers: each PNG's Description holds what it drew (tools/sweep_plots.py), and the
+  // picture has pixels of the line's colour (#d1495b).
+  for (const auto& [metric, mean, lo, hi] :
+       {std::tuple{"p_contact", "p_contact", "p_contact_ci95_lo", "p_contact_ci95_hi"},
+        std::tuple{"min_robot_distance", "min_robot_distance_mean", "min_robot_distance_ci95_lo", "min_robot_distance_ci95_hi"}}) {
+    const fs::path png = dir / "out/plots" / (std::string(metric) + "_vs_controller_k2.png");
+    const auto read = test::run_shell("/usr/bin/python3 -c \"import sys; from PIL import Image; im = Image.open(sys.argv[1]).convert('RGB'); "
+                                      "print(sum(1 for p in im.getdata() if p == (0xd1, 0x49, 0x5b))); print(Image.open(sys.argv[1]).text['Description'])\" '" +
+                                      png.string() + "' 2>&1");
+    ASSERT_EQ(read.status, 0) << read.output;
+    const size_t newline = read.output.find('\n');
+    EXPECT_GT(std::stol(read.output.substr(0, newline)), 50) << metric << ": no line drawn";
+    const nlohmann::json drawn = nlohmann::json::parse(read.output.substr(newline + 1));
+    ASSERT_EQ(drawn["lines"].size(), 1u) << drawn;
+    const nlohmann::json& line = drawn["lines"][0];
+    for (size_t p = 1; p < rows.size(); ++p) {
+      EXPECT_DOUBLE_EQ(line["x"][p - 1].get<double>(), std::stod(rows[p][1])) << metric;
+      EXPECT_DOUBLE_EQ(line["mean"][p - 1].get<double>(), at(p, mean)) << metric;
+      EXPECT_DOUBLE_EQ(line["lo"][p - 1].get<double>(), at(p, lo)) << metric;
+      EXPECT_DOUBLE_EQ(line["hi"][p - 1].get<double>(), at(p, hi)) << metric;
+    }
+  }
   fs::remove_all(dir);
 }
 
