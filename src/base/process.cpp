@@ -196,4 +196,10 @@ Captured capture(const std::vector<std::string>& args) {
   return r;
 }
 
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 }  // namespace tubeswarm

@@ -57,4 +57,8 @@ struct Captured {
 };
 Captured capture(const std::vector<std::string>& args);
 
+// `s` as one word of a POSIX shell command line, whatever it holds: in single quotes, each ' written '\''.
+// The one quoting for the shell there is (the Slurm job script, the sbatch line --dry-run prints).
+std::string shell_quoted(const std::string& s);
+
 }  // namespace tubeswarm
