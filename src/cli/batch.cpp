@@ -218,6 +218,7 @@ int run_batch(const BatchOptions& o) {
   e.jobs = o.jobs;
   e.runs_per_task = 1;  // slurm: a render lasts minutes
   e.slurm_options = o.slurm_options;
+  e.squeue_patience_seconds = static_cast<double>(o.slurm_patience);
   e.job_progress = true;
   e.thread_variables = {"LP_NUM_THREADS"};  // llvmpipe's rasteriser threads shared out among the renders
   const bool terminal = !o.quiet && ::isatty(STDERR_FILENO) && o.executor != "slurm";
@@ -286,6 +287,7 @@ const bool registered = register_command({5, true, [](CLI::App& app) {
       ->check(one_of({"local", "slurm"}));
   cmd->add_option("--slurm-opt", b.slurm_options, "slurm: an sbatch option for every task (repeatable)")
       ->type_name("KEY=VALUE");
+  add_slurm_patience_flag(*cmd, b.slurm_patience);
   return std::pair{cmd, CommandAction([f] {
     // Each `tubeswarm render` gets the same flags; it checks them (and its scene) itself.
     std::vector<std::string>& a = f->batch.render_args;

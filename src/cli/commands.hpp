@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "base/interrupt.hpp"
+#include "sweep/executor.hpp"  // kSqueuePatienceSeconds
 
 namespace tubeswarm::cli {
 
@@ -35,6 +36,7 @@ struct BatchOptions {
   bool quiet = false;
   std::string executor = "local";           // local, or slurm: one array task per scene (executor.hpp)
   std::vector<std::string> slurm_options;   // KEY=VALUE: #SBATCH --KEY=VALUE
+  long slurm_patience = kSqueuePatienceSeconds;  // [s] slurm: squeue failing this long ends the following
 };
 
 // The folder in DIR of each scene: its file's stem, made unique with _2, _3, ... and kept apart from what
@@ -56,6 +58,7 @@ struct SweepOptions {
   int retry = 0;                          // a failed run runs again up to this many times
   long runs_per_task = 0;                 // slurm: runs per array task; 0: about a minute's worth
   std::vector<std::string> slurm_options; // KEY=VALUE: #SBATCH --KEY=VALUE
+  long slurm_patience = kSqueuePatienceSeconds;  // [s] slurm: squeue failing this long ends the following
   bool dry_run = false, quiet = false;
 };
 

@@ -100,6 +100,15 @@ void add_threads_flag(CLI::App& cmd, SceneOptions& o, const std::string& help) {
   cmd.add_option("--threads", o.threads, help);
 }
 
+void add_slurm_patience_flag(CLI::App& cmd, long& seconds) {
+  cmd.add_option("--slurm-patience", seconds,
+                 "slurm: seconds squeue may fail (a controller restarting) before the command stops following its "
+                 "job, which may still run; the same command again collects it (default " +
+                     std::to_string(kSqueuePatienceSeconds) + ")")
+      ->type_name("SECONDS")
+      ->check(whole_number_in(1, 86400));
+}
+
 void RenderOptions::add_overrides(std::vector<Override>& o) const {
   for (size_t k = 0; k < std::size(kRenderFlags); ++k)
     if (values[k])

@@ -52,6 +52,10 @@ void add_controller_flag(CLI::App& cmd, SceneOptions& o);
 void add_duration_flag(CLI::App& cmd, SceneOptions& o, const std::string& help = "Override simulation.duration [s]");
 void add_threads_flag(CLI::App& cmd, SceneOptions& o, const std::string& help);
 
+// --slurm-patience SECONDS of sweep and batch: how long squeue may fail before the command stops following
+// its Slurm job (ExecutorOptions::squeue_patience_seconds).
+void add_slurm_patience_flag(CLI::App& cmd, long& seconds);
+
 // The flags of the render block, one table: each is a --FLAG VALUE that becomes --set render.FIELD=VALUE
 // (checked by the scene loader as the file is), is passed on to a batch's renders, and has its help.
 struct RenderFlag {

@@ -394,6 +394,7 @@ int run_sweep(SweepOptions o) {
   e.retry = o.retry;
   e.runs_per_task = o.runs_per_task;
   e.slurm_options = o.slurm_options;
+  e.squeue_patience_seconds = static_cast<double>(o.slurm_patience);
   e.dry_run = o.dry_run;
   e.owns_job_folders = true;  // the sweep's lock holds runs/ and renders/
 
@@ -490,6 +491,7 @@ const bool registered_sweep = register_command({6, true, [](CLI::App& app) {
   cmd->add_option("--slurm-opt", s->slurm_options,
                   "slurm: an sbatch option for every task, e.g. partition=short, time=00:30:00, account=lab, mem=2G "
                   "(repeatable)")->type_name("KEY=VALUE");
+  add_slurm_patience_flag(*cmd, s->slurm_patience);
   cmd->add_flag("--dry-run", s->dry_run, "Print the manifest (and, for slurm, the sbatch script); run nothing");
   cmd->add_flag("--quiet,-q", s->quiet, "Print only errors");
   return std::pair{cmd, CommandAction([s] { return run_sweep(*s); })};

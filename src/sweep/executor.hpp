@@ -13,6 +13,10 @@
 
 namespace tubeswarm {
 
+// [s] how long squeue may fail (a controller restarting) before a sweep stops following its job; the
+// default of --slurm-patience.
+inline constexpr long kSqueuePatienceSeconds = 300;
+
 struct ExecutorOptions {
   std::string exe;              // tubeswarm itself, which each job runs
   std::string dir;              // the sweep's folder: status/, logs/, slurm/
@@ -28,6 +32,7 @@ struct ExecutorOptions {
   std::vector<std::string> slurm_options;  // KEY=VALUE, each one --KEY=VALUE argument of sbatch
   bool dry_run = false;         // slurm: print the script, submit nothing
   double poll_seconds = 2.0;    // slurm: between looks at squeue
+  double squeue_patience_seconds = kSqueuePatienceSeconds;  // slurm: squeue failing this long ends the following
 };
 
 inline constexpr double kTaskSeconds = 60.0;  // [s] how long a Slurm array task should last

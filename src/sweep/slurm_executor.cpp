@@ -38,7 +38,6 @@ namespace fs = std::filesystem;
 
 constexpr long kMaxArrayTasks = 1000;        // Slurm's MaxArraySize is 1001 unless a cluster raises it
 constexpr double kCancelWaitSeconds = 60.0;  // after scancel, for the tasks to leave
-constexpr double kSqueueSilenceSeconds = 300.0;  // squeue failing this long ends the following
 constexpr double kListingGraceSeconds = 30.0;    // a job squeue does not list yet, after sbatch
 const std::set<std::string> kEndedStates = {"COMPLETED", "FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL",
                                             "OUT_OF_MEMORY", "PREEMPTED", "BOOT_FAIL", "DEADLINE", "REVOKED"};
@@ -265,8 +264,8 @@ std::string submit(const std::vector<std::vector<Job>>& tasks, const std::vector
 
 }  // namespace
 
-// Longer than most: the following loop keeps its ways to end (every task ended, squeue silent too long, a
-// stop whose scancel did not take) beside the one poll of squeue that decides them.
+// Longer than most: the following loop keeps its ways to end (every task ended, squeue failing for longer than
+// --slurm-patience, a stop whose scancel did not take) beside the one poll of squeue that decides them.
 ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o, JobProgress& progress) {
   ExecutionReport report;
   std::vector<Job> jobs = all;
@@ -311,10 +310,10 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
       std::string squeue_error;
       const std::optional<std::map<int, std::string>> seen = task_states(job_id, squeue_error);
       if (!seen) {  // the controller may be restarting: keep asking, for a while
-        if (seconds_since(last_answer) > kSqueueSilenceSeconds) {
-          report.problems.push_back("squeue has failed for " + std::to_string(static_cast<int>(kSqueueSilenceSeconds)) +
+        if (seconds_since(last_answer) > o.squeue_patience_seconds) {
+          report.problems.push_back("squeue has failed for " + std::to_string(std::lround(o.squeue_patience_seconds)) +
                                     " s (" + squeue_error + "); Slurm job " + job_id + " may still be running: "
-                                    "run the same sweep again later to collect and resume it");
+                                    "run the same command again later to collect and resume it");
           jobs.clear();
           break;
         }
