@@ -105,6 +105,8 @@ MpiDefault=none
 SchedulerType=sched/backfill
 MinJobAge=600
 KillWait=5
+# Arrays of task numbers 0..4 only: a sweep of more tasks than that is cheap to test (the others use at most 3).
+MaxArraySize=5
 NodeName=$host CPUs=$cpus State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF

@@ -36,7 +36,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr long kMaxArrayTasks = 1000;        // Slurm's MaxArraySize is 1001 unless a cluster raises it
+constexpr long kMaxArrayTasks = 1000;        // when scontrol does not tell the cluster's MaxArraySize (1001 by default)
 constexpr double kCancelWaitSeconds = 60.0;  // after scancel, for the tasks to leave
 constexpr double kListingGraceSeconds = 30.0;    // a job squeue does not list yet, after sbatch
 const std::set<std::string> kEndedStates = {"COMPLETED", "FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL",
@@ -176,11 +176,30 @@ std::vector<std::string> cancel_earlier_jobs(const ExecutorOptions& o, JobProgre
   return problems;
 }
 
-// The jobs in chunks of about kTaskSeconds each (or runs_per_task), and no more tasks than an array may have.
-std::vector<std::vector<Job>> array_tasks(const std::vector<Job>& jobs, const ExecutorOptions& o, long& per_task) {
+// How many tasks an array may have on this cluster: its MaxArraySize N allows task numbers 0..N-1
+// (`scontrol show config`); kMaxArrayTasks when scontrol cannot say.
+long max_array_tasks() {
+  const Captured r = capture({"scontrol", "show", "config"});
+  std::istringstream in(r.ok ? r.out : "");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("MaxArraySize", 0) != 0 || line.find('=') == std::string::npos) continue;
+    std::string value = line.substr(line.find('=') + 1);
+    value.erase(0, value.find_first_not_of(' '));
+    value = trimmed(value);
+    long n = 0;
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
+    if (ec == std::errc() && end == value.data() + value.size() && n > 0) return n;
+  }
+  return kMaxArrayTasks;
+}
+
+// The jobs in chunks of about kTaskSeconds each (or runs_per_task), and no more than `max_tasks` tasks: past
+// that, more jobs to a task, all in one array.
+std::vector<std::vector<Job>> array_tasks(const std::vector<Job>& jobs, const ExecutorOptions& o, long max_tasks,
+                                          long& per_task) {
   per_task = o.runs_per_task > 0 ? o.runs_per_task
                                  : std::max(1L, static_cast<long>(kTaskSeconds / std::max(o.seconds_per_job, 1e-3)));
-  per_task = std::max(per_task, (static_cast<long>(jobs.size()) + kMaxArrayTasks - 1) / kMaxArrayTasks);
+  per_task = std::max(per_task, (static_cast<long>(jobs.size()) + max_tasks - 1) / max_tasks);
   std::vector<std::vector<Job>> tasks;
   for (size_t k = 0; k < jobs.size(); k += static_cast<size_t>(per_task))
     tasks.emplace_back(jobs.begin() + static_cast<long>(k),
@@ -277,9 +296,10 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
     report.done += static_cast<size_t>(std::count_if(jobs.begin(), jobs.end(), finished));
     jobs.erase(std::remove_if(jobs.begin(), jobs.end(), finished), jobs.end());
   }
+  const long max_tasks = jobs.empty() ? kMaxArrayTasks : max_array_tasks();
   while (!jobs.empty() && stop_signal == 0) {
     long per_task = 0;
-    const std::vector<std::vector<Job>> tasks = array_tasks(jobs, o, per_task);
+    const std::vector<std::vector<Job>> tasks = array_tasks(jobs, o, max_tasks, per_task);
 
     const int submission = o.dry_run ? 0 : next_submission(o.dir);
     const std::string script = sbatch_script(o, submission, tasks.size());
