@@ -13,6 +13,7 @@
 #include <csignal>
 #include <vector>
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -112,6 +113,42 @@ inline pid_t spawn_tubeswarm(std::vector<std::string> args) {
   return ::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) == 0 ? pid : -1;
 }
 
+// How spawn_tubeswarm starts it beyond its arguments: in folder `cwd`, its stdout and stderr into file
+// `output`, and each NAME=VALUE of `environment` in place of ours (each empty: as this process has it).
+struct Spawned {
+  std::string cwd, output;
+  std::vector<std::string> environment;
+};
+
+// Starts the tubeswarm executable with `args`, no shell between (any text stays one argument); its pid, or -1.
+inline pid_t spawn_tubeswarm(std::vector<std::string> args, const Spawned& how) {
+  args.insert(args.begin(), TUBESWARM_EXE);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_text = how.environment;
+  for (char** e = environ; *e; ++e) {
+    const std::string name = std::string(*e).substr(0, std::string(*e).find('='));
+    bool replaced = false;
+    for (const std::string& kv : how.environment) replaced = replaced || kv.substr(0, kv.find('=')) == name;
+    if (!replaced) env_text.emplace_back(*e);
+  }
+  std::vector<char*> envp;
+  for (std::string& kv : env_text) envp.push_back(kv.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  ::posix_spawn_file_actions_init(&actions);
+  if (!how.cwd.empty()) ::posix_spawn_file_actions_addchdir_np(&actions, how.cwd.c_str());
+  if (!how.output.empty()) {
+    ::posix_spawn_file_actions_addopen(&actions, 1, how.output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  }
+  pid_t pid = -1;
+  const int failed = ::posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
+  ::posix_spawn_file_actions_destroy(&actions);
+  return failed == 0 ? pid : -1;
+}
+
 // Waits up to `seconds` for `pid` to end; then its exit status (128 + signal if a signal killed it), or -1
 // if it had not ended (it is killed then, so no test leaves a process behind).
 inline int wait_exit(pid_t pid, double seconds) {
@@ -155,6 +192,18 @@ template <class Condition>
       return ::testing::AssertionFailure() << what << " did not happen within " << seconds << " s";
     ::usleep(5'000);
   }
+}
+
+// Runs the tubeswarm executable with `args` as spawn_tubeswarm does (`how.output` must name a file), for at
+// most `seconds` (then killed: status -1); its exit status and what it printed.
+inline CommandResult run_tubeswarm_args(const std::vector<std::string>& args, const Spawned& how, double seconds = 300) {
+  CommandResult r;
+  const pid_t pid = spawn_tubeswarm(args, how);
+  if (pid <= 0) return r;
+  r.status = wait_exit(pid, seconds);
+  std::ifstream in(how.output, std::ios::binary);
+  r.output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return r;
 }
 
 inline std::string source_path(const std::string& relative) {
