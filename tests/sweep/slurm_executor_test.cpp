@@ -5,9 +5,13 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "sweep_support.hpp"
 
@@ -32,6 +36,60 @@ std::string sweep(const fs::path& spec, const fs::path& out, const std::string& 
   return "sweep '" + spec.string() + "' --out '" + out.string() + "' " + extra;
 }
 
+// The Slurm job id of a sweep's submission N, as sbatch gave it (DIR/slurm/submission-N.job).
+std::string job_of(const fs::path& out, int n) {
+  const std::string text = read_file(out / ("slurm/submission-" + std::to_string(n) + ".job"));
+  return text.substr(0, text.find('\n'));
+}
+
+// Each task's state as squeue tells it, by task number (none for a job Slurm has forgotten).
+std::map<std::string, std::string> task_states(const std::string& job) {
+  std::map<std::string, std::string> states;
+  std::istringstream in(test::run_shell("squeue -h -r -j " + job + " --states=all -o '%K %T' 2>/dev/null").output);
+  for (std::string task, state; in >> task >> state;) states[task] = state;
+  return states;
+}
+
+// Whether every task of `job` squeue still lists has ended: the cluster no longer runs any of it.
+bool job_gone(const std::string& job) {
+  for (const auto& [task, state] : task_states(job))
+    if (state != "COMPLETED" && state != "CANCELLED" && state != "FAILED") return false;
+  return true;
+}
+
+// A spec of two points x `repetitions` runs of about a second each (the paper's 30 s at dt = 2 ms).
+std::string slow_spec(const fs::path& dir, int repetitions) {
+  return test::write_file(dir / "slow.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+                                                 "\nset: {simulation.dt: 0.002}\ngrid: {controller.k4: [0, 4]}\nrepetitions: " +
+                                                 std::to_string(repetitions) + "\n");
+}
+
+// The runs sweep.json counts done.
+size_t runs_done(const fs::path& out) {
+  const nlohmann::json m = nlohmann::json::parse(read_file(out / "sweep.json"));
+  size_t done = 0;
+  for (const auto& run : m["runs"]) done += run["status"] == "done";
+  return done;
+}
+
+// runs.csv's cell for run `id` in column `name` ("" if there is none).
+std::string runs_cell(const fs::path& out, const std::string& id, const std::string& name) {
+  const auto rows = test::csv_rows(read_file(out / "runs.csv"));
+  if (rows.empty()) return "";
+  const auto column = std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin();
+  for (const auto& row : rows)
+    if (row[0] == id && static_cast<size_t>(column) < row.size()) return row[static_cast<size_t>(column)];
+  return "";
+}
+
+// The submission scripts a sweep wrote: one per sbatch.
+size_t submissions(const fs::path& out) {
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(out / "slurm"))
+    n += e.path().filename().string().rfind("submission-", 0) == 0 && e.path().extension() == ".sbatch";
+  return n;
+}
+
 TEST_F(Slurm, ASweepThroughSlurmGivesTheLocalExecutorsTables) {
   const auto dir = test::temp_dir("slurm_same");
   const std::string spec = test::small_spec(dir);
@@ -47,32 +105,31 @@ TEST_F(Slurm, ASweepThroughSlurmGivesTheLocalExecutorsTables) {
 
 TEST_F(Slurm, ATaskKilledWithScancelIsReportedAndAResumedSweepCompletesIt) {
   const auto dir = test::temp_dir("slurm_cancel");
-  // Runs of about a second (the paper's 30 s at dt = 2 ms), six to a task: task 0 is still running when cancelled.
-  const std::string slow = test::write_file(dir / "slow.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
-                                          "\nset: {simulation.dt: 0.002}\ngrid: {controller.k4: [0, 4]}\nrepetitions: 6\n");
-  const pid_t pid = test::spawn_tubeswarm({"sweep", slow, "--out", (dir / "out").string(), "--executor", "slurm",
-                                           "--runs-per-task", "6"});
+  const std::string slow = slow_spec(dir, 6);  // 12 runs of about a second, six to a task
+  const fs::path out = dir / "out";
+  const pid_t pid = test::spawn_tubeswarm({"sweep", slow, "--out", out.string(), "--executor", "slurm", "--runs-per-task", "6"},
+                                          {"", (dir / "log.txt").string(), {}});
   ASSERT_GT(pid, 0);
-  // Wait for task 0's first run to end, then cancel that task.
-  for (int k = 0; k < 6000 && !fs::exists(dir / "out/status/p000-r00.json"); ++k) ::usleep(10'000);
-  ASSERT_TRUE(fs::exists(dir / "out/status/p000-r00.json"));
-  const nlohmann::json sub = nlohmann::json::parse(read_file(dir / "out/slurm/submission-0.json"));
+  ASSERT_TRUE(test::await([&] { return fs::exists(out / "status/p000-r00.json"); }, "task 0's first run ending", 120, pid));
+  ASSERT_TRUE(test::await([&] { return fs::exists(out / "slurm/submission-0.job"); }, "the job id written", 30, pid));
+  const nlohmann::json sub = nlohmann::json::parse(read_file(out / "slurm/submission-0.json"));
   ASSERT_EQ(sub["tasks"].size(), 2u);
-  // Task 0 of this sweep's own job (the other tests' jobs share the cluster): its script is in DIR/out/slurm.
-  const auto q = test::run_shell("squeue -h -r -o '%i %K %o' | awk -v d='" + (dir / "out/slurm/").string() +
-                                 "' '$2 == 0 && index($3, d) == 1 {print $1}'");
-  ASSERT_FALSE(q.output.empty()) << q.output;
-  const std::string task = q.output.substr(0, q.output.find('\n'));
-  ASSERT_EQ(test::run_shell("scancel " + task).status, 0);
-  EXPECT_EQ(test::wait_exit(pid, 120), 1);
-  const nlohmann::json m = nlohmann::json::parse(read_file(dir / "out/sweep.json"));
-  size_t done = 0;
-  for (const auto& run : m["runs"]) done += run["status"] == "done";
+  const std::string last = sub["tasks"][0].back()["id"];
+  const std::string job = job_of(out, 0);
+  // Task 0 is running (squeue) and has runs left (its last has no status): five runs of a second each,
+  // against the milliseconds to scancel.
+  ASSERT_EQ(task_states(job)["0"], "RUNNING");
+  ASSERT_FALSE(fs::exists(out / ("status/" + last + ".json")));
+  ASSERT_EQ(test::run_shell("scancel " + job + "_0").status, 0);
+  EXPECT_EQ(test::wait_exit(pid, 120), 1) << read_file(dir / "log.txt");
+  EXPECT_EQ(task_states(job)["0"], "CANCELLED");
+  const size_t done = runs_done(out);
   EXPECT_GE(done, 1u);
   EXPECT_LT(done, 12u);
-  const std::string runs = read_file(dir / "out/runs.csv");
-  EXPECT_NE(runs.find("CANCELLED"), std::string::npos) << runs;  // the run the cancelled task did not finish
-  const auto again = run_tubeswarm(sweep(slow, dir / "out", "--executor slurm --runs-per-task 6"));
+  // The run the cancelled task did not reach: failed, with the task's state.
+  EXPECT_EQ(runs_cell(out, last, "status"), "failed") << read_file(out / "runs.csv");
+  EXPECT_NE(runs_cell(out, last, "error").find("ended (CANCELLED)"), std::string::npos) << read_file(out / "runs.csv");
+  const auto again = run_tubeswarm(sweep(slow, out, "--executor slurm --runs-per-task 6"));
   EXPECT_EQ(again.status, 0) << again.output;
   EXPECT_NE(again.output.find("12 of 12 runs done"), std::string::npos) << again.output;
   fs::remove_all(dir);
@@ -87,7 +144,7 @@ TEST_F(Slurm, AResumeAfterKillNineCancelsTheJobLeftRunningBeforeSubmitting) {
   const pid_t pid = test::spawn_tubeswarm({"sweep", slow, "--out", (dir / "out").string(), "--executor", "slurm",
                                            "--runs-per-task", "6"});
   ASSERT_GT(pid, 0);
-  for (int k = 0; k < 6000 && !fs::exists(dir / "out/status/p000-r00.json"); ++k) ::usleep(10'000);
+  ASSERT_TRUE(test::await([&] { return fs::exists(dir / "out/status/p000-r00.json"); }, "the first run ending", 120, pid));
   ASSERT_TRUE(fs::exists(dir / "out/slurm/submission-0.job"));
   ::kill(pid, SIGKILL);
   EXPECT_EQ(test::wait_exit(pid, 10), 128 + SIGKILL);
@@ -120,6 +177,209 @@ TEST_F(Slurm, AFolderWithSpacesAndQuotesAndAnOptionWithSpacesGoThroughTheRealSba
   const auto submission = nlohmann::json::parse(read_file(out / "slurm/submission-0.json"));
   const auto args = submission.at("sbatch").get<std::vector<std::string>>();
   EXPECT_NE(std::find(args.begin(), args.end(), "--comment=x --array=0-9 --output=/tmp/x"), args.end());
+  fs::remove_all(dir);
+}
+
+// YAML's single-quoted form of `s` (' doubled): the spec holds the hostile text as it is.
+std::string yaml_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+// Text a shell would run: a command substitution, backticks, a second command, quotes, spaces and %.
+std::string hostile(const std::string& tag) {
+  return "it's \"" + tag + "\" $(touch pwned_" + tag + "_1) `touch pwned_" + tag + "_2`; touch pwned_" + tag + "_3 %s %j";
+}
+
+TEST_F(Slurm, HostileScenePathsSpecValuesAndFolderReachTheRunsLiterallyAndRunNothing) {
+  const auto dir = test::temp_dir("slurm_injection");
+  const fs::path scene_dir = dir / hostile("scene");
+  fs::create_directories(scene_dir);
+  const fs::path scene = scene_dir / "paper.yaml";
+  fs::copy_file(test::source_path("scenes/paper_narrow.yaml"), scene);
+  const std::string spec = test::write_file(
+      dir / "spec.yaml", "scene: " + yaml_quoted(scene.string()) + "\nset: {simulation.duration: 0.5, description: " +
+                             yaml_quoted(hostile("set")) + "}\ngrid: {name: [" + yaml_quoted(hostile("grid0")) + ", " +
+                             yaml_quoted(hostile("grid1")) + "]}\n");
+  // The folder, but for % (a pattern of sbatch's --output, refused below).
+  const fs::path out = dir / ("out it's \"q\" $(touch pwned_out_1) `touch pwned_out_2`; touch pwned_out_3 & x");
+  const test::Spawned here{dir.string(), (dir / "log.txt").string(), {}};
+  const auto r = test::run_tubeswarm_args({"sweep", spec, "--out", out.string(), "--executor", "slurm", "--runs-per-task", "2"}, here);
+  // Nothing the text held ran: no file of its commands anywhere the sweep, its tasks or its runs worked.
+  const auto nothing_ran = [&] {
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      EXPECT_EQ(e.path().filename().string().rfind("pwned_", 0), std::string::npos) << e.path();
+  };
+  nothing_ran();
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2 of 2 runs done"), std::string::npos) << r.output;
+
+  // The script's command as bash itself splits it: the folder one word, whole.
+  std::string script = read_file(out / "slurm/submission-0.sbatch");
+  const size_t exec = script.find("\nexec ");
+  ASSERT_NE(exec, std::string::npos) << script;
+  script.replace(exec + 1, 4, "printf '%s\\n'");
+  test::write_file(dir / "words.sh", script);
+  const auto words = test::run_shell("cd '" + dir.string() + "' && SLURM_ARRAY_TASK_ID=7 bash words.sh");
+  EXPECT_EQ(words.output, std::string(TUBESWARM_EXE) + "\nsweep-task\n" + out.string() + "\n0\n7\n");
+
+  // The runs got the text as written: the grid's name and the scene's path in summary.json, set's value on
+  // each run's command line (the YAML it is, read back).
+  for (int k = 0; k < 2; ++k) {
+    const auto summary = nlohmann::json::parse(read_file(out / ("runs/p00" + std::to_string(k) + "-r00/summary.json")));
+    EXPECT_EQ(summary["scene"], hostile("grid" + std::to_string(k)));
+    EXPECT_EQ(summary["source"], scene.string());
+  }
+  const auto submission = nlohmann::json::parse(read_file(out / "slurm/submission-0.json"));
+  size_t descriptions = 0;
+  for (const auto& job : submission["tasks"][0])
+    for (const auto& arg : job["args"])
+      if (arg.get<std::string>().rfind("description=", 0) == 0) {
+        ++descriptions;
+        EXPECT_EQ(YAML::Load(arg.get<std::string>().substr(12)).as<std::string>(), hostile("set"));
+      }
+  EXPECT_EQ(descriptions, 2u);
+
+  // % in the folder: refused before anything is written or submitted.
+  const auto percent = test::run_tubeswarm_args({"sweep", spec, "--out", (dir / "o%j it's").string(), "--executor", "slurm"},
+                                                {dir.string(), (dir / "percent.txt").string(), {}});
+  EXPECT_EQ(percent.status, 2) << percent.output;
+  EXPECT_NE(percent.output.find("command line (--out "), std::string::npos) << percent.output;
+  EXPECT_FALSE(fs::exists(dir / "o%j it's"));
+
+  nothing_ran();
+  fs::remove_all(dir);
+}
+
+TEST_F(Slurm, AFailingCombinationIsResubmittedRetryTimesThenFailedAndTheOthersAreKept) {
+  const auto dir = test::temp_dir("slurm_retry");
+  // As SweepCommand.AFailedRunIsShownRetriedAndLosesNoOther: p003 (r_a below r_s) fails, both repetitions.
+  const std::string spec = test::write_file(dir / "spec.yaml",
+      "scene: " + test::source_path("scenes/paper_narrow.yaml") + "\nset: {simulation.duration: 1}\n"
+      "grid:\n  robots.safety_radius: [0.5, 0.6]\n  robots.avoidance_radius: [0.7, 0.55]\nrepetitions: 2\n");
+  const fs::path out = dir / "out";
+  const auto r = run_tubeswarm(sweep(spec, out, "--executor slurm --retry 2 --runs-per-task 4"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  // Two retries, then failed: RETRY, RETRY, FAILED in that order.
+  const std::string retry = "RETRY  p003-r00 (exit 2)", failed = "FAILED p003-r00 (exit 2)";
+  const size_t first = r.output.find(retry), second = r.output.find(retry, first + 1);
+  ASSERT_NE(second, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(retry, second + 1), std::string::npos) << r.output;
+  EXPECT_GT(r.output.find(failed), second) << r.output;
+  EXPECT_NE(r.output.find(failed), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("6 of 8 runs done"), std::string::npos) << r.output;
+  // The first submission and one a retry (N = 2), each retry with the two failing runs only.
+  EXPECT_EQ(submissions(out), 3u);
+  for (int n = 1; n <= 2; ++n) {
+    const auto sub = nlohmann::json::parse(read_file(out / ("slurm/submission-" + std::to_string(n) + ".json")));
+    std::set<std::string> ids;
+    for (const auto& task : sub["tasks"])
+      for (const auto& job : task) ids.insert(job["id"].get<std::string>());
+    EXPECT_EQ(ids, (std::set<std::string>{"p003-r00", "p003-r01"})) << n;
+  }
+  for (const std::string id : {"p000-r00", "p000-r01", "p001-r00", "p001-r01", "p002-r00", "p002-r01"}) {
+    EXPECT_EQ(runs_cell(out, id, "status"), "done") << id;
+    EXPECT_EQ(nlohmann::json::parse(read_file(out / ("status/" + id + ".json")))["exit"], 0) << id;
+  }
+  EXPECT_EQ(runs_cell(out, "p003-r01", "status"), "failed");
+  EXPECT_EQ(runs_cell(out, "p003-r01", "exit"), "2");
+  fs::remove_all(dir);
+}
+
+TEST_F(Slurm, CtrlCCancelsTheSweepsJobOnTheClusterAndTheSameCommandFinishesIt) {
+  const auto dir = test::temp_dir("slurm_sigint");
+  const std::string slow = slow_spec(dir, 6);
+  const fs::path out = dir / "out";
+  const pid_t pid = test::spawn_tubeswarm({"sweep", slow, "--out", out.string(), "--executor", "slurm", "--runs-per-task", "6"},
+                                          {"", (dir / "log.txt").string(), {}});
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(test::await([&] { return fs::exists(out / "status/p000-r00.json"); }, "the first run ending", 120, pid));
+  ASSERT_TRUE(test::await([&] { return fs::exists(out / "slurm/submission-0.job"); }, "the job id written", 30, pid));
+  const std::string job = job_of(out, 0);
+  ASSERT_EQ(task_states(job)["0"], "RUNNING");  // with five runs of a second left
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(test::wait_exit(pid, 120), 128 + SIGINT) << read_file(dir / "log.txt");
+  EXPECT_NE(read_file(dir / "log.txt").find("sweep stopped by SIGINT"), std::string::npos) << read_file(dir / "log.txt");
+  // The sweep ended after its job: nothing of it runs on, and the task that ran was cancelled, not finished.
+  EXPECT_TRUE(job_gone(job)) << test::run_shell("squeue -r -j " + job + " --states=all").output;
+  EXPECT_EQ(task_states(job)["0"], "CANCELLED");
+  const size_t done = runs_done(out);
+  EXPECT_GE(done, 1u);
+  EXPECT_LT(done, 12u);
+  EXPECT_EQ(submissions(out), 1u);
+  const auto again = run_tubeswarm(sweep(slow, out, "--executor slurm --runs-per-task 6"));
+  EXPECT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("12 of 12 runs done (" + std::to_string(12 - done) + " this time"), std::string::npos)
+      << again.output;
+  fs::remove_all(dir);
+}
+
+TEST_F(Slurm, ASweepWhoseSqueueKeepsFailingStopsAfterItsPatienceAndSaysTheJobMayStillRun) {
+  const auto dir = test::temp_dir("slurm_silent");
+  // An squeue first on the sweep's PATH that fails as one does while the controller restarts.
+  fs::create_directories(dir / "bin");
+  test::write_file(dir / "bin/squeue", "#!/bin/sh\necho 'squeue: error: slurm_load_jobs error: Unable to contact slurm "
+                                       "controller (connect failure)' >&2\nexit 1\n");
+  fs::permissions(dir / "bin/squeue", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  const std::string spec = test::small_spec(dir, 0.5);
+  const fs::path out = dir / "out";
+  const std::string path = "PATH=" + (dir / "bin").string() + ":" + std::getenv("PATH");
+  // The job may not start for ten minutes (sbatch --begin): no run can end before the sweep gives up.
+  const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", out.string(), "--executor", "slurm", "--runs-per-task",
+                                           "12", "--slurm-opt", "begin=now+600", "--slurm-patience", "1"},
+                                          {"", (dir / "log.txt").string(), {path}});
+  ASSERT_GT(pid, 0);
+  // Bounded: the patience and one poll of squeue (2 s), far inside the minute.
+  EXPECT_EQ(test::wait_exit(pid, 60), 1) << read_file(dir / "log.txt");
+  const std::string log = read_file(dir / "log.txt");
+  const std::string job = job_of(out, 0);
+  EXPECT_NE(log.find("tubeswarm: squeue has failed for 1 s (squeue: error: slurm_load_jobs error: Unable to contact "
+                     "slurm controller (connect failure)); Slurm job " + job + " may still be running: run the same "
+                     "command again later to collect and resume it"), std::string::npos) << log;
+  EXPECT_NE(log.find("0 of 12 runs done"), std::string::npos) << log;
+  EXPECT_EQ(runs_done(out), 0u);
+  // The message is true: the cluster still holds the job, waiting to start; the test removes it.
+  EXPECT_EQ(task_states(job)["0"], "PENDING");
+  ASSERT_EQ(test::run_shell("scancel " + job).status, 0);
+  ASSERT_TRUE(test::await([&] { return job_gone(job); }, "the job leaving after scancel", 60));
+  fs::remove_all(dir);
+}
+
+TEST_F(Slurm, ASweepOfMoreTasksThanMaxArraySizeGoesInOneArrayOfLargerTasksEachRunOnce) {
+  const auto dir = test::temp_dir("slurm_chunks");
+  // 12 runs a task each would need tasks 0..11; the test cluster's MaxArraySize = 5 allows 0..4, so each
+  // task takes ceil(12 / 5) = 3 runs: 4 tasks, in one submission.
+  const std::string spec = test::small_spec(dir, 0.5);
+  const fs::path out = dir / "out";
+  const auto r = run_tubeswarm(sweep(spec, out, "--executor slurm --runs-per-task 1"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("12 runs in 4 array tasks"), std::string::npos) << r.output;
+  EXPECT_EQ(submissions(out), 1u);
+  const auto sub = nlohmann::json::parse(read_file(out / "slurm/submission-0.json"));
+  const auto args = sub["sbatch"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(args.begin(), args.end(), "--array=0-3"), args.end());
+  ASSERT_EQ(sub["tasks"].size(), 4u);
+  std::multiset<std::string> planned;
+  for (const auto& task : sub["tasks"]) {
+    EXPECT_EQ(task.size(), 3u);
+    for (const auto& job : task) planned.insert(job["id"].get<std::string>());
+  }
+  // Each run ran once: one line in the task logs, its status exit 0, done in runs.csv.
+  std::multiset<std::string> ran;
+  const std::string job = job_of(out, 0);
+  for (int t = 0; t < 4; ++t) {
+    std::istringstream log(read_file(out / ("slurm/task-" + job + "_" + std::to_string(t) + ".out")));
+    for (std::string line; std::getline(log, line);)
+      if (line.find(": exit 0 in ") != std::string::npos) ran.insert(line.substr(0, line.find(':')));
+  }
+  EXPECT_EQ(ran, planned);
+  EXPECT_EQ(planned.size(), 12u);
+  for (const std::string& id : std::set<std::string>(planned.begin(), planned.end())) {
+    EXPECT_EQ(planned.count(id), 1u) << id;
+    EXPECT_EQ(nlohmann::json::parse(read_file(out / ("status/" + id + ".json")))["exit"], 0) << id;
+    EXPECT_EQ(runs_cell(out, id, "status"), "done") << id;
+  }
   fs::remove_all(dir);
 }
 
