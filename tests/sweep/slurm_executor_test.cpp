@@ -137,28 +137,35 @@ TEST_F(Slurm, ATaskKilledWithScancelIsReportedAndAResumedSweepCompletesIt) {
 
 // kill -9 of a sweep leaves its Slurm job running; the resume cancels it and waits for it to leave before
 // submitting, so that no run runs twice at once (it once resubmitted two runs the old job still ran).
+// The first call's job is held (begin=now+600) so that it is certainly still on the cluster when the sweep is
+// killed and when the resume starts: no race with the job's own end.
 TEST_F(Slurm, AResumeAfterKillNineCancelsTheJobLeftRunningBeforeSubmitting) {
   const auto dir = test::temp_dir("slurm_kill9");
-  const std::string slow = test::write_file(dir / "slow.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
-                                          "\nset: {simulation.dt: 0.002}\ngrid: {controller.k4: [0, 4]}\nrepetitions: 3\n");
-  const pid_t pid = test::spawn_tubeswarm({"sweep", slow, "--out", (dir / "out").string(), "--executor", "slurm",
-                                           "--runs-per-task", "6"});
+  const std::string spec = test::write_file(dir / "spec.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+                                            "\nset: {simulation.duration: 1}\ngrid: {controller.k4: [0, 4]}\nrepetitions: 3\n");
+  const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--executor", "slurm",
+                                           "--runs-per-task", "6", "--slurm-opt", "begin=now+600"});
   ASSERT_GT(pid, 0);
-  ASSERT_TRUE(test::await([&] { return fs::exists(dir / "out/status/p000-r00.json"); }, "the first run ending", 120, pid));
-  ASSERT_TRUE(fs::exists(dir / "out/slurm/submission-0.job"));
+  const auto job_of = [&](const char* file) {
+    const std::string text = read_file(dir / "out/slurm" / file);
+    return text.substr(0, text.find('\n'));
+  };
+  ASSERT_TRUE(test::await([&] { return fs::exists(dir / "out/slurm/submission-0.job"); }, "the first submission", 60, pid));
+  const std::string old_job = job_of("submission-0.job");
+  ASSERT_TRUE(test::await([&] { return test::run_shell("squeue -h -j " + old_job + " -o %T 2>&1").output.find("PENDING") == 0; },
+                          "squeue showing job " + old_job + " PENDING", 60, pid));
   ::kill(pid, SIGKILL);
   EXPECT_EQ(test::wait_exit(pid, 10), 128 + SIGKILL);
-  const std::string old_job = read_file(dir / "out/slurm/submission-0.job").substr(0, read_file(dir / "out/slurm/submission-0.job").find('\n'));
-  const auto again = run_tubeswarm(sweep(slow, dir / "out", "--executor slurm --runs-per-task 6"));
+  const auto again = run_tubeswarm(sweep(spec, dir / "out", "--executor slurm --runs-per-task 6"));
   EXPECT_EQ(again.status, 0) << again.output;
   EXPECT_NE(again.output.find("cancelling Slurm job " + old_job + ", left running by an earlier call"), std::string::npos)
       << again.output;
   EXPECT_NE(again.output.find("6 of 6 runs done"), std::string::npos) << again.output;
-  // The old job had left before the new one was submitted: its state is final, and the new one is another.
+  // The old job was cancelled before it ran anything, and the runs are the new job's.
   const auto state = test::run_shell("squeue -h -j " + old_job + " --states=all -o %T 2>&1");
-  EXPECT_TRUE(state.output.empty() || state.output.find("RUNNING") == std::string::npos) << state.output;
+  EXPECT_TRUE(state.output.empty() || state.output.find("CANCELLED") == 0) << state.output;
   ASSERT_TRUE(fs::exists(dir / "out/slurm/submission-1.job"));
-  EXPECT_NE(read_file(dir / "out/slurm/submission-1.job"), read_file(dir / "out/slurm/submission-0.job"));
+  EXPECT_NE(job_of("submission-1.job"), old_job);
   fs::remove_all(dir);
 }
 
