@@ -180,13 +180,15 @@ add_dependencies(tubeswarm tubeswarm_render tubeswarm_trajectories)  # not linke
 target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            TUBESWARM_VERSION="${PROJECT_VERSION}")
 # The plotting scripts beside the executable, so they are found wherever the executable is run from; copied
-# whenever a script changes (a POST_BUILD step would copy only when the executable relinks).
+# whenever a script changes (a POST_BUILD step would copy only when the executable relinks). The executable's
+# folder is set here, so that the copies are beside it whatever the including project sets.
+set_target_properties(tubeswarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 set(plot_scripts)
 foreach(script plots.py sweep_plots.py)
-  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/${script}
-    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/${script} ${CMAKE_BINARY_DIR}/${script}
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/${script}
+    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/${script} ${PROJECT_BINARY_DIR}/${script}
     DEPENDS ${PROJECT_SOURCE_DIR}/tools/${script})
-  list(APPEND plot_scripts ${CMAKE_BINARY_DIR}/${script})
+  list(APPEND plot_scripts ${PROJECT_BINARY_DIR}/${script})
 endforeach()
 add_custom_target(tubeswarm_plot_scripts ALL DEPENDS ${plot_scripts})
 add_dependencies(tubeswarm tubeswarm_plot_scripts)

@@ -44,6 +44,7 @@ add_executable(tubeswarm_tests
   scenarios/safety_scenario_test.cpp
   scenarios/scale_test.cpp
   scenarios/scenario_test.cpp
+  sweep/aggregate_test.cpp
   sweep/statistics_test.cpp
   sweep/sweep_plan_test.cpp
   sweep/sweep_spec_test.cpp

@@ -162,8 +162,9 @@ TEST(Architecture, OnlyThePhysicsSeesBoxTwoDsHeaders) {
 }
 
 
-// Tests mirror the sources (tests/CMakeLists.txt): tests/F/X_test.cpp tests src/F/X, and whole runs, which no
-// one source owns, are in tests/scenarios/. A test whose source moved or was renamed is found here.
+// Tests mirror the sources (tests/CMakeLists.txt): tests/F/X_test.cpp tests src/F/X, whole runs, which no one
+// source owns, are in tests/scenarios/, and only this file, the tree's own test, is at the top. A test whose
+// source moved or was renamed, or a flat test file, is found here.
 std::vector<std::string> unmirrored_tests(const std::filesystem::path& tests, const std::filesystem::path& src) {
   std::vector<std::string> out;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(tests)) {
@@ -174,7 +175,7 @@ std::vector<std::string> unmirrored_tests(const std::filesystem::path& tests, co
       continue;
     const std::filesystem::path rel = std::filesystem::relative(entry.path(), tests);
     const std::string top = rel.begin()->string();
-    if (rel.parent_path().empty() || top == "scenarios") continue;  // the tree's test, and whole runs
+    if (rel == "architecture_test.cpp" || top == "scenarios") continue;  // the tree's test, and whole runs
     const std::filesystem::path concept_path = src / rel.parent_path() / name.substr(0, name.size() - suffix.size());
     if (!std::filesystem::exists(concept_path.string() + ".cpp") &&
         !std::filesystem::exists(concept_path.string() + ".hpp"))
@@ -188,6 +189,18 @@ TEST(Architecture, EveryTestFileMirrorsASourceFile) {
   EXPECT_EQ(unmirrored_tests(test::source_path("tests"), test::source_path("src")), std::vector<std::string>{});
 }
 
+// Every test file is built: named in tests/CMakeLists.txt, so none is left out of the executables.
+TEST(Architecture, EveryTestFileIsBuilt) {
+  const std::string cmake = test::read_file(test::source_path("tests/CMakeLists.txt"));
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(test::source_path("tests"))) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() < 9 || name.compare(name.size() - 9, 9, "_test.cpp") != 0) continue;
+    const std::string rel = std::filesystem::relative(entry.path(), test::source_path("tests")).string();
+    const std::regex listed("(^|[ (\\n])" + std::regex_replace(rel, std::regex("[.]"), "[.]") + "([ )\\n]|$)");
+    EXPECT_TRUE(std::regex_search(cmake, listed)) << rel << " is not in tests/CMakeLists.txt";
+  }
+}
+
 TEST(Architecture, TheMirrorCheckFindsATestWithoutItsSource) {
   const std::filesystem::path root = test::temp_dir("mirror");
   std::filesystem::create_directories(root / "tests/engine");
@@ -196,7 +209,7 @@ TEST(Architecture, TheMirrorCheckFindsATestWithoutItsSource) {
   test::write_file((root / "src/engine/density.hpp").string(), "");
   for (const char* t : {"engine/density_test.cpp", "engine/gone_test.cpp", "scenarios/paper_test.cpp", "a_test.cpp"})
     test::write_file((root / "tests" / t).string(), "");
-  EXPECT_EQ(unmirrored_tests(root / "tests", root / "src"), std::vector<std::string>{"engine/gone_test.cpp"});
+  EXPECT_EQ(unmirrored_tests(root / "tests", root / "src"), (std::vector<std::string>{"a_test.cpp", "engine/gone_test.cpp"}));
 }
 
 }  // namespace

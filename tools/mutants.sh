@@ -16,15 +16,19 @@ mkdir -p "$scratch"
 echo "== scratch copy in $scratch (build in $scratch/build)"
 rm -rf "$scratch/src"
 mkdir -p "$scratch/src"
-# The checkout as it is (committed or not), without builds, outputs or history. Every file gets a new mtime:
-# a run stopped midway may have left objects of a mutant newer than the sources they came from.
-tar -C "$root" --exclude='./build*' --exclude=./out --exclude=./.git -cf - . | tar -C "$scratch/src" --touch -xf -
+# The committed tree (HEAD), as a fresh clone has it: what the record's commit names, whatever else the
+# checkout holds. Every file gets a new mtime: a run stopped midway may have left objects of a mutant newer
+# than the sources they came from.
+commit=$(git -C "$root" rev-parse HEAD)
+git -C "$root" diff --quiet HEAD -- || echo "== note: the checkout has uncommitted changes; they are not in the run"
+git -C "$root" archive HEAD | tar -C "$scratch/src" --touch -xf -
+echo "== commit $commit"
 cmake -S "$scratch/src" -B "$scratch/build" -DCMAKE_BUILD_TYPE=Release -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$scratch/build" -j "$(nproc)" >/dev/null
 ctest --test-dir "$scratch/build" -j "$(nproc)" >/dev/null || { echo "the unmutated suite fails: fix that first"; exit 1; }
 
 wanted=" $* "
-killed=0 survived=0 stale=0
+killed=0 survived=0 stale=0 errors=0
 results=()
 # The list on its own descriptor: cmake and ctest inside the loop must not eat it from stdin.
 while IFS=$'\t' read -r name file from to why guard <&3; do
@@ -44,6 +48,9 @@ PY
   then
     verdict=stale
     stale=$((stale + 1))
+  elif [ -n "$guard" ] && ! ctest --test-dir "$scratch/build" -N -R "$guard" | grep -q 'Test *#'; then
+    verdict="stale (its first tests match no test)"  # ctest lists them without a build
+    stale=$((stale + 1))
   elif ! cmake --build "$scratch/build" -j "$(nproc)" >/dev/null 2>&1; then
     verdict="killed (does not compile)"
     killed=$((killed + 1))
@@ -53,8 +60,13 @@ PY
     survived=$((survived + 1))
   else
     first=$(grep -m1 -E '\*\*\*Failed|\(Failed\)|\*\*\*Exception|\*\*\*Timeout' "$scratch/$name.log" | sed -E 's/^ *[0-9]+\/[0-9]+ Test +#[0-9]+: //; s/ \.+.*//' || true)
-    verdict="killed by $first"
-    killed=$((killed + 1))
+    if [ -z "$first" ] || [[ "$first" == slurm_cluster_* || "$first" == plugin_example_build ]]; then
+      verdict="ERROR (no test failed; a fixture or ctest itself: see $scratch/$name.log)"  # not a kill
+      errors=$((errors + 1))
+    else
+      verdict="killed by $first"
+      killed=$((killed + 1))
+    fi
   fi
   mv "$target.orig" "$target"
   touch "$target"
@@ -71,5 +83,5 @@ for r in "${results[@]}"; do
   echo "| $name | $file | $why | $verdict |"
 done
 echo
-echo "$killed killed, $survived survived, $stale stale"
-[ "$survived" -eq 0 ] && [ "$stale" -eq 0 ]
+echo "$killed killed, $survived survived, $stale stale, $errors errors (commit $commit)"
+[ "$survived" -eq 0 ] && [ "$stale" -eq 0 ] && [ "$errors" -eq 0 ]

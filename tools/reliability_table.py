@@ -3,7 +3,7 @@
 
 Runs build/tubeswarm from the repository root on every scene of tests/bad_scenes/expected.tsv and every
 command line of tests/bad_scenes/commands.tsv, and writes what each prints, with its exit status, between
-the markers <!-- table:begin --> and <!-- table:end --> of docs/reliability.md. cli_test checks the result.
+the markers <!-- table:begin --> and <!-- table:end --> of docs/reliability.md. tests/cli/main_test.cpp checks the result.
 Usage: tools/reliability_table.py
 """
 import pathlib

@@ -118,7 +118,9 @@ def main():
             if len(groups) > 1 and not random_points:
                 ax.legend(fontsize=7)
             fig.tight_layout()
-            numbers = json.dumps({"x": x, "metric": metric, "lines": drawn}).replace("NaN", "null")
+            finite = [{k: ([v if math.isfinite(v) else None for v in vs] if isinstance(vs, list) else vs)
+                       for k, vs in line.items()} for line in drawn]
+            numbers = json.dumps({"x": x, "metric": metric, "lines": finite}, allow_nan=False)
             fig.savefig(os.path.join(plots, f"{metric}_vs_{x.replace('.', '_')}.png"), metadata={"Description": numbers})
             plt.close(fig)
 

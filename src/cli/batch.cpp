@@ -254,10 +254,14 @@ int run_batch(const BatchOptions& o) {
   write_atomically((fs::path(o.out_dir) / "batch.csv").string(), csv);
   std::printf("%zu of %zu scenes rendered%s; table in %s/batch.csv\n",
               static_cast<size_t>(std::count_if(all.begin(), all.end(), [](const SceneJob& j) { return j.finished && j.status == 0; })),
-              all.size(), skipped > 0 ? (", " + std::to_string(skipped) + " not started (stopped)").c_str() : "",
+              all.size(),
+              skipped == 0 ? ""
+              : stop_signal != 0 ? (", " + std::to_string(skipped) + " not started (stopped)").c_str()
+                                 : (", " + std::to_string(skipped) + " not finished (see above)").c_str(),
               o.out_dir.c_str());
   if (stop_signal != 0) return 128 + stop_signal;
-  return failed ? kBatchFailed : 0;
+  // A scene that never finished, or a job the executor stopped following (squeue silent), is not a success.
+  return failed || skipped > 0 || !report.problems.empty() ? kBatchFailed : 0;
 }
 
 namespace {

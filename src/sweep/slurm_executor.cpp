@@ -320,24 +320,39 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
     const Clock::time_point submitted_at = Clock::now();
     Clock::time_point last_answer = submitted_at;
     bool cancelled = false;
+    Captured cancel;
     Clock::time_point cancelled_at;
     for (;;) {
       if (stop_signal != 0 && !cancelled) {
-        capture({"scancel", job_id});  // a stopped sweep leaves nothing running on the cluster
+        cancel = capture({"scancel", job_id});  // a stopped sweep leaves nothing running on the cluster
         cancelled = true;
         cancelled_at = Clock::now();
+        if (!cancel.ok)
+          report.problems.push_back("scancel " + job_id + " failed (" + trimmed(cancel.err) + "): Slurm job " + job_id +
+                                    " may still be running");
       }
       std::string squeue_error;
       const std::optional<std::map<int, std::string>> seen = task_states(job_id, squeue_error);
+      if (!seen && cancelled) {  // stopped: squeue cannot confirm the end, and a stop does not wait for it
+        if (cancel.ok)
+          report.problems.push_back("Slurm job " + job_id + " was cancelled, but squeue fails (" + squeue_error +
+                                    "), so its end is not confirmed");
+        report.not_run += jobs.size() - reported.size();
+        jobs.clear();
+        break;
+      }
       if (!seen) {  // the controller may be restarting: keep asking, for a while
         if (seconds_since(last_answer) > o.squeue_patience_seconds) {
-          report.problems.push_back("squeue has failed for " + std::to_string(std::lround(o.squeue_patience_seconds)) +
-                                    " s (" + squeue_error + "); Slurm job " + job_id + " may still be running: "
+          report.problems.push_back("squeue has failed for more than " +
+                                    std::to_string(std::lround(o.squeue_patience_seconds)) + " s (" + squeue_error +
+                                    "); Slurm job " + job_id + " may still be running: "
                                     "run the same command again later to collect and resume it");
           jobs.clear();
           break;
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * o.poll_seconds)));
+        // In short steps, so that a stop signal is acted on at once.
+        for (double slept = 0.0; slept < o.poll_seconds && stop_signal == 0; slept += 0.1)
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
         continue;
       }
       last_answer = Clock::now();

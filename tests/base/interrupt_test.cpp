@@ -33,6 +33,7 @@ int run_and_signal(const std::string& scene, const fs::path& out, int signo, std
   argv.push_back(nullptr);
   pid_t pid = 0;
   EXPECT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  test::KillOnExit reaper{pid};  // a failed wait leaves no process behind
   auto begun = [&] {
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(out, ec))
@@ -170,6 +171,7 @@ TEST(Interrupt, AFifoThatNeverDeliversDoesNotBlockTheSignal) {
   for (const int signo : {SIGINT, SIGTERM}) {
     const pid_t pid = test::spawn_tubeswarm({"run", fifo, "--out", (dir / "out").string()});
     ASSERT_GT(pid, 0);
+    test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
     ASSERT_TRUE(test::await([&] { return test::in_system_call(pid, SYS_openat); }, "tubeswarm blocked opening the FIFO", 30, pid));
     kill(pid, signo);
     EXPECT_EQ(test::wait_exit(pid, 5.0), 128 + signo) << "-1: still blocked 5 s after the signal";
@@ -183,8 +185,10 @@ TEST(Interrupt, BenchStopsOnTheSignal) {
   for (const int signo : {SIGINT, SIGTERM}) {
     const pid_t pid = test::spawn_tubeswarm({"bench", test::source_path("scenes/wide_10k.yaml"), "--steps", "2000"});
     ASSERT_GT(pid, 0);
-    // Loading wide_10k takes about 0.2 s of CPU here; 1 s is past it, into the steps (which print nothing).
-    ASSERT_TRUE(test::await([&] { return test::cpu_seconds(pid) >= 1.0; }, "bench's first second of CPU", 60, pid));
+    test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
+    // Loading wide_10k takes 0.08 s of CPU in the release build (`/usr/bin/time tubeswarm validate`), some
+    // ten times that under the sanitizers: 3 s is past it, into the steps (which print nothing).
+    ASSERT_TRUE(test::await([&] { return test::cpu_seconds(pid) >= 3.0; }, "bench's first 3 s of CPU", 120, pid));
     kill(pid, signo);
     EXPECT_EQ(test::wait_exit(pid, 10.0), 128 + signo) << "-1: still running 10 s after the signal";
   }
@@ -199,8 +203,10 @@ TEST(Interrupt, StopsLongPlacementWhileLoading) {
       "robots:\n  placement:\n    - random: {count: 1000000}\n");
   const pid_t pid = test::spawn_tubeswarm({"run", scene, "--out", (dir / "out").string()});
   ASSERT_GT(pid, 0);
-  // Reading the scene takes milliseconds of CPU; a second of it is the placement (tens of seconds in all).
-  ASSERT_TRUE(test::await([&] { return test::cpu_seconds(pid) >= 1.0; }, "a second of placing robots", 60, pid));
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
+  // Reading the scene and building the tube take 0.06 s of CPU in the release build, some ten times that
+  // under the sanitizers; 3 s of CPU is the placement (tens of seconds in all).
+  ASSERT_TRUE(test::await([&] { return test::cpu_seconds(pid) >= 3.0; }, "3 s of placing robots", 120, pid));
   kill(pid, SIGTERM);
   EXPECT_EQ(test::wait_exit(pid, 30.0), 128 + SIGTERM) << "-1: still loading 30 s after SIGTERM";
   EXPECT_FALSE(fs::exists(dir / "out"));

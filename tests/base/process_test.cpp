@@ -96,5 +96,28 @@ TEST(Process, EnvironmentDefaultsFillOnlyWhatIsNotSet) {
   ::unsetenv("TUBESWARM_TEST_SET");
 }
 
+// shell_quoted's word is the text itself to a real shell: sh prints each hostile value back unchanged, one
+// argument each, and nothing in them runs (no file appears).
+TEST(Process, AShellQuotedWordIsItsTextToARealShell) {
+  const fs::path dir = fs::temp_directory_path() / ("tubeswarm_quoted_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string marker = (dir / "ran").string();
+  const std::vector<std::string> words = {"it's", "$(touch " + marker + ")", "`touch " + marker + "`", "a b\tc",
+                                          "; touch " + marker, "\"double\" & '", "'", "", "%j\\n$HOME*?[x]", "line\nnext"};
+  std::string command = "printf '%s\\0'";
+  for (const std::string& w : words) command += " " + shell_quoted(w);
+  const Captured r = capture({"sh", "-c", command});
+  ASSERT_TRUE(r.ok) << r.err;
+  std::vector<std::string> back;
+  for (size_t at = 0; at < r.out.size();) {
+    const size_t end = r.out.find('\0', at);
+    back.push_back(r.out.substr(at, end - at));
+    at = end + 1;
+  }
+  EXPECT_EQ(back, words);
+  EXPECT_FALSE(fs::exists(marker));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace tubeswarm

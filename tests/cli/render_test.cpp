@@ -133,6 +133,7 @@ TEST(RenderCommand, CtrlCFinishesTheVideoSoFarAndMarksTheSummaryIncomplete) {
   argv.push_back(nullptr);
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   // ffmpeg writes the file's header once it has the first frame: frames are being rendered.
   ASSERT_TRUE(test::await([&] {
     std::error_code ec;
@@ -397,6 +398,7 @@ TEST(RenderCommand, AKilledRenderTakesFfmpegAlongAndTheNextRunClearsItsLeftovers
   const std::string o = out.string();
   const pid_t pid = test::spawn_tubeswarm({"render", scene, "--out", o, "--no-plots", "-q"});
   ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   ASSERT_TRUE(test::await([&] {
     std::error_code ec;
     return fs::file_size(out / "video.mp4.partial", ec) > 0 && !ec;
@@ -457,6 +459,7 @@ TEST(BatchCommand, SigtermReachesEveryRenderEvenOneBlockedOnItsScene) {
   const fs::path out = dir / "out";
   const pid_t pid = test::spawn_tubeswarm({"batch", a, fifo, "--out", out.string(), "--jobs", "2", "--no-plots", "-q"});
   ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   // The second render is blocked opening its FIFO scene, and the first is rendering: both are under way.
   const auto blocked_on_fifo = [&] {
     for (pid_t child : test::children(pid)) {

@@ -167,8 +167,9 @@ TEST(SweepCommand, ThePointsTableIsTheRunsOwnSummariesWithTheirIntervals) {
   // The sweep is the one meant: a point whose runs differ in touching, and one that touches nothing.
   EXPECT_EQ(touching_points, 1);
   EXPECT_EQ(clean_points, 1);
-  // The plots draw these numbers: each PNG's Description holds what it drew (tools/sweep_plots.py), and the
-  // picture has pixels of the line's colour (#d1495b).
+  // The plots are of these numbers: each PNG's Description holds the lists tools/sweep_plots.py handed to
+  // matplotlib, and the picture has pixels of the line's colour (#d1495b). Where matplotlib put them is not
+  // checked.
   for (const auto& [metric, mean, lo, hi] :
        {std::tuple{"p_contact", "p_contact", "p_contact_ci95_lo", "p_contact_ci95_hi"},
         std::tuple{"min_robot_distance", "min_robot_distance_mean", "min_robot_distance_ci95_lo", "min_robot_distance_ci95_hi"}}) {
@@ -222,6 +223,7 @@ TEST(SweepCommand, CtrlCStopsCleanlyAndTheSameCommandFinishesTheSweep) {
       "\nset: {simulation.duration: 10}\ngrid: {controller.k4: [2, 4]}\nrepetitions: 8\n");
   const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--jobs", "1", "-q"});
   ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   ASSERT_TRUE(test::await([&] { return fs::exists(dir / "out/status/p000-r02.json"); }, "the third run's status", 60, pid));
   ::kill(pid, SIGINT);
   EXPECT_EQ(test::wait_exit(pid, 30), 128 + SIGINT);
@@ -250,6 +252,7 @@ TEST(SweepCommand, AfterKillNineNoRunIsLeftWritingAndOneResumeFinishes) {
                                                                "grid: {controller.k4: [2, 4]}\nrepetitions: 2\n");
   const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--jobs", "2", "-q"});
   ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   const auto writing = [&] { return output_folder_holder((dir / "out/runs/p000-r00").string()).has_value(); };
   ASSERT_TRUE(test::await(writing, "a run of the sweep holding p000-r00", 30, pid));
   ::kill(pid, SIGKILL);
@@ -271,6 +274,7 @@ TEST(SweepCommand, AResumeStopsARunLeftWritingAndRunsTheJob) {
   scene.replace(scene.find("\nrobots:"), 8, "\nrobots:\n  limit: 300");
   const std::string slow = test::write_file(dir / "slow.yaml", scene);
   const pid_t orphan = test::spawn_tubeswarm({"run", slow, "--out", (dir / "out/runs/p000-r00").string(), "-q"});
+  test::KillOnExit reaper{orphan};  // a failed assertion leaves no process behind
   const auto writing = [&] { return output_folder_holder((dir / "out/runs/p000-r00").string()).has_value(); };
   ASSERT_TRUE(test::await(writing, "the hand-started run holding p000-r00", 30, orphan));
   const auto r = run_tubeswarm(sweep(test::small_spec(dir, 0.6), dir / "out"));

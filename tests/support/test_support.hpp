@@ -162,6 +162,18 @@ inline int wait_exit(pid_t pid, double seconds) {
   return -1;
 }
 
+// Kills and reaps child `pid` at the end of its scope if it is still there: a test that fails an assertion
+// midway leaves no process running into the next test. One the test has reaped itself is left alone.
+struct KillOnExit {
+  pid_t pid;
+  ~KillOnExit() {
+    siginfo_t info{};
+    if (pid <= 0 || ::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0) return;  // reaped
+    if (info.si_pid == 0) ::kill(pid, SIGKILL);  // still running
+    ::waitpid(pid, nullptr, 0);
+  }
+};
+
 // Whether process `pid` is still running (a zombie waiting for its parent to reap it is not).
 inline bool process_alive(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
@@ -215,12 +227,12 @@ template <class Condition>
   for (;;) {
     if (happened()) return ::testing::AssertionSuccess();
     if (watched > 0) {
-      int status = 0;
-      if (::waitpid(watched, &status, WNOHANG) == watched) {
+      // Peeked at, not reaped (WNOWAIT): the test's own wait for the process still gets its status.
+      siginfo_t info{};
+      if (::waitid(P_PID, static_cast<id_t>(watched), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == watched) {
         if (happened()) return ::testing::AssertionSuccess();  // the event and the end came together
         return ::testing::AssertionFailure()
-               << "the process ended (" << (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
-                                                              : "signal " + std::to_string(WTERMSIG(status)))
+               << "the process ended (" << (info.si_code == CLD_EXITED ? "exit " : "signal ") << info.si_status
                << ") before " << what;
       }
     }

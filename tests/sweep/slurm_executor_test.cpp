@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -110,6 +112,7 @@ TEST_F(Slurm, ATaskKilledWithScancelIsReportedAndAResumedSweepCompletesIt) {
   const pid_t pid = test::spawn_tubeswarm({"sweep", slow, "--out", out.string(), "--executor", "slurm", "--runs-per-task", "6"},
                                           {"", (dir / "log.txt").string(), {}});
   ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   ASSERT_TRUE(test::await([&] { return fs::exists(out / "status/p000-r00.json"); }, "task 0's first run ending", 120, pid));
   ASSERT_TRUE(test::await([&] { return fs::exists(out / "slurm/submission-0.job"); }, "the job id written", 30, pid));
   const nlohmann::json sub = nlohmann::json::parse(read_file(out / "slurm/submission-0.json"));
@@ -138,14 +141,18 @@ TEST_F(Slurm, ATaskKilledWithScancelIsReportedAndAResumedSweepCompletesIt) {
 // kill -9 of a sweep leaves its Slurm job running; the resume cancels it and waits for it to leave before
 // submitting, so that no run runs twice at once (it once resubmitted two runs the old job still ran).
 // The first call's job is held (begin=now+600) so that it is certainly still on the cluster when the sweep is
-// killed and when the resume starts: no race with the job's own end.
-TEST_F(Slurm, AResumeAfterKillNineCancelsTheJobLeftRunningBeforeSubmitting) {
+// killed and when the resume starts: no race with the job's own end. The resume's scancel acts 3 s after it
+// returns (a scancel first on its PATH that answers at once and cancels in the background, noting the time
+// just before): the resume must wait for the old job to leave before it submits, so its submission is
+// written after that time.
+TEST_F(Slurm, AResumeAfterKillNineCancelsTheJobLeftAndWaitsForItToLeaveBeforeSubmitting) {
   const auto dir = test::temp_dir("slurm_kill9");
   const std::string spec = test::write_file(dir / "spec.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
                                             "\nset: {simulation.duration: 1}\ngrid: {controller.k4: [0, 4]}\nrepetitions: 3\n");
   const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--executor", "slurm",
                                            "--runs-per-task", "6", "--slurm-opt", "begin=now+600"});
   ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   const auto job_of = [&](const char* file) {
     const std::string text = read_file(dir / "out/slurm" / file);
     return text.substr(0, text.find('\n'));
@@ -156,10 +163,23 @@ TEST_F(Slurm, AResumeAfterKillNineCancelsTheJobLeftRunningBeforeSubmitting) {
                           "squeue showing job " + old_job + " PENDING", 60, pid));
   ::kill(pid, SIGKILL);
   EXPECT_EQ(test::wait_exit(pid, 10), 128 + SIGKILL);
-  const auto again = run_tubeswarm(sweep(spec, dir / "out", "--executor slurm --runs-per-task 6"));
+  fs::create_directories(dir / "bin");
+  const std::string real_scancel = test::run_shell("command -v scancel").output;
+  test::write_file(dir / "bin/scancel", "#!/bin/sh\n( sleep 3; date +%s.%N > '" + (dir / "cancelled_at").string() + "'; " +
+                                            real_scancel.substr(0, real_scancel.find('\n')) + " \"$@\" ) >/dev/null 2>&1 &\n");
+  fs::permissions(dir / "bin/scancel", fs::perms::owner_all);
+  const auto again = test::run_tubeswarm_args(
+      {"sweep", spec, "--out", (dir / "out").string(), "--executor", "slurm", "--runs-per-task", "6"},
+      {"", (dir / "again.txt").string(), {"PATH=" + (dir / "bin").string() + ":" + std::getenv("PATH")}});
   EXPECT_EQ(again.status, 0) << again.output;
   EXPECT_NE(again.output.find("cancelling Slurm job " + old_job + ", left running by an earlier call"), std::string::npos)
       << again.output;
+  // Submitted after the old job's cancel was asked for and had acted: the wait happened.
+  const double asked = std::stod(read_file(dir / "cancelled_at"));
+  struct stat written {};
+  ASSERT_EQ(::stat((dir / "out/slurm/submission-1.job").c_str(), &written), 0);
+  const double submitted = static_cast<double>(written.st_mtim.tv_sec) + 1e-9 * static_cast<double>(written.st_mtim.tv_nsec);
+  EXPECT_GT(submitted, asked) << "the new job was submitted before the old one's cancel acted";
   EXPECT_NE(again.output.find("6 of 6 runs done"), std::string::npos) << again.output;
   // The old job was cancelled before it ran anything, and the runs are the new job's.
   const auto state = test::run_shell("squeue -h -j " + old_job + " --states=all -o %T 2>&1");
@@ -301,6 +321,7 @@ TEST_F(Slurm, CtrlCCancelsTheSweepsJobOnTheClusterAndTheSameCommandFinishesIt) {
   const pid_t pid = test::spawn_tubeswarm({"sweep", slow, "--out", out.string(), "--executor", "slurm", "--runs-per-task", "6"},
                                           {"", (dir / "log.txt").string(), {}});
   ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   ASSERT_TRUE(test::await([&] { return fs::exists(out / "status/p000-r00.json"); }, "the first run ending", 120, pid));
   ASSERT_TRUE(test::await([&] { return fs::exists(out / "slurm/submission-0.job"); }, "the job id written", 30, pid));
   const std::string job = job_of(out, 0);
@@ -337,11 +358,12 @@ TEST_F(Slurm, ASweepWhoseSqueueKeepsFailingStopsAfterItsPatienceAndSaysTheJobMay
                                            "12", "--slurm-opt", "begin=now+600", "--slurm-patience", "1"},
                                           {"", (dir / "log.txt").string(), {path}});
   ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   // Bounded: the patience and one poll of squeue (2 s), far inside the minute.
   EXPECT_EQ(test::wait_exit(pid, 60), 1) << read_file(dir / "log.txt");
   const std::string log = read_file(dir / "log.txt");
   const std::string job = job_of(out, 0);
-  EXPECT_NE(log.find("tubeswarm: squeue has failed for 1 s (squeue: error: slurm_load_jobs error: Unable to contact "
+  EXPECT_NE(log.find("tubeswarm: squeue has failed for more than 1 s (squeue: error: slurm_load_jobs error: Unable to contact "
                      "slurm controller (connect failure)); Slurm job " + job + " may still be running: run the same "
                      "command again later to collect and resume it"), std::string::npos) << log;
   EXPECT_NE(log.find("0 of 12 runs done"), std::string::npos) << log;
@@ -350,6 +372,65 @@ TEST_F(Slurm, ASweepWhoseSqueueKeepsFailingStopsAfterItsPatienceAndSaysTheJobMay
   EXPECT_EQ(task_states(job)["0"], "PENDING");
   ASSERT_EQ(test::run_shell("scancel " + job).status, 0);
   ASSERT_TRUE(test::await([&] { return job_gone(job); }, "the job leaving after scancel", 60));
+  fs::remove_all(dir);
+}
+
+// Ctrl-C while squeue fails: the sweep cancels its job and ends at once, saying the end is not confirmed,
+// however long its patience (it once polled on for the whole patience).
+// batch follows its renders' job as a sweep does: its own --slurm-patience, not the default 300 s.
+TEST_F(Slurm, ABatchWhoseSqueueKeepsFailingStopsAfterItsPatience) {
+  const auto dir = test::temp_dir("slurm_batch_silent");
+  fs::create_directories(dir / "bin");
+  test::write_file(dir / "bin/squeue", "#!/bin/sh\necho 'squeue: error: Unable to contact slurm controller' >&2\nexit 1\n");
+  fs::permissions(dir / "bin/squeue", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  const fs::path out = dir / "out";
+  const auto r = test::run_tubeswarm_args(
+      {"batch", test::source_path("scenes/paper_narrow.yaml"), "--out", out.string(), "--executor", "slurm",
+       "--slurm-opt", "begin=now+600", "--slurm-patience", "1"},
+      {"", (dir / "log.txt").string(), {"PATH=" + (dir / "bin").string() + ":" + std::getenv("PATH")}}, 60);
+  EXPECT_EQ(r.status, 1) << r.output;
+  const std::string job = job_of(out, 0);
+  EXPECT_NE(r.output.find("squeue has failed for more than 1 s (squeue: error: Unable to contact slurm controller); "
+                          "Slurm job " + job + " may still be running"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0 of 1 scenes rendered, 1 not finished (see above)"), std::string::npos) << r.output;
+  ASSERT_EQ(test::run_shell("scancel " + job).status, 0);
+  ASSERT_TRUE(test::await([&] { return job_gone(job); }, "the job leaving after scancel", 60));
+  fs::remove_all(dir);
+}
+
+TEST_F(Slurm, CtrlCWhileSqueueFailsCancelsTheJobAndEndsAtOnce) {
+  const auto dir = test::temp_dir("slurm_silent_stop");
+  fs::create_directories(dir / "bin");
+  test::write_file(dir / "bin/squeue", "#!/bin/sh\necho 'squeue: error: Unable to contact slurm controller' >&2\nexit 1\n");
+  fs::permissions(dir / "bin/squeue", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  const fs::path out = dir / "out";
+  const std::string path = "PATH=" + (dir / "bin").string() + ":" + std::getenv("PATH");
+  const pid_t pid = test::spawn_tubeswarm({"sweep", test::small_spec(dir, 0.5), "--out", out.string(), "--executor", "slurm",
+                                           "--runs-per-task", "12", "--slurm-opt", "begin=now+600", "--slurm-patience", "3600"},
+                                          {"", (dir / "log.txt").string(), {path}});
+  ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
+  ASSERT_TRUE(test::await([&] { return fs::exists(out / "slurm/submission-0.job"); }, "the submission", 60, pid));
+  const std::string job = job_of(out, 0);
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(test::wait_exit(pid, 20), 130) << read_file(dir / "log.txt");
+  const std::string log = read_file(dir / "log.txt");
+  EXPECT_NE(log.find("Slurm job " + job + " was cancelled, but squeue fails (squeue: error: Unable to contact slurm "
+                     "controller), so its end is not confirmed"), std::string::npos) << log;
+  // The real squeue: the job is gone from the cluster.
+  EXPECT_TRUE(test::await([&] { return job_gone(job); }, "job " + job + " leaving the cluster", 60));
+  fs::remove_all(dir);
+}
+
+// MaxArraySize 5 allows tasks 0..4, exactly: 10 runs are 5 tasks of 2 (a limit of 4 would make 4 tasks of 3).
+TEST_F(Slurm, TheArrayTakesAllOfMaxArraySizeAndNoMore) {
+  const auto dir = test::temp_dir("slurm_limit");
+  const std::string spec = test::write_file(dir / "spec.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+                                            "\ngrid: {controller.k4: [0, 4]}\nrepetitions: 5\n");
+  const auto r = run_tubeswarm(sweep(spec, dir / "out", "--executor slurm --runs-per-task 1 --dry-run"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("# 10 runs in 5 array tasks of at most 2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" '--array=0-4' "), std::string::npos) << r.output;
   fs::remove_all(dir);
 }
 

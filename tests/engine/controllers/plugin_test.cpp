@@ -248,6 +248,7 @@ TEST(PluginTrust, APluginThatNeverReturnsStillStopsOnSigtermWithinTheStatedTime)
                                            "--set", "controller.params={mode: 3}"});
   ::unsetenv("TUBESWARM_TEST_PLUGIN_STUCK");
   ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
   ASSERT_TRUE(test::await([&] { return fs::exists(dir / "stuck"); }, "the plugin's step 5, which never returns", 30, pid));
   const auto asked = std::chrono::steady_clock::now();
   ::kill(pid, SIGTERM);
