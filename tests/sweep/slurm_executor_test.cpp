@@ -59,6 +59,15 @@ bool job_gone(const std::string& job) {
   return true;
 }
 
+// An squeue first on the PATH of the command the test starts, that fails as one does while the controller
+// restarts, printing `error`; the PATH=... entry that puts it first.
+std::string path_with_failing_squeue(const fs::path& dir, const std::string& error) {
+  fs::create_directories(dir / "bin");
+  test::write_file(dir / "bin/squeue", "#!/bin/sh\necho '" + error + "' >&2\nexit 1\n");
+  fs::permissions(dir / "bin/squeue", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  return "PATH=" + (dir / "bin").string() + ":" + std::getenv("PATH");
+}
+
 // A spec of two points x `repetitions` runs of about a second each (the paper's 30 s at dt = 2 ms).
 std::string slow_spec(const fs::path& dir, int repetitions) {
   return test::write_file(dir / "slow.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
@@ -345,14 +354,10 @@ TEST_F(Slurm, CtrlCCancelsTheSweepsJobOnTheClusterAndTheSameCommandFinishesIt) {
 
 TEST_F(Slurm, ASweepWhoseSqueueKeepsFailingStopsAfterItsPatienceAndSaysTheJobMayStillRun) {
   const auto dir = test::temp_dir("slurm_silent");
-  // An squeue first on the sweep's PATH that fails as one does while the controller restarts.
-  fs::create_directories(dir / "bin");
-  test::write_file(dir / "bin/squeue", "#!/bin/sh\necho 'squeue: error: slurm_load_jobs error: Unable to contact slurm "
-                                       "controller (connect failure)' >&2\nexit 1\n");
-  fs::permissions(dir / "bin/squeue", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  const std::string path = path_with_failing_squeue(
+      dir, "squeue: error: slurm_load_jobs error: Unable to contact slurm controller (connect failure)");
   const std::string spec = test::small_spec(dir, 0.5);
   const fs::path out = dir / "out";
-  const std::string path = "PATH=" + (dir / "bin").string() + ":" + std::getenv("PATH");
   // The job may not start for ten minutes (sbatch --begin): no run can end before the sweep gives up.
   const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", out.string(), "--executor", "slurm", "--runs-per-task",
                                            "12", "--slurm-opt", "begin=now+600", "--slurm-patience", "1"},
@@ -380,14 +385,12 @@ TEST_F(Slurm, ASweepWhoseSqueueKeepsFailingStopsAfterItsPatienceAndSaysTheJobMay
 // batch follows its renders' job as a sweep does: its own --slurm-patience, not the default 300 s.
 TEST_F(Slurm, ABatchWhoseSqueueKeepsFailingStopsAfterItsPatience) {
   const auto dir = test::temp_dir("slurm_batch_silent");
-  fs::create_directories(dir / "bin");
-  test::write_file(dir / "bin/squeue", "#!/bin/sh\necho 'squeue: error: Unable to contact slurm controller' >&2\nexit 1\n");
-  fs::permissions(dir / "bin/squeue", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  const std::string path = path_with_failing_squeue(dir, "squeue: error: Unable to contact slurm controller");
   const fs::path out = dir / "out";
   const auto r = test::run_tubeswarm_args(
       {"batch", test::source_path("scenes/paper_narrow.yaml"), "--out", out.string(), "--executor", "slurm",
        "--slurm-opt", "begin=now+600", "--slurm-patience", "1"},
-      {"", (dir / "log.txt").string(), {"PATH=" + (dir / "bin").string() + ":" + std::getenv("PATH")}}, 60);
+      {"", (dir / "log.txt").string(), {path}}, 60);
   EXPECT_EQ(r.status, 1) << r.output;
   const std::string job = job_of(out, 0);
   EXPECT_NE(r.output.find("squeue has failed for more than 1 s (squeue: error: Unable to contact slurm controller); "
@@ -400,11 +403,8 @@ TEST_F(Slurm, ABatchWhoseSqueueKeepsFailingStopsAfterItsPatience) {
 
 TEST_F(Slurm, CtrlCWhileSqueueFailsCancelsTheJobAndEndsAtOnce) {
   const auto dir = test::temp_dir("slurm_silent_stop");
-  fs::create_directories(dir / "bin");
-  test::write_file(dir / "bin/squeue", "#!/bin/sh\necho 'squeue: error: Unable to contact slurm controller' >&2\nexit 1\n");
-  fs::permissions(dir / "bin/squeue", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  const std::string path = path_with_failing_squeue(dir, "squeue: error: Unable to contact slurm controller");
   const fs::path out = dir / "out";
-  const std::string path = "PATH=" + (dir / "bin").string() + ":" + std::getenv("PATH");
   const pid_t pid = test::spawn_tubeswarm({"sweep", test::small_spec(dir, 0.5), "--out", out.string(), "--executor", "slurm",
                                            "--runs-per-task", "12", "--slurm-opt", "begin=now+600", "--slurm-patience", "3600"},
                                           {"", (dir / "log.txt").string(), {path}});
