@@ -14,18 +14,41 @@ root=$PWD
 scratch=${TUBESWARM_MUTANTS_DIR:-/tmp/tubeswarm-mutants}
 mkdir -p "$scratch"
 echo "== scratch copy in $scratch (build in $scratch/build)"
-rm -rf "$scratch/src"
-mkdir -p "$scratch/src"
 # The committed tree (HEAD), as a fresh clone has it: what the record's commit names, whatever else the
-# checkout holds. Every file gets a new mtime: a run stopped midway may have left objects of a mutant newer
-# than the sources they came from.
+# checkout holds. It replaces the scratch copy file by file, and only a file whose bytes differ is written
+# (with a new mtime), so that a second run rebuilds what changed, and a mutant a stopped run left in a file
+# is undone and rebuilt.
 commit=$(git -C "$root" rev-parse HEAD)
 git -C "$root" diff --quiet HEAD -- || echo "== note: the checkout has uncommitted changes; they are not in the run"
-git -C "$root" archive HEAD | tar -C "$scratch/src" --touch -xf -
+rm -rf "$scratch/incoming"
+mkdir -p "$scratch/incoming" "$scratch/src"
+git -C "$root" archive HEAD | tar -C "$scratch/incoming" -xf -
+/usr/bin/python3 - "$scratch/incoming" "$scratch/src" <<'PY'
+import filecmp, os, shutil, sys
+new, old = sys.argv[1], sys.argv[2]
+for top, dirs, files in os.walk(old, topdown=False):  # what HEAD no longer has
+    for f in files:
+        if not os.path.lexists(os.path.join(new, os.path.relpath(os.path.join(top, f), old))):
+            os.remove(os.path.join(top, f))
+for top, dirs, files in os.walk(new):
+    for f in files:
+        src = os.path.join(top, f)
+        dst = os.path.join(old, os.path.relpath(src, new))
+        if not os.path.isfile(dst) or not filecmp.cmp(src, dst, shallow=False):
+            os.makedirs(os.path.dirname(dst), exist_ok=True)
+            shutil.copy2(src, dst)
+            os.utime(dst)  # newer than any object built from an earlier version
+PY
+rm -rf "$scratch/incoming"
 echo "== commit $commit"
 cmake -S "$scratch/src" -B "$scratch/build" -DCMAKE_BUILD_TYPE=Release -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$scratch/build" -j "$(nproc)" >/dev/null
-ctest --test-dir "$scratch/build" -j "$(nproc)" >/dev/null || { echo "the unmutated suite fails: fix that first"; exit 1; }
+# The unmutated suite must pass; once it has for these sources and tests, a later run of them skips it.
+built=$(git -C "$root" rev-parse HEAD:src HEAD:tests HEAD:CMakeLists.txt HEAD:scenes | sha256sum | cut -c1-16)
+if [ "$(cat "$scratch/passed" 2>/dev/null)" != "$built" ]; then
+  ctest --test-dir "$scratch/build" -j "$(nproc)" >/dev/null || { echo "the unmutated suite fails: fix that first"; exit 1; }
+  echo "$built" > "$scratch/passed"
+fi
 
 wanted=" $* "
 killed=0 survived=0 stale=0 errors=0
@@ -48,7 +71,7 @@ PY
   then
     verdict=stale
     stale=$((stale + 1))
-  elif [ -n "$guard" ] && ! ctest --test-dir "$scratch/build" -N -R "$guard" | grep -q 'Test *#'; then
+  elif [ -n "$guard" ] && [ "$(ctest --test-dir "$scratch/build" -N -R "$guard" | grep -c 'Test *#' || true)" -eq 0 ]; then
     verdict="stale (its first tests match no test)"  # ctest lists them without a build
     stale=$((stale + 1))
   elif ! cmake --build "$scratch/build" -j "$(nproc)" >/dev/null 2>&1; then
