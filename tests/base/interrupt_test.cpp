@@ -186,8 +186,8 @@ TEST(Interrupt, BenchStopsOnTheSignal) {
     const pid_t pid = test::spawn_tubeswarm({"bench", test::source_path("scenes/wide_10k.yaml"), "--steps", "2000"});
     ASSERT_GT(pid, 0);
     test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
-    // Loading wide_10k takes 0.08 s of CPU in the release build (`/usr/bin/time tubeswarm validate`), some
-    // ten times that under the sanitizers: 3 s is past it, into the steps (which print nothing).
+    // Loading wide_10k takes 0.08 s of CPU in the release build (`/usr/bin/time tubeswarm validate`): 3 s is
+    // past it, into the steps (which print nothing), with a margin of almost forty times for the sanitizers.
     ASSERT_TRUE(test::await([&] { return test::cpu_seconds(pid) >= 3.0; }, "bench's first 3 s of CPU", 120, pid));
     kill(pid, signo);
     EXPECT_EQ(test::wait_exit(pid, 10.0), 128 + signo) << "-1: still running 10 s after the signal";
@@ -204,8 +204,8 @@ TEST(Interrupt, StopsLongPlacementWhileLoading) {
   const pid_t pid = test::spawn_tubeswarm({"run", scene, "--out", (dir / "out").string()});
   ASSERT_GT(pid, 0);
   test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
-  // Reading the scene and building the tube take 0.06 s of CPU in the release build, some ten times that
-  // under the sanitizers; 3 s of CPU is the placement (tens of seconds in all).
+  // Reading the scene and building the tube take 0.06 s of CPU in the release build (the same scene with
+  // 1,000 robots, `/usr/bin/time tubeswarm validate`); 3 s of CPU is the placement, tens of seconds in all.
   ASSERT_TRUE(test::await([&] { return test::cpu_seconds(pid) >= 3.0; }, "3 s of placing robots", 120, pid));
   kill(pid, SIGTERM);
   EXPECT_EQ(test::wait_exit(pid, 30.0), 128 + SIGTERM) << "-1: still loading 30 s after SIGTERM";
