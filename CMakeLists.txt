@@ -194,6 +194,51 @@ add_custom_target(tubeswarm_plot_scripts ALL DEPENDS ${plot_scripts})
 add_dependencies(tubeswarm tubeswarm_plot_scripts)
 target_compile_options(tubeswarm PRIVATE -Wall -Wextra -Wpedantic)
 
+# The Python module (src/python/, python/tubeswarm/, docs/python.md): pybind11 and numpy from Debian, built for
+# the interpreter tools/python.sh chooses (Debian's /usr/bin/python3 when it has numpy), given as
+# TUBESWARM_PYTHON; left out, saying why, when there is no pybind11 or no interpreter with numpy.
+option(TUBESWARM_BUILD_PYTHON "Build the Python module into build/python/tubeswarm" ON)
+if(TUBESWARM_BUILD_PYTHON)
+  if(NOT TUBESWARM_PYTHON)
+    execute_process(COMMAND ${PROJECT_SOURCE_DIR}/tools/python.sh --which OUTPUT_VARIABLE chosen_python
+                    OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE no_python)
+    if(no_python EQUAL 0)
+      set(TUBESWARM_PYTHON ${chosen_python} CACHE FILEPATH "The Python interpreter the module is built for")
+    endif()
+  endif()
+  if(TUBESWARM_PYTHON)
+    set(Python_EXECUTABLE ${TUBESWARM_PYTHON})
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.10 CONFIG)
+  endif()
+  if(NOT TUBESWARM_PYTHON OR NOT pybind11_FOUND)
+    message(WARNING "tubeswarm: the Python module is left out: it needs pybind11-dev and a python3 with numpy "
+                    "(tools/install-deps.sh installs both)")
+  else()
+    message(STATUS "tubeswarm: the Python module is built for ${TUBESWARM_PYTHON}")
+    set(python_package ${PROJECT_BINARY_DIR}/python/tubeswarm)
+    # cli/load_module.cpp: the executable's loader of the renderer and the trajectory writer, shared.
+    pybind11_add_module(_tubeswarm NO_EXTRAS src/python/module.cpp src/python/python_controller.cpp src/python/simulation.cpp
+                        src/cli/load_module.cpp)
+    target_link_libraries(_tubeswarm PRIVATE tubeswarm_core ${CMAKE_DL_LIBS})
+    target_compile_definitions(_tubeswarm PRIVATE TUBESWARM_VERSION="${PROJECT_VERSION}")
+    target_compile_options(_tubeswarm PRIVATE -Wall -Wextra)
+    set_target_properties(_tubeswarm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${python_package})
+    add_dependencies(_tubeswarm tubeswarm tubeswarm_trajectories)  # sweeps run the executable beside the core
+    # The package's Python files beside the module, copied whenever one changes.
+    file(GLOB python_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/tubeswarm/*.py)
+    set(python_copies)
+    foreach(source ${python_sources})
+      get_filename_component(name ${source} NAME)
+      add_custom_command(OUTPUT ${python_package}/${name}
+        COMMAND ${CMAKE_COMMAND} -E copy ${source} ${python_package}/${name} DEPENDS ${source})
+      list(APPEND python_copies ${python_package}/${name})
+    endforeach()
+    add_custom_target(tubeswarm_python_package ALL DEPENDS ${python_copies})
+    add_dependencies(_tubeswarm tubeswarm_python_package)
+  endif()
+endif()
+
 if(TUBESWARM_FUZZ)
   add_executable(scene_fuzzer tools/fuzz/scene_fuzzer.cpp)
   target_link_libraries(scene_fuzzer PRIVATE tubeswarm_core)

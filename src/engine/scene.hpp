@@ -19,6 +19,7 @@ enum class ControllerType {
   Baseline,      // w_i = sat(u123, v_max), the paper's comparison
   Decentralized, // v_i from each robot's own estimates of rho_hat and R_O (local sensing, messages)
   Plugin,        // a user's controller from a shared library (controller_api.hpp)
+  Python,        // a user's controller in Python: runs from the Python module only (docs/python.md)
 };
 
 // The controllers' names in scenes and on the command line, one table: to_string, the loader's choice
@@ -30,7 +31,8 @@ struct ControllerName {
 inline constexpr ControllerName kControllerNames[] = {{ControllerType::FlowAdaptive, "flow_adaptive"},
                                                       {ControllerType::Baseline, "baseline"},
                                                       {ControllerType::Decentralized, "decentralized"},
-                                                      {ControllerType::Plugin, "plugin"}};
+                                                      {ControllerType::Plugin, "plugin"},
+                                                      {ControllerType::Python, "python"}};
 std::vector<std::string> controller_names();
 // The controller of that name, if there is one.
 std::optional<ControllerType> controller_type(const std::string& name);
@@ -116,6 +118,9 @@ struct ControllerParams {
   std::string plugin_path;                                   // as resolved from the scene's folder
   std::shared_ptr<const PluginLibrary> plugin;               // loaded and checked by the scene loader
   std::vector<std::pair<std::string, double>> plugin_params;  // controller.params, in the scene's order
+  // python: the file of the controller's function and its name (the Python module imports and calls it)
+  std::string python_module;                                 // as resolved from the scene's folder
+  std::string python_function = "control";
 };
 
 struct SimulationParams {
@@ -202,6 +207,8 @@ struct Scene {
   RobotParams robots;
   std::vector<Vec2> initial_positions;  // [m] robot centres at t = 0
   std::vector<double> placement_l;      // [m] each robot's l where its placement knows it, else NaN (locate_swarm)
+  std::vector<double> initial_headings; // [rad] a turning robot's heading at t = 0 where its placement gives one,
+                                        // else NaN or absent: along the curve's tangent (initial_state)
   std::vector<TubeLocation> initial_locations;  // each robot's <l, lambda> and frame at t = 0, located once by the
                                                 // loader (empty in a scene built by hand: see located_swarm)
   // Per robots.placement entry: whether simulation.seed moves its robots (random without a seed of its own,

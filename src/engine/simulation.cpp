@@ -48,18 +48,23 @@ bool all_finite(State& state, const char* stage, const char* what, Value&& value
 
 }  // namespace
 
-State initial_state(const Scene& scene) {
+State initial_state(const Scene& scene, std::unique_ptr<api::Controller> controller) {
   State s;
   const int n = scene.robot_count();
   s.threads = resolve_threads(scene.simulation.threads);
   s.pos.resize(2, n);
   for (int i = 0; i < n; ++i) s.pos.col(i) = scene.initial_positions[i];
   s.vel.setZero(2, n);
+  s.u1.setZero(2, n);
+  s.u2.setZero(2, n);
+  s.u3.setZero(2, n);
   s.u123.setZero(2, n);
   s.u4.setZero(2, n);
   s.grad_rho_hat.setZero(2, n);
   s.grad_rho_d.setZero(2, n);
   s.rho_hat.assign(n, 0.0);
+  s.rho_d.assign(n, 0.0);
+  s.in_tube.assign(n, 1);
   s.exit_time.assign(n, NAN);
   s.coord.resize(n);
   s.frame.resize(n);
@@ -80,10 +85,11 @@ State initial_state(const Scene& scene) {
   s.body_velocity.setZero(2, n);
   s.turn_rate.assign(n, 0.0);
   if (model_spec(scene.robots.model).turns) {
-    // Unicycles start along the curve's tangent at their cross-section; the controller steers the point
-    // ahead of each centre, which is then located anew.
+    // Unicycles start along the curve's tangent at their cross-section, unless the placement gives their
+    // headings; the controller steers the point ahead of each centre, which is then located anew.
     for (int i = 0; i < n; ++i) {
-      s.heading[i] = std::atan2(s.frame[i].tangent.y(), s.frame[i].tangent.x());
+      const double given = i < static_cast<int>(scene.initial_headings.size()) ? scene.initial_headings[i] : NAN;
+      s.heading[i] = std::isfinite(given) ? given : std::atan2(s.frame[i].tangent.y(), s.frame[i].tangent.x());
       s.pos.col(i) = controlled_point(scene.robots, s.centre.col(i), s.heading[i]);
       const TubeLocation loc = scene.tube.locate(s.pos.col(i), s.coord[i].l);
       s.coord[i] = loc.q;
@@ -93,7 +99,7 @@ State initial_state(const Scene& scene) {
   s.projected_step = 0;
   s.perturbation.start(scene.robots, scene.simulation.seed, s.pos, s.coord, s.frame);
   s.physics = std::make_unique<PhysicsWorld>(scene, s.heading, model_spec(scene.robots.model).turns);
-  s.controller = make_controller(scene, s.threads);
+  s.controller = controller ? std::move(controller) : make_controller(scene, s.threads);
   s.controller_needs = s.controller->needs();
   s.estimate.assign(n, api::Estimate{NAN, NAN, NAN, NAN});
   s.filtered.assign(n, 0);
@@ -145,7 +151,9 @@ void estimate_density(const Scene& scene, State& state) {
                            state.grad_rho_hat, state.scratch_density);
   parallel_for(state.threads, state.active.size(), [&](size_t k) {
     const int i = state.active[k];
-    state.grad_rho_d.col(i) = desired_density(scene.tube, state.occupied, state.coord[i], state.frame[i]).grad;
+    const DensitySample desired = desired_density(scene.tube, state.occupied, state.coord[i], state.frame[i]);
+    state.rho_d[i] = desired.rho;
+    state.grad_rho_d.col(i) = desired.grad;
   });
 }
 
@@ -172,6 +180,9 @@ void compute_control(const Scene& scene, State& state) {
                             : u_keep_euclidean(c, r, scene.tube, scene.walls, frame, state.coord[i], state.pos.col(i));
     const Vec2 u1 = u_line(c, frame);
     const Vec2 u123 = u1 + u_avoid + u_tube;
+    state.u1.col(i) = u1;
+    state.u2.col(i) = u_avoid;
+    state.u3.col(i) = u_tube;
     state.u123.col(i) = u123;
     api::RobotInput& in = state.control_in[k];
     in.id = i;
@@ -380,6 +391,7 @@ void remove_exits(const Scene& scene, State& state) {
   std::erase_if(state.active, [&](int i) {
     if (state.coord[i].l < scene.tube.length()) return false;
     state.exit_time[i] = state.time;
+    state.in_tube[static_cast<size_t>(i)] = 0;
     state.stalls.left(i, state.time);
     state.physics->remove(i);
     return true;

@@ -1,13 +1,16 @@
 // One step of the simulation as named stages in the paper's order (docs/architecture.md); run.hpp steps it.
 #pragma once
 
+#include <memory>
+
 #include "engine/scene.hpp"
 #include "engine/state.hpp"
 
 namespace tubeswarm {
 
-// The state at t = 0: the physics world built, the robots projected, their distances measured.
-State initial_state(const Scene& scene);
+// The state at t = 0: the physics world built, the robots projected, their distances measured. The scene's
+// controller drives it, or `controller` if given (a Python controller: src/python/python_controller.hpp).
+State initial_state(const Scene& scene, std::unique_ptr<api::Controller> controller = nullptr);
 
 // The stages, each reading the scene and advancing the state.
 void project_robots(const Scene& scene, State& state);    // <l_i, lambda_i> of every robot in the tube

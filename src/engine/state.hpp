@@ -47,6 +47,7 @@ struct State {
   long projected_step = -1;           // the step whose positions coord and frame describe
   std::vector<double> exit_time;      // [s] when l reached L; NaN while in the tube
   std::vector<int> active;            // robots in the tube, increasing index
+  std::vector<unsigned char> in_tube; // per robot: 1 while in the tube (the same robots as `active`)
 
   // Density snapshot of this step (columns of active robots are valid).
   OccupiedRegion occupied;            // R_O the controller saw, at the step's start (occupied_now: at its end)
@@ -57,9 +58,11 @@ struct State {
     std::vector<double> l;
   } occupied_at_end;
   std::vector<double> rho_hat;        // [1/m^2]
+  std::vector<double> rho_d;          // [1/m^2] the desired density at p_i (0 outside R_O)
   Eigen::Matrix2Xd grad_rho_hat;      // [1/m^3] 2 x N
   Eigen::Matrix2Xd grad_rho_d;        // [1/m^3] 2 x N
-  Eigen::Matrix2Xd u123;              // [m/s] 2 x N, safe navigation term
+  Eigen::Matrix2Xd u1, u2, u3;        // [m/s] 2 x N, line following, avoidance, tube keeping (model.md section 5)
+  Eigen::Matrix2Xd u123;              // [m/s] 2 x N, safe navigation term u1 + u2 + u3
   Eigen::Matrix2Xd u4;                // [m/s] 2 x N, scaled distribution regulation term
   // The controller behind the seam (controllers/controller_factory.hpp) and what crosses it each step, one
   // slot per robot in the tube.

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "engine/robot_model.hpp"
 #include "engine/swarm.hpp"
 #include "load/tube_reader.hpp"
 #include "load/work_budget.hpp"
@@ -102,6 +103,26 @@ std::vector<Vec2> PlacementReader::read_random(const YamlValue& body, const Scen
   return placed;
 }
 
+// A positions block's headings [rad], one per position, for a robot model that turns (a Robotarium script's
+// initial poses, say).
+std::vector<double> PlacementReader::read_headings(const YamlValue& v, const std::string& kind, size_t count,
+                                                   const Scene& s) {
+  if (kind != "positions") v.fail("headings are given with positions only, one per position; got a " + kind + " block");
+  if (!model_spec(s.robots.model).turns)
+    v.fail(std::string("robots.model ") + to_string(s.robots.model) + " has no heading: expected no headings, or "
+           "robots.model: unicycle");
+  if (!v.is_sequence() || v.node().size() != count)
+    v.fail("expected a list of " + std::to_string(count) + " headings in radians, one per position, got " + v.shown());
+  std::vector<double> headings;
+  for (const YamlValue& h : v.items(1)) {
+    const double a = h.number();
+    if (!(std::abs(a) <= kMaxHeadingRadians))
+      h.fail("expected a heading in radians within +-" + fmt(kMaxHeadingRadians) + ", got " + h.shown());
+    headings.push_back(a);
+  }
+  return headings;
+}
+
 void PlacementReader::read(const YamlValue& v, Scene& s) {
   int block = -1;
   for (const YamlValue& item : v.items(1)) {
@@ -117,6 +138,7 @@ void PlacementReader::read(const YamlValue& v, Scene& s) {
         jitter_v->fail("expected a jitter below r_s = " + fmt(s.robots.safety_radius) +
                        " m (an offset in metres of at most this much per robot), got " + jitter_v->shown());
     }
+    const std::optional<YamlValue> headings_v = outer.get("headings");
     outer.finish();
     std::vector<Vec2> placed;
     std::vector<double> placed_l;  // [m] their l where the placement knows it (random)
@@ -129,6 +151,10 @@ void PlacementReader::read(const YamlValue& v, Scene& s) {
     if (jitter > 0.0) jitter_positions(placed, jitter, s.simulation.seed * kJitterStreamStride + static_cast<std::uint64_t>(block));
     robot_jitter_.resize(robot_origin_.size(), jitter);
     s.placement_follows_seed.push_back(follows_seed || jitter > 0.0);
+    std::vector<double> headings(placed.size(), NAN);  // [rad] NaN: along the tangent
+    if (headings_v) headings = read_headings(*headings_v, kind, placed.size(), s);
+    s.initial_headings.resize(s.initial_positions.size(), NAN);
+    s.initial_headings.insert(s.initial_headings.end(), headings.begin(), headings.end());
     s.initial_positions.insert(s.initial_positions.end(), placed.begin(), placed.end());
     placed_l.resize(placed.size(), NAN);  // grids and lists: their robots' l is found at the check
     s.placement_l.insert(s.placement_l.end(), placed_l.begin(), placed_l.end());

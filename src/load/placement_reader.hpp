@@ -2,6 +2,7 @@
 // jitter, and the check of the swarm at t = 0 (Assumption 3), which names the entry each robot came from.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "engine/scene.hpp"
@@ -25,6 +26,7 @@ class PlacementReader {
  private:
   std::vector<Vec2> read_positions(const YamlValue& body, const Scene& s);
   std::vector<Vec2> read_grid(const YamlValue& body, const Scene& s);
+  std::vector<double> read_headings(const YamlValue& v, const std::string& kind, size_t count, const Scene& s);
   std::vector<Vec2> read_random(const YamlValue& body, const Scene& s, std::vector<double>& placed_l, bool& follows_seed);
 
   SceneLimits limits_;

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <utility>
 
+#include "engine/controllers/plugin.hpp"
 #include "engine/robot_model.hpp"
 #include "engine/swarm.hpp"
 
@@ -114,6 +115,40 @@ std::string describe(const Preflight& p, const Scene& scene) {
   out << "  placement: " << p.mirrored_pairs << " pairs exactly symmetric about the curve; narrowest r_c = "
       << p.narrowest_radius << " m\n";
   for (const std::string& w : p.warnings) out << "  warning: " << w << "\n";
+  return out.str();
+}
+
+std::string describe_scene(const Scene& s) {
+  std::ostringstream out;
+  out.precision(4);
+  out << s.source << ": valid scene '" << s.name << "'\n";
+  out << "  tube: " << (s.tube.closed() ? "closed loop" : "open") << ", length " << s.tube.length() << " m, area "
+      << s.tube.area() << " m^2\n";
+  const auto narrow = s.tube.narrow_sections(s.robots.safety_radius);
+  out << "  narrow sections (r_s < r_c <= 2 r_s): " << narrow.size() << "\n";
+  for (const NarrowSection& n : narrow) {
+    const Vec2 p = s.tube.frame(n.at).point;
+    out << "    l = " << n.from << " .. " << n.to << " m, narrowest r_c = " << n.min_radius << " m at l = " << n.at
+        << " (x = " << p.x() << ", y = " << p.y() << ")\n";
+  }
+  out << "  robots: " << s.robot_count() << ", r_s = " << s.robots.safety_radius
+      << " m, r_a = " << s.robots.avoidance_radius << " m, " << to_string(s.robots.model) << ", bodies of radius "
+      << s.robots.body_radius << " m\n";
+  out << "  controller: " << to_string(s.controller.type) << ", k1..k4 = " << s.controller.k1 << ", "
+      << s.controller.k2 << ", " << s.controller.k3 << ", " << s.controller.k4 << ", h = " << s.controller.h
+      << " m, v_max = " << s.controller.v_max << " m/s\n";
+  if (s.controller.type == ControllerType::Decentralized)
+    out << "    sensing within " << s.controller.sensing_radius << " m, messages within " << s.controller.comm_radius
+        << " m, " << s.controller.hop_steps << " step(s) a hop, " << s.controller.message_loss << " of them lost, N "
+        << (s.controller.known_n ? "known" : "counted") << ", reports kept " << s.controller.report_lifetime << " s\n";
+  if (s.controller.type == ControllerType::Python)
+    out << "    function " << s.controller.python_function << " of " << s.controller.python_module << "\n";
+  if (s.controller.type == ControllerType::Plugin)
+    out << "    plugin " << (s.controller.plugin ? s.controller.plugin->entry().name : "(not loaded)") << " from "
+        << s.controller.plugin_path << "\n";
+  out << "  simulation: " << s.simulation.duration << " s at dt = " << s.simulation.dt << " s (" << s.total_steps()
+      << " steps), metrics every " << s.output.every << " steps\n";
+  out << describe(safety_preflight(s), s);
   return out.str();
 }
 

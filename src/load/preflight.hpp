@@ -28,4 +28,8 @@ Preflight safety_preflight(const Scene& scene);
 // The preflight as lines of text, each starting with two spaces.
 std::string describe(const Preflight& p, const Scene& scene);
 
+// What `tubeswarm validate` says of a valid scene: its tube, narrow sections, robots, controller, simulation
+// and the preflight.
+std::string describe_scene(const Scene& s);
+
 }  // namespace tubeswarm

@@ -120,6 +120,7 @@ Scene SceneReader::read(const YAML::Node& root) {
                   std::to_string(n));
     s.initial_positions.resize(static_cast<size_t>(n));
     s.placement_l.resize(static_cast<size_t>(n));
+    s.initial_headings.resize(static_cast<size_t>(n), NAN);
     placement_.keep_first(n);
   }
   robots.finish();
@@ -142,6 +143,12 @@ Scene SceneReader::read(const YAML::Node& root) {
 }
 
 // Longer than most: the controller block's fields one after another, each a few lines.
+// A Python name: a letter or _, then letters, digits or _ (ASCII: what a scene names is kept plain).
+bool is_python_identifier(const std::string& name) {
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) return false;
+  return std::all_of(name.begin(), name.end(), [](char ch) { return ch == '_' || std::isalnum(static_cast<unsigned char>(ch)); });
+}
+
 void SceneReader::read_controller(YamlMap& m, Scene& s) {
   ControllerParams& c = s.controller;
   if (auto v = m.get("type")) {
@@ -181,7 +188,29 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
         .fail("plugin needs controller.plugin: the path of a shared library built against "
               "src/engine/controller_api.hpp (docs/controllers.md)");
   }
-  if (auto v = (params_ = only_for("params", ControllerType::Plugin))) {
+  if (auto v = only_for("module", ControllerType::Python)) {
+    std::filesystem::path path = v->text();
+    if (path.is_relative() && !source_.file.empty()) path = std::filesystem::path(source_.file).parent_path() / path;
+    c.python_module = path.lexically_normal().string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(c.python_module, ec))
+      v->fail((std::filesystem::exists(c.python_module, ec) ? c.python_module + " is not a file"
+                                                             : "no such file: " + c.python_module) +
+              " (expected a Python file defining the controller's function)");
+  }
+  if (auto v = only_for("function", ControllerType::Python)) {
+    c.python_function = v->text();
+    if (!is_python_identifier(c.python_function))
+      v->fail("expected the name of a function in controller.module (letters, digits and _), got " + v->shown());
+  }
+  if (c.type == ControllerType::Python && !limits_.python_controllers)
+    (given_.controller_type ? *given_.controller_type : m.value())
+        .fail("a python controller runs from Python, not from the command line: "
+              "tubeswarm.run(tubeswarm.load_scene(\"" + source_.file + "\"), out=DIR) (docs/python.md)");
+  if (c.type == ControllerType::Python && c.python_module.empty() && m.get("function"))
+    m.get("function")->fail("controller.function needs controller.module: the Python file that defines it");
+  if (auto v = (params_ = c.type == ControllerType::Python ? only_for("params", ControllerType::Python)
+                                                            : only_for("params", ControllerType::Plugin))) {
     if (!v->is_map()) v->fail("expected a mapping of names to numbers, such as {v_limit: 2.5}, got " + v->shown());
     YamlMap params(*v);
     for (const std::string& key : params.keys()) c.plugin_params.emplace_back(key, params.get(key)->number());

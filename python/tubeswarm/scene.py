@@ -1,0 +1,32 @@
+"""Loading scenes: the YAML files `tubeswarm run` reads, with the same checks and the same errors."""
+import os
+
+from . import _tubeswarm
+
+
+def _yaml_text(value):
+    """A Python value as the YAML text of a --set override: true/false, numbers that read back exactly,
+    flow lists; strings as given."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_yaml_text(v) for v in value) + "]"
+    if hasattr(value, "item"):  # a numpy scalar
+        return _yaml_text(value.item())
+    return str(value)
+
+
+def load_scene(path, set=None):
+    """Loads the scene file at `path`; `set` replaces fields, as `--set FIELD=VALUE` does:
+    load_scene("scene.yaml", set={"simulation.duration": 10, "controller.type": "baseline"}).
+
+    A scene that cannot be loaded raises tubeswarm.SceneError, whose file, line, column (1-based), field and
+    message say where and what, as the command line prints them. A scene whose controller.type is python
+    names a Python file that is imported when a simulation of it starts: such a scene is code."""
+    assignments = []
+    for field, value in (set or {}).items():
+        text = _yaml_text(value)
+        assignments.append((f"{field}={text}", f"set={{{field!r}: {value!r}}}"))
+    return _tubeswarm._load_scene(os.fspath(path), assignments)

@@ -1,0 +1,180 @@
+// The Python module `tubeswarm._tubeswarm` (docs/python.md): scenes, runs into a folder, simulations
+// stepped from Python, Python controllers. python/tubeswarm/ wraps it in the package users import.
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <dlfcn.h>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "engine/simulation.hpp"
+#include "load/preflight.hpp"
+#include "load/scene_error.hpp"
+#include "load/scene_loader.hpp"
+#include "python/python_controller.hpp"
+#include "python/simulation.hpp"
+#include "run/output.hpp"
+#include "run/run.hpp"
+#include "trajectories/trajectory_module.hpp"
+
+namespace py = pybind11;
+
+namespace tubeswarm::python {
+
+namespace {
+
+// The folder of libtubeswarm_core.so: the executable, the renderer and the trajectory writer are built
+// beside it (tools/build.sh).
+std::string core_folder() {
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&load_scene_text), &info) == 0 || info.dli_fname == nullptr)
+    throw std::runtime_error("cannot find libtubeswarm_core.so's folder");
+  return std::filesystem::path(info.dli_fname).parent_path().string();
+}
+
+// SceneError as tubeswarm.SceneError with file, line, column (1-based, as printed), field and message.
+void raise_scene_error(const SceneError& e) {
+  py::object type = py::module_::import("tubeswarm._tubeswarm").attr("SceneError");
+  py::object error = type(std::string(e.what()));
+  static const std::regex at(R"(^(.*):([0-9]+):([0-9]+)$)");
+  std::smatch m;
+  const std::string& location = e.location();
+  if (std::regex_match(location, m, at)) {
+    error.attr("file") = m[1].str();
+    error.attr("line") = std::stol(m[2].str());
+    error.attr("column") = std::stol(m[3].str());
+  } else {
+    error.attr("file") = location;  // a set= override, or the command line
+    error.attr("line") = py::none();
+    error.attr("column") = py::none();
+  }
+  error.attr("location") = location;
+  error.attr("field") = e.field();
+  const std::string what = e.what();
+  error.attr("message") = what.substr(std::min(what.size(), location.size() + 2 + (e.field().empty() ? 0 : e.field().size() + 2)));
+  PyErr_SetObject(type.ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
+SceneHandle load(const std::string& path, const std::vector<std::pair<std::string, std::string>>& assignments) {
+  std::vector<Override> overrides;
+  for (const auto& [assignment, named_as] : assignments) overrides.emplace_back(assignment, named_as);
+  SceneLimits limits;
+  limits.python_controllers = true;
+  try {
+    return {std::make_shared<const Scene>(load_scene(path, overrides, limits))};
+  } catch (const SceneError& e) {
+    raise_scene_error(e);
+  }
+  return {};
+}
+
+py::dict preflight_of(const Scene& s) {
+  const Preflight p = safety_preflight(s);
+  py::dict d;
+  d["clearance_ratio"] = p.clearance_ratio;
+  d["clearance_l"] = p.clearance_l;
+  d["clearance_at"] = py::make_tuple(p.clearance_at.x(), p.clearance_at.y());
+  d["clearance_upper"] = p.clearance_upper;
+  d["narrowest_radius"] = p.narrowest_radius;
+  d["mirrored_pairs"] = p.mirrored_pairs;
+  d["warnings"] = p.warnings;
+  d["text"] = describe(p, s);
+  return d;
+}
+
+// tubeswarm.run: what `tubeswarm run SCENE --out DIR` writes, in the same order, from this process.
+void run_into(const SceneHandle& handle, const std::string& out, py::object controller, py::object density) {
+  const std::shared_ptr<const Scene> scene = controlled_by(handle.scene, controller);
+  std::unique_ptr<PythonController> python;
+  if (scene->controller.type == ControllerType::Python) python = python_controller(*scene, controller, density);
+  PythonController* python_ptr = python.get();
+  const TrajectoryModule* trajectories = scene->output.trajectories ? &load_trajectories(core_folder()) : nullptr;
+  const OutputFolder folder(out, expected_output_bytes(*scene));
+  RunFiles files(out);
+  const Clock::time_point start = Clock::now();
+  State state = initial_state(*scene, std::move(python));
+  PythonSignals signals;
+  std::vector<RunObserver*> observers = {&files, &signals};
+  std::unique_ptr<RunObserver> trajectory_file;
+  if (trajectories) observers.push_back((trajectory_file = trajectories->open(*scene, out, 0)).get());
+  RunOutcome outcome;
+  {
+    py::gil_scoped_release release;
+    outcome = run(*scene, state, observers);
+  }
+  const bool interrupted = signals.raised.has_value();
+  files.publish(*scene, state, seconds_since(start), outcome == RunOutcome::Completed, interrupted ? "SIGINT" : "");
+  if (interrupted) {
+    py::error_already_set raised = std::move(*signals.raised);
+    signals.raised.reset();
+    throw raised;
+  }
+  if (outcome == RunOutcome::Fault)
+    raise_fault(*scene, state, python_ptr, "; wrote " + out + "/metrics.csv and " + out + "/summary.json up to t = " +
+                                               std::to_string(state.time) + " s, marked incomplete");
+}
+
+}  // namespace
+
+}  // namespace tubeswarm::python
+
+PYBIND11_MODULE(_tubeswarm, m) {
+  using namespace tubeswarm;
+  using namespace tubeswarm::python;
+  m.doc() = "tubeswarm's simulation (C++), wrapped by the tubeswarm package";
+  m.attr("__version__") = TUBESWARM_VERSION;
+  py::object value_error = py::module_::import("builtins").attr("ValueError");
+  py::object runtime_error = py::module_::import("builtins").attr("RuntimeError");
+  py::object types = py::module_::import("types");
+  auto exception_type = [&](const char* name, py::object base, const char* doc) {
+    py::dict body;
+    body["__doc__"] = doc;
+    body["__module__"] = "tubeswarm";
+    py::object type = py::module_::import("builtins").attr("type")(name, py::make_tuple(base), body);
+    m.attr(name) = type;
+    return type;
+  };
+  exception_type("SceneError", value_error,
+                 "A scene that cannot be loaded: file, line and column (1-based), field and message, as the "
+                 "command line prints them (exit status 2 there).");
+  py::object fault = exception_type("RunFault", runtime_error,
+                                    "A run stopped by a runtime fault: step, time, robot and stage say where; the "
+                                    "outputs written are marked incomplete.");
+  exception_type("ControllerError", fault,
+                 "A Python controller raised, or returned NaN or the wrong shape; __cause__ is what it raised.");
+
+  py::class_<SceneHandle>(m, "Scene", "An immutable scene, as loaded from its YAML file")
+      .def_property_readonly("name", [](const SceneHandle& h) { return h.scene->name; })
+      .def_property_readonly("source", [](const SceneHandle& h) { return h.scene->source; })
+      .def_property_readonly("robot_count", [](const SceneHandle& h) { return h.scene->robot_count(); })
+      .def_property_readonly("dt", [](const SceneHandle& h) { return h.scene->simulation.dt; })
+      .def_property_readonly("duration", [](const SceneHandle& h) { return h.scene->simulation.duration; })
+      .def_property_readonly("total_steps", [](const SceneHandle& h) { return h.scene->total_steps(); })
+      .def_property_readonly("controller", [](const SceneHandle& h) { return std::string(to_string(h.scene->controller.type)); })
+      .def_property_readonly("tube_length", [](const SceneHandle& h) { return h.scene->tube.length(); })
+      .def_property_readonly("tube_closed", [](const SceneHandle& h) { return h.scene->tube.closed(); })
+      .def_property_readonly("safety_radius", [](const SceneHandle& h) { return h.scene->robots.safety_radius; })
+      .def_property_readonly("body_radius", [](const SceneHandle& h) { return h.scene->robots.body_radius; })
+      .def_property_readonly("v_max", [](const SceneHandle& h) { return h.scene->controller.v_max; })
+      .def_property_readonly("text", [](const SceneHandle& h) { return h.scene->text; })
+      .def("describe", [](const SceneHandle& h) { return describe_scene(*h.scene); },
+           "What `tubeswarm validate` prints of it")
+      .def("preflight", [](const SceneHandle& h) { return preflight_of(*h.scene); },
+           "The safety preflight (docs/safety.md) as a dict; 'text' as `tubeswarm run` prints it")
+      .def("__repr__", [](const SceneHandle& h) {
+        return "<tubeswarm.Scene '" + h.scene->name + "' from " + h.scene->source + ": " +
+               std::to_string(h.scene->robot_count()) + " robots, " + to_string(h.scene->controller.type) + ">";
+      });
+
+  m.def("_load_scene", &load, py::arg("path"), py::arg("assignments"));
+  m.def("_run", &run_into, py::arg("scene"), py::arg("out"), py::arg("controller"), py::arg("density"));
+  m.def("_core_folder", &core_folder);
+
+  bind_controller(m);
+  bind_simulation(m);
+}

@@ -1,0 +1,157 @@
+#include "python/python_controller.hpp"
+
+#include <cstddef>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include <pybind11/numpy.h>
+
+namespace py = pybind11;
+
+namespace tubeswarm::python {
+
+namespace {
+
+// The ControllerConfig a plugin gets, as a dict: gains, radii, the tube, the step, controller.params.
+py::dict config_of(const Scene& s) {
+  const ControllerParams& c = s.controller;
+  py::dict config;
+  config["k1"] = c.k1;
+  config["k2"] = c.k2;
+  config["k3"] = c.k3;
+  config["k4"] = c.k4;
+  config["h"] = c.h;
+  config["v_max"] = c.v_max;
+  config["eps_s"] = c.eps_s;
+  config["safety_radius"] = s.robots.safety_radius;
+  config["avoidance_radius"] = s.robots.avoidance_radius;
+  config["tube_length"] = s.tube.length();
+  config["tube_closed"] = s.tube.closed();
+  config["dt"] = s.simulation.dt;
+  config["seed"] = s.simulation.seed;
+  config["robot_count"] = s.robot_count();
+  py::dict params;
+  for (const auto& [name, value] : c.plugin_params) params[py::str(name)] = value;
+  config["params"] = params;
+  return config;
+}
+
+// The field `name` of the step's robots, an N or N x 2 view of the structured array.
+py::object field(const ControllerState& s, const char* name) { return s.robots[py::str(name)]; }
+
+}  // namespace
+
+py::dtype robot_input_dtype() {
+  using api::RobotInput;
+  py::list names, formats, offsets;
+  auto add = [&](const char* name, const char* format, size_t offset) {
+    names.append(name);
+    formats.append(format);
+    offsets.append(offset);
+  };
+  add("id", "<i4", offsetof(RobotInput, id));
+  add("p", "(2,)<f8", offsetof(RobotInput, p));
+  add("l", "<f8", offsetof(RobotInput, l));
+  add("lambda", "<f8", offsetof(RobotInput, lambda));
+  add("tangent", "(2,)<f8", offsetof(RobotInput, tangent));
+  add("normal", "(2,)<f8", offsetof(RobotInput, normal));
+  add("curvature", "<f8", offsetof(RobotInput, curvature));
+  add("u_line", "(2,)<f8", offsetof(RobotInput, u_line));
+  add("u_avoid", "(2,)<f8", offsetof(RobotInput, u_avoid));
+  add("u_keep", "(2,)<f8", offsetof(RobotInput, u_keep));
+  add("u_safe", "(2,)<f8", offsetof(RobotInput, u_safe));
+  add("last_command", "(2,)<f8", offsetof(RobotInput, last_command));
+  add("rho_hat", "<f8", offsetof(RobotInput, rho_hat));
+  add("grad_rho_hat", "(2,)<f8", offsetof(RobotInput, grad_rho_hat));
+  add("grad_rho_d", "(2,)<f8", offsetof(RobotInput, grad_rho_d));
+  py::dict spec;
+  spec["names"] = names;
+  spec["formats"] = formats;
+  spec["offsets"] = offsets;
+  spec["itemsize"] = sizeof(RobotInput);
+  return py::dtype::from_args(spec);
+}
+
+PythonController::PythonController(py::object function, bool density, const Scene& scene)
+    : function_(std::move(function)), config_(config_of(scene)), density_(density) {}
+
+PythonController::~PythonController() {
+  py::gil_scoped_acquire gil;  // the objects it holds are Python's
+  function_ = py::object();
+  config_ = py::dict();
+  error_.reset();
+}
+
+void PythonController::control(const api::StepInput& in, api::StepOutput& out) {
+  py::gil_scoped_acquire gil;
+  const auto n = static_cast<py::ssize_t>(in.count);
+  std::string problem;
+  try {
+    static const py::dtype dtype = robot_input_dtype();
+    ControllerState state;
+    state.step = in.step;
+    state.time = in.time;
+    state.l_b = in.l_b;
+    state.l_f = in.l_f;
+    state.area = in.area;
+    state.robots = py::array(dtype, std::vector<py::ssize_t>{n});  // f's own copy of this step: whatever it keeps stays valid
+    if (n > 0) std::memcpy(state.robots.mutable_data(), in.robots, sizeof(api::RobotInput) * static_cast<size_t>(n));
+    state.config = config_;
+    const py::object result = function_(py::cast(std::move(state)));
+    const auto commands = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
+    if (!commands || commands.ndim() != 2 || commands.shape(0) != n || commands.shape(1) != 2) {
+      const py::object shape = py::hasattr(result, "shape") ? result.attr("shape") : py::object(py::str("no shape"));
+      problem = "the controller returned " + std::string(py::str(py::type::of(result).attr("__name__"))) + " of shape " +
+                std::string(py::repr(shape)) + ", expected an array of shape (" + std::to_string(n) +
+                ", 2): one command (v_x, v_y) per robot in the tube";
+      PyErr_Clear();
+      error_ = py::module_::import("builtins").attr("ValueError")(problem);
+    } else {
+      const auto c = commands.unchecked<2>();
+      for (py::ssize_t k = 0; k < n; ++k) out.command[k] = {c(k, 0), c(k, 1)};
+      return;
+    }
+  } catch (py::error_already_set& e) {
+    problem = std::string(py::str(e.type().attr("__name__"))) + ": " + std::string(py::str(e.value()));
+    error_ = e.value();
+  }
+  throw std::runtime_error(problem);  // a fault of the control stage at this step (compute_control)
+}
+
+std::optional<py::object> PythonController::take_error() {
+  std::optional<py::object> e = std::move(error_);
+  error_.reset();
+  return e;
+}
+
+void bind_controller(py::module_& m) {
+  py::class_<ControllerState>(m, "ControllerState",
+                              "What a Python controller receives each step: the robots in the tube (by increasing "
+                              "id) and the step's scalars. Every array is the controller's own copy.")
+      .def_readonly("step", &ControllerState::step, "steps taken before this one")
+      .def_readonly("time", &ControllerState::time, "[s]")
+      .def_readonly("l_b", &ControllerState::l_b, "[m] the occupied region's back (with density)")
+      .def_readonly("l_f", &ControllerState::l_f, "[m] its front")
+      .def_readonly("area", &ControllerState::area, "A [m^3], the integral of 2 r_c^2 over R_O")
+      .def_readonly("robots", &ControllerState::robots, "the robots as one structured array")
+      .def_readonly("config", &ControllerState::config, "gains, radii, the tube, dt, seed, controller.params")
+      .def_property_readonly("count", [](const ControllerState& s) { return s.robots.shape(0); })
+      .def_property_readonly("id", [](const ControllerState& s) { return field(s, "id"); })
+      .def_property_readonly("p", [](const ControllerState& s) { return field(s, "p"); }, "[m] N x 2")
+      .def_property_readonly("l", [](const ControllerState& s) { return field(s, "l"); }, "[m]")
+      .def_property_readonly("lambda_", [](const ControllerState& s) { return field(s, "lambda"); }, "[m]")
+      .def_property_readonly("tangent", [](const ControllerState& s) { return field(s, "tangent"); })
+      .def_property_readonly("normal", [](const ControllerState& s) { return field(s, "normal"); })
+      .def_property_readonly("curvature", [](const ControllerState& s) { return field(s, "curvature"); }, "[1/m]")
+      .def_property_readonly("u_line", [](const ControllerState& s) { return field(s, "u_line"); }, "u1 [m/s]")
+      .def_property_readonly("u_avoid", [](const ControllerState& s) { return field(s, "u_avoid"); }, "u2 [m/s]")
+      .def_property_readonly("u_keep", [](const ControllerState& s) { return field(s, "u_keep"); }, "u3 [m/s]")
+      .def_property_readonly("u_safe", [](const ControllerState& s) { return field(s, "u_safe"); }, "u1+u2+u3 [m/s]")
+      .def_property_readonly("last_command", [](const ControllerState& s) { return field(s, "last_command"); })
+      .def_property_readonly("rho_hat", [](const ControllerState& s) { return field(s, "rho_hat"); }, "[1/m^2]")
+      .def_property_readonly("grad_rho_hat", [](const ControllerState& s) { return field(s, "grad_rho_hat"); })
+      .def_property_readonly("grad_rho_d", [](const ControllerState& s) { return field(s, "grad_rho_d"); });
+}
+
+}  // namespace tubeswarm::python

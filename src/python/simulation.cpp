@@ -1,0 +1,341 @@
+#include "python/simulation.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "base/file_system.hpp"
+#include "engine/simulation.hpp"
+#include "run/csv_tables.hpp"
+#include "run/metrics_rows.hpp"
+#include "run/output.hpp"
+#include "run/run.hpp"
+
+namespace py = pybind11;
+
+namespace tubeswarm::python {
+
+namespace {
+
+constexpr double kSignalSeconds = 0.02;  // how often a step loop looks for Ctrl-C: 50 times a second
+
+py::object module_attr(const char* name) { return py::module_::import("tubeswarm._tubeswarm").attr(name); }
+
+}  // namespace
+
+bool PythonSignals::keep_going(std::vector<Take>&) {
+  if (raised) return false;
+  if (seconds_since(last_) < kSignalSeconds) return true;
+  last_ = Clock::now();
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() == 0) return true;
+  raised.emplace();  // fetches KeyboardInterrupt (or what a signal handler raised)
+  return false;
+}
+
+void raise_fault(const Scene& scene, const State& state, PythonController* controller, const std::string& wrote) {
+  const State::Fault& f = state.fault;
+  std::optional<py::object> cause = controller ? controller->take_error() : std::nullopt;
+  const std::string message = scene.source + ": the run stopped at step " + std::to_string(f.step) + " (t = " +
+                              std::to_string(static_cast<double>(f.step) * scene.simulation.dt) + " s) in the " +
+                              f.stage + " stage: robot " + std::to_string(f.robot) + ": " + f.what + wrote;
+  py::object type = module_attr(cause ? "ControllerError" : "RunFault");
+  py::object error = type(message);
+  error.attr("step") = f.step;
+  error.attr("time") = static_cast<double>(f.step) * scene.simulation.dt;
+  error.attr("robot") = f.robot;
+  error.attr("stage") = f.stage;
+  if (cause) error.attr("__cause__") = *cause;
+  PyErr_SetObject(type.ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
+RunOutcome run_released(std::vector<Take>& takes, const std::vector<RunObserver*>& observers, long until_step,
+                        PythonSignals& signals) {
+  {
+    py::gil_scoped_release release;
+    run(takes, observers, until_step);
+  }
+  if (signals.raised) {
+    py::error_already_set raised = std::move(*signals.raised);
+    signals.raised.reset();
+    throw raised;
+  }
+  return takes.front().outcome;
+}
+
+std::unique_ptr<PythonController> python_controller(const Scene& scene, py::object function, py::object density) {
+  if (function.is_none()) {
+    if (scene.controller.type != ControllerType::Python || scene.controller.python_module.empty())
+      throw py::value_error(scene.source + ": controller.type python without controller.module: pass the "
+                            "controller, Simulation(scene, controller=f)");
+    // A scene that names Python code is code: the file is imported (run) here, as a plugin is loaded.
+    py::module_ util = py::module_::import("importlib.util");
+    const std::string path = scene.controller.python_module;
+    const std::string name = "tubeswarm_controller_" + std::filesystem::path(path).stem().string();
+    py::object spec = util.attr("spec_from_file_location")(name, path);
+    if (spec.is_none()) throw py::value_error(path + ": not a Python file (controller.module)");
+    py::object module = util.attr("module_from_spec")(spec);
+    spec.attr("loader").attr("exec_module")(module);
+    if (!py::hasattr(module, scene.controller.python_function.c_str()))
+      throw py::value_error(path + " defines no " + scene.controller.python_function + " (controller.function)");
+    function = module.attr(scene.controller.python_function.c_str());
+  }
+  if (!PyCallable_Check(function.ptr()) && py::hasattr(function, "control")) function = function.attr("control");
+  if (!PyCallable_Check(function.ptr()))
+    throw py::type_error("a controller is a callable f(state) -> N x 2 commands, or an object with control(state)");
+  bool wants_density = true;  // the same inputs as the C++ controllers, unless it says it reads no density
+  if (!density.is_none()) wants_density = density.cast<bool>();
+  else if (py::hasattr(function, "needs_density")) wants_density = function.attr("needs_density").cast<bool>();
+  return std::make_unique<PythonController>(function, wants_density, scene);
+}
+
+std::shared_ptr<const Scene> controlled_by(const std::shared_ptr<const Scene>& scene, const py::object& controller) {
+  if (controller.is_none() || scene->controller.type == ControllerType::Python) return scene;
+  auto copy = std::make_shared<Scene>(*scene);
+  copy->controller.type = ControllerType::Python;
+  copy->controller.python_module.clear();
+  const py::object named = py::hasattr(controller, "__qualname__") ? controller : py::object(py::type::of(controller));
+  copy->controller.python_function = std::string(py::str(named.attr("__qualname__")));
+  return copy;
+}
+
+// What a run would have streamed to its files, kept for save(): metrics rows, contact events, closed
+// envelope intervals and ended stalls; and where the last step's contact events begin.
+class Simulation::Logs : public RunObserver {
+ public:
+  void recorded(size_t, const MetricsRow& row) override { rows.push_back(row); }
+  void stepped(std::vector<Take>& takes) override { keep(takes.front().state); }
+  void keep(State& s) {
+    step_contacts_from = contacts.size();
+    contacts.insert(contacts.end(), s.contact_events.begin(), s.contact_events.end());
+    s.contact_events.clear();
+    if (s.envelope.closed_count() > 0)
+      for (EnvelopeEvent& e : s.envelope.take_closed()) closed.push_back(e);
+    if (s.stalls.ended_count() > 0)
+      for (Stall& e : s.stalls.take_ended()) ended.push_back(e);
+  }
+  std::vector<MetricsRow> rows;
+  std::vector<ContactEvent> contacts;
+  size_t step_contacts_from = 0;
+  std::vector<EnvelopeEvent> closed;
+  std::vector<Stall> ended;
+};
+
+Simulation::Simulation(std::shared_ptr<const Scene> scene, py::object controller, py::object density)
+    : scene_(std::move(scene)), takes_(std::make_shared<std::vector<Take>>(1)), logs_(std::make_unique<Logs>()) {
+  scene_ = controlled_by(scene_, controller);
+  std::unique_ptr<PythonController> python;
+  if (scene_->controller.type == ControllerType::Python) {
+    python = python_controller(*scene_, controller, density);
+    python_ = python.get();
+  }
+  Take& take = takes_->front();
+  take.scene = scene_.get();
+  take.label = to_string(scene_->controller.type);
+  take.state = initial_state(*scene_, std::move(python));
+  logs_->keep(take.state);
+  if (auto row = MetricsRows::record(*scene_, take.state)) logs_->rows.push_back(*row);  // the row at t = 0
+}
+
+Simulation::~Simulation() = default;
+
+const State& Simulation::state() const {
+  if (!takes_) throw std::runtime_error("this simulation is closed");
+  return takes_->front().state;
+}
+
+bool Simulation::done() const {
+  const Take& t = takes_->front();
+  return t.outcome != RunOutcome::Completed || t.state.step >= scene_->total_steps() ||
+         (scene_->simulation.until_all_exited && t.state.active.empty());
+}
+
+long Simulation::step(long n) {
+  if (!takes_) throw std::runtime_error("this simulation is closed");
+  if (n < 0) throw py::value_error("step(n): n must be at least 0, got " + std::to_string(n));
+  Take& take = takes_->front();
+  if (take.outcome == RunOutcome::Fault) raise_fault(*scene_, take.state, python_, "");
+  const long before = take.state.step;
+  MetricsRows rows({logs_.get()});
+  const std::vector<RunObserver*> observers = {&rows, logs_.get(), &signals_};
+  const Clock::time_point start = Clock::now();
+  try {
+    run_released(*takes_, observers, before + n, signals_);
+  } catch (py::error_already_set&) {
+    take.outcome = RunOutcome::Completed;  // Ctrl-C: the simulation stays usable where it stopped
+    wall_ += seconds_since(start);
+    throw;
+  }
+  wall_ += seconds_since(start);
+  if (take.outcome == RunOutcome::Fault) raise_fault(*scene_, take.state, python_, "");
+  return take.state.step - before;
+}
+
+void Simulation::close() {
+  takes_.reset();  // the state goes with the last view of it
+  views_.clear();
+}
+
+std::string Simulation::metrics_csv() const {
+  state();
+  return metrics_columns(state().controller_needs.estimates) + "\n" + metrics_csv_rows(logs_->rows);
+}
+
+void Simulation::save(const std::string& dir) const {
+  const State& s = state();
+  const OutputFolder folder(dir, expected_output_bytes(*scene_));
+  namespace fs = std::filesystem;
+  std::vector<EnvelopeEvent> intervals = logs_->closed;
+  for (const EnvelopeEvent& e : s.envelope.events()) intervals.push_back(e);  // still open
+  std::vector<Stall> stalls = logs_->ended;
+  for (const Stall& e : s.stalls.stalls()) stalls.push_back(e);              // still going on
+  const Take& take = takes_->front();
+  const bool completed = take.outcome == RunOutcome::Completed && done();
+  write_atomically((fs::path(dir) / "metrics.csv").string(), metrics_csv());
+  write_atomically((fs::path(dir) / "contacts.csv").string(), contacts_csv(logs_->contacts));
+  write_atomically((fs::path(dir) / "violations.csv").string(), violations_csv(intervals));
+  write_atomically((fs::path(dir) / "stalls.csv").string(), stalls_csv(stalls));
+  // Last: a summary.json says the files beside it are whole.
+  write_atomically((fs::path(dir) / "summary.json").string(), summary_json(*scene_, s, wall_, completed));
+}
+
+py::array Simulation::view(const char* name) const {
+  for (const auto& [n, v] : views_)
+    if (n == name) return v;
+  const State& s = state();
+  const auto count = static_cast<py::ssize_t>(scene_->robot_count());
+  const py::ssize_t d = sizeof(double);
+  py::capsule keeper(new std::shared_ptr<std::vector<Take>>(takes_),
+                     [](void* p) { delete static_cast<std::shared_ptr<std::vector<Take>>*>(p); });
+  auto pairs = [&](const Eigen::Matrix2Xd& m) {
+    return py::array(py::dtype::of<double>(), {count, py::ssize_t{2}}, {2 * d, d}, m.data(), keeper);
+  };
+  auto values = [&](const double* first, py::ssize_t stride) {
+    return py::array(py::dtype::of<double>(), {count}, {stride}, first, keeper);
+  };
+  auto flags = [&](const void* first) { return py::array(py::dtype::of<bool>(), {count}, {py::ssize_t{1}}, first, keeper); };
+  const std::string n = name;
+  py::array a;
+  if (n == "positions") a = pairs(s.pos);
+  else if (n == "velocities") a = pairs(s.vel);
+  else if (n == "centres") a = pairs(s.centre);
+  else if (n == "body_velocities") a = pairs(s.body_velocity);
+  else if (n == "headings") a = values(s.heading.data(), d);
+  else if (n == "turn_rates") a = values(s.turn_rate.data(), d);
+  else if (n == "l") a = values(&s.coord.front().l, sizeof(Curvilinear));
+  else if (n == "lambda_") a = values(&s.coord.front().lambda, sizeof(Curvilinear));
+  else if (n == "rho_hat") a = values(s.rho_hat.data(), d);
+  else if (n == "rho_d") a = values(s.rho_d.data(), d);
+  else if (n == "grad_rho_hat") a = pairs(s.grad_rho_hat);
+  else if (n == "grad_rho_d") a = pairs(s.grad_rho_d);
+  else if (n == "u1") a = pairs(s.u1);
+  else if (n == "u2") a = pairs(s.u2);
+  else if (n == "u3") a = pairs(s.u3);
+  else if (n == "u123") a = pairs(s.u123);
+  else if (n == "u4") a = pairs(s.u4);
+  else if (n == "exit_times") a = values(s.exit_time.data(), d);
+  else if (n == "in_tube") a = flags(s.in_tube.data());
+  else if (n == "breaching") a = flags(s.breaching.data());
+  else if (n == "filtered") a = flags(s.filtered.data());
+  else throw std::invalid_argument(std::string("no view ") + name);
+  static_assert(sizeof(bool) == sizeof(unsigned char) && sizeof(char) == 1);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;  // read-only
+  views_.emplace_back(n, a);
+  return a;
+}
+
+py::array Simulation::step_contacts() const {
+  state();
+  struct Row {
+    double time;
+    long long step;
+    char phase[6];   // "begin" or "end"
+    char kind[12];   // "robot_robot" or "robot_wall"
+    int a, b, wall_side, wall_segment;
+    double x, y, depth, impulse;
+  };
+  py::list names, formats, offsets;
+  auto add = [&](const char* name, const char* format, size_t offset) {
+    names.append(name);
+    formats.append(format);
+    offsets.append(offset);
+  };
+  add("t", "<f8", offsetof(Row, time));  // contacts.csv's columns
+  add("step", "<i8", offsetof(Row, step));
+  add("event", "S6", offsetof(Row, phase));
+  add("kind", "S12", offsetof(Row, kind));
+  add("robot", "<i4", offsetof(Row, a));
+  add("other", "<i4", offsetof(Row, b));
+  add("wall_side", "<i4", offsetof(Row, wall_side));
+  add("wall_segment", "<i4", offsetof(Row, wall_segment));
+  add("x", "<f8", offsetof(Row, x));
+  add("y", "<f8", offsetof(Row, y));
+  add("depth", "<f8", offsetof(Row, depth));
+  add("impulse", "<f8", offsetof(Row, impulse));
+  py::dict spec;
+  spec["names"] = names;
+  spec["formats"] = formats;
+  spec["offsets"] = offsets;
+  spec["itemsize"] = sizeof(Row);
+  const auto& all = logs_->contacts;
+  const size_t from = logs_->step_contacts_from;
+  py::array out(py::dtype::from_args(spec), std::vector<py::ssize_t>{static_cast<py::ssize_t>(all.size() - from)});
+  Row* rows = static_cast<Row*>(out.mutable_data());
+  for (size_t k = from; k < all.size(); ++k) {
+    const ContactEvent& e = all[k];
+    Row r{};
+    r.time = e.time;
+    r.step = e.step;
+    std::strncpy(r.phase, e.phase == ContactPhase::Begin ? "begin" : "end", sizeof(r.phase));
+    std::strncpy(r.kind, e.kind == ContactKind::RobotRobot ? "robot_robot" : "robot_wall", sizeof(r.kind));
+    r.a = e.a;
+    r.b = e.b;
+    r.wall_side = e.wall_side;
+    r.wall_segment = e.wall_segment;
+    r.x = e.where.x();
+    r.y = e.where.y();
+    r.depth = e.depth;
+    r.impulse = e.impulse;
+    rows[k - from] = r;
+  }
+  return out;
+}
+
+void bind_simulation(py::module_& m) {
+  py::class_<Simulation> sim(m, "_Simulation");
+  sim.def(py::init([](const SceneHandle& scene, py::object controller, py::object density) {
+            return std::make_unique<Simulation>(scene.scene, controller, density);
+          }),
+          py::arg("scene"), py::arg("controller") = py::none(), py::arg("density") = py::none())
+      .def("step", &Simulation::step, py::arg("n") = 1)
+      .def("close", &Simulation::close)
+      .def("save", &Simulation::save, py::arg("dir"))
+      .def("view", &Simulation::view, py::arg("name"))
+      .def("step_contacts", &Simulation::step_contacts)
+      .def("metrics_csv", &Simulation::metrics_csv)
+      .def_property_readonly("done", &Simulation::done)
+      .def_property_readonly("t", [](const Simulation& s) { return s.state().time; })
+      .def_property_readonly("steps", [](const Simulation& s) { return s.state().step; })
+      .def_property_readonly("active", [](const Simulation& s) { return s.state().active; })
+      .def_property_readonly("exited", [](const Simulation& s) { return s.state().exited(); })
+      .def_property_readonly("contacts_robot_robot", [](const Simulation& s) { return s.state().contacts_robot_robot; })
+      .def_property_readonly("contacts_robot_wall", [](const Simulation& s) { return s.state().contacts_robot_wall; })
+      .def_property_readonly("min_robot_distance", [](const Simulation& s) { return s.state().min_robot_distance; })
+      .def_property_readonly("min_wall_distance", [](const Simulation& s) { return s.state().min_wall_distance; })
+      .def_property_readonly("wheels_limited", [](const Simulation& s) { return s.state().wheels_limited; })
+      .def_property_readonly("robotarium", [](const Simulation& s) {
+        const RobotariumFlags& f = s.state().robotarium;
+        py::dict d;
+        d["collisions"] = f.collisions;
+        d["collision_steps"] = f.collision_steps;
+        d["outside"] = f.outside;
+        d["closest"] = f.closest;
+        return d;
+      })
+      .def_property_readonly("controller", [](const Simulation& s) { return std::string(to_string(s.scene().controller.type)); });
+}
+
+}  // namespace tubeswarm::python
