@@ -27,10 +27,10 @@ struct Includes {
 };
 
 // The layers of docs/architecture.md, lowest first. A folder includes its own layer's folders and lower ones;
-// folders of one rank (render, trajectories, sweep) are peers and include none of each other.
+// folders of one rank (render, trajectories, sweep; cli, python) are peers and include none of each other.
 const std::map<std::string, int> kLayerRank = {{"base", 0}, {"tube", 1},         {"engine", 2}, {"load", 3},
                                                {"run", 4},  {"render", 5},       {"trajectories", 5},
-                                               {"sweep", 5}, {"cli", 6}};
+                                               {"sweep", 5}, {"cli", 6},          {"python", 6}};
 
 bool is_layer_folder(const std::string& first) { return kLayerRank.count(first) > 0; }
 

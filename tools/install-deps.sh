@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev libomp-14-dev
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core ffmpeg
   python3 python3-matplotlib
+  pybind11-dev python3-numpy python3-pytest python3-pandas python3-scipy python3-cvxopt
   libhdf5-dev python3-h5py
   libboost-dev
   slurm-wlm munge

@@ -2,7 +2,8 @@
 # The Python interpreter tubeswarm's module is built for and its scripts and tests run with: Debian's
 # /usr/bin/python3 when it has numpy (a fresh Debian machine, once tools/install-deps.sh ran), else the first
 # python3 on PATH that has it. `tools/python.sh --which` prints its path; any other arguments run it with
-# build/python first on PYTHONPATH, so that `import tubeswarm` finds the module built by tools/build.sh.
+# build/python (or $TUBESWARM_BUILD_DIR/python) first on PYTHONPATH, so that `import tubeswarm` finds the
+# module built by tools/build.sh.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 choose() {
@@ -22,5 +23,5 @@ if [ "${1:-}" = "--which" ]; then
   echo "$interpreter"
   exit 0
 fi
-export PYTHONPATH="$root/build/python${PYTHONPATH:+:$PYTHONPATH}"
+export PYTHONPATH="${TUBESWARM_BUILD_DIR:-$root/build}/python${PYTHONPATH:+:$PYTHONPATH}"
 exec "$interpreter" "$@"

@@ -7,6 +7,11 @@ tools/install-deps.sh
 tools/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 
+# The Python module's tests (tests/python/, docs/python.md) with the interpreter tools/python.sh chooses
+# (Debian's /usr/bin/python3 when it has numpy) and build/python first on its path; no cache files.
+echo "== the Python module's tests (pytest, $(tools/python.sh --which))"
+PYTHONDONTWRITEBYTECODE=1 tools/python.sh -m pytest -q -p no:cacheprovider tests/python
+
 echo "== the same tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/, clang)"
 # clang, -O1 and no NDEBUG: clang compiles instrumented code about twice as fast as g++ (the whole tree in
 # 2.6 minutes here; cli/render_test.cpp alone 14 s against 24 s), a second compiler checks the code, and the

@@ -9,12 +9,12 @@ Box2D physics as the `tubeswarm` command.
     print(sim.t, sim.positions[:3], sim.contacts)
 """
 from ._tubeswarm import __version__, ControllerError, ControllerState, RunFault, Scene, SceneError
-from .scene import load_scene
+from .scene import builtin_controller, load_scene
 from .simulation import Simulation
 from .runs import RunResult, read_run, read_table, run
 from .sweeps import SweepResult, sweep
 
 __all__ = [
     "__version__", "ControllerError", "ControllerState", "RunFault", "RunResult", "Scene", "SceneError",
-    "Simulation", "SweepResult", "load_scene", "read_run", "read_table", "run", "sweep",
+    "Simulation", "SweepResult", "builtin_controller", "load_scene", "read_run", "read_table", "run", "sweep",
 ]

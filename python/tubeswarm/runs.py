@@ -41,7 +41,9 @@ def _column(values):
 def _table_from_text(text, frame=None):
     pandas = _pandas(frame)
     if pandas is not None:
-        return pandas.read_csv(io.StringIO(text))
+        # round_trip: every number reads back to the double the file was written from (the default parser
+        # can be off by an ulp)
+        return pandas.read_csv(io.StringIO(text), float_precision="round_trip")
     rows = list(csv.reader(io.StringIO(text)))
     header, body = rows[0], rows[1:]
     columns = [_column([r[k] for r in body]) for k in range(len(header))]

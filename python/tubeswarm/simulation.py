@@ -23,6 +23,7 @@ VIEWS = {
     "grad_rho_d": "[1/m^3]",
     "u1": "[m/s] line following", "u2": "[m/s] avoidance", "u3": "[m/s] tube keeping",
     "u123": "[m/s] u1 + u2 + u3", "u4": "[m/s] distribution regulation (scaled)",
+    "wall_distances": "[m] the Euclidean distance to the nearest wall, exact up to max(min d_t, r_s + margin)",
     "exit_times": "[s] when l reached L; NaN while in the tube",
     "in_tube": "bool: in the tube", "breaching": "bool: inside the safety envelope this step",
     "filtered": "bool: the safety filter replaced the command this step",
@@ -72,6 +73,13 @@ class Simulation:
     min_robot_distance = property(lambda self: self._sim.min_robot_distance, doc="[m] running minimum")
     min_wall_distance = property(lambda self: self._sim.min_wall_distance, doc="[m] running minimum")
     controller = property(lambda self: self._sim.controller, doc="the controller's name")
+
+    def controller_input(self, density=True):
+        """The controller's inputs (a ControllerState; rho_hat and the gradients with density=True) for the
+        robots where they are now: what the next step's controller will be given. Pass it to
+        builtin_controller(...) to ask tubeswarm's own laws what they would command (the Robotarium backend's
+        tube_velocities does); the learning interface builds its observations from it."""
+        return self._sim.controller_input(density)
 
     def metrics(self, frame=None):
         """The metrics rows so far (metrics.csv's columns): a structured array, or a pandas DataFrame when

@@ -89,7 +89,10 @@ void add_scene_options(CLI::App& cmd, SceneOptions& o) {
 }
 
 void add_controller_flag(CLI::App& cmd, SceneOptions& o) {
-  cmd.add_option("--controller", o.controller, "Override controller.type")->check(one_of(controller_names()));
+  // Not python: a Python controller is a function, which only a Python caller can give (docs/python.md).
+  std::vector<std::string> names = controller_names();
+  std::erase(names, std::string(to_string(ControllerType::Python)));
+  cmd.add_option("--controller", o.controller, "Override controller.type")->check(one_of(names));
 }
 
 void add_duration_flag(CLI::App& cmd, SceneOptions& o, const std::string& help) {

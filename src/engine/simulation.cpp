@@ -159,7 +159,7 @@ void estimate_density(const Scene& scene, State& state) {
 
 // Longer than most: the control law of model.md section 5, term by term in one loop over the robots, so
 // that it reads against the equations.
-void compute_control(const Scene& scene, State& state) {
+void controller_inputs(const Scene& scene, State& state) {
   const ControllerParams& c = scene.controller;
   const RobotParams& r = scene.robots;
   const double reach = r.safety_radius + r.avoidance_radius;  // neighbour set N_m,i
@@ -203,6 +203,13 @@ void compute_control(const Scene& scene, State& state) {
       in.grad_rho_d = to_api(state.grad_rho_d.col(i));
     }
   });
+}
+
+void compute_control(const Scene& scene, State& state) {
+  controller_inputs(scene, state);
+  const ControllerParams& c = scene.controller;
+  const size_t n = state.active.size();
+  const api::Needs needs = state.controller_needs;
   // The controller combines them into v_i.
   state.control_command.assign(n, api::Vector{});
   state.control_u4.assign(n, api::Vector{});

@@ -16,6 +16,9 @@ State initial_state(const Scene& scene, std::unique_ptr<api::Controller> control
 void project_robots(const Scene& scene, State& state);    // <l_i, lambda_i> of every robot in the tube
 void estimate_density(const Scene& scene, State& state);  // R_O, rho_hat, grad rho_hat, grad rho_d
 void compute_control(const Scene& scene, State& state);   // u1..u4 and v_i (or w_i), from a frozen snapshot
+// compute_control's first half: u1, u2, u3 and every robot's api::RobotInput (state.control_in) for the
+// positions as they are; the Python module also asks for them between steps (Simulation.controller_input).
+void controller_inputs(const Scene& scene, State& state);
 void filter_commands(const Scene& scene, State& state);   // each command made safe by the barrier certificates
 void apply_control(const Scene& scene, State& state);     // each command through the robot model onto its body
 void step_physics(const Scene& scene, State& state);      // Box2D integrates and resolves contacts

@@ -103,8 +103,8 @@ std::vector<Vec2> PlacementReader::read_random(const YamlValue& body, const Scen
   return placed;
 }
 
-// A positions block's headings [rad], one per position, for a robot model that turns (a Robotarium script's
-// initial poses, say).
+// A positions block's headings, one per position, in degrees from +x as every angle of a scene (a line's
+// heading), for a robot model that turns (a Robotarium script's initial poses, say); returned in radians.
 std::vector<double> PlacementReader::read_headings(const YamlValue& v, const std::string& kind, size_t count,
                                                    const Scene& s) {
   if (kind != "positions") v.fail("headings are given with positions only, one per position; got a " + kind + " block");
@@ -112,13 +112,13 @@ std::vector<double> PlacementReader::read_headings(const YamlValue& v, const std
     v.fail(std::string("robots.model ") + to_string(s.robots.model) + " has no heading: expected no headings, or "
            "robots.model: unicycle");
   if (!v.is_sequence() || v.node().size() != count)
-    v.fail("expected a list of " + std::to_string(count) + " headings in radians, one per position, got " + v.shown());
+    v.fail("expected a list of " + std::to_string(count) + " headings in degrees, one per position, got " + v.shown());
   std::vector<double> headings;
   for (const YamlValue& h : v.items(1)) {
     const double a = h.number();
-    if (!(std::abs(a) <= kMaxHeadingRadians))
-      h.fail("expected a heading in radians within +-" + fmt(kMaxHeadingRadians) + ", got " + h.shown());
-    headings.push_back(a);
+    if (!(std::abs(a) <= kMaxHeadingDegrees))
+      h.fail("expected a heading in degrees within +-" + fmt(kMaxHeadingDegrees) + ", got " + h.shown());
+    headings.push_back(a * std::numbers::pi / 180.0);
   }
   return headings;
 }
@@ -182,6 +182,13 @@ void PlacementReader::check_initial_swarm(Scene& s) const {
     const std::string who = "robot " + std::to_string(i) + " at " + fmt(p);
     if (!s.tube.contains(q) || (!s.tube.closed() && q.l >= s.tube.length()))
       robot_origin_[i].fail(who + " is outside the tube (Assumption 3)" + jittered(i));
+    if (s.arena.present) {  // the arena's edges are walls too: the whole body on the floor
+      const double b = s.robots.body_radius;
+      if (!(p.x() - b >= s.arena.lo.x() && p.x() + b <= s.arena.hi.x() && p.y() - b >= s.arena.lo.y() &&
+            p.y() + b <= s.arena.hi.y()))
+        robot_origin_[i].fail(who + " is not on the arena (" + fmt(s.arena.lo) + " to " + fmt(s.arena.hi) +
+                              ") with its whole body of radius " + fmt(b) + " m" + jittered(i));
+    }
     const double d = s.walls.distance(p);
     if (d <= rs)
       robot_origin_[i].fail(who + " is " + fmt(d) + " m from the wall: its safety disc of radius r_s = " +

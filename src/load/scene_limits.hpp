@@ -9,7 +9,7 @@ inline constexpr double kMaxTubeLength = 10'000.0;     // [m]
 inline constexpr double kMaxCoordinate = 1e6;          // [m] largest |x|, |y|, radius or width
 inline constexpr long kMaxPieces = 10'000;             // curve pieces after expansion (splines, polylines, ...)
 inline constexpr long kMaxListEntries = 100'000;       // points of a piece, knots of a width
-inline constexpr double kMaxHeadingRadians = 1000.0;  // a robot's heading given at t = 0
+inline constexpr double kMaxHeadingDegrees = 3600.0;  // [deg] a robot's heading given at t = 0
 inline constexpr long kMaxSceneBytes = 64L << 20;      // the scene file
 inline constexpr long kMinFrameSize = 32;              // [px] a rendered frame's width or height
 inline constexpr long kMaxFrameWidth = 7680;           // [px] 8K

@@ -1,5 +1,7 @@
 // The Python module `tubeswarm._tubeswarm` (docs/python.md): scenes, runs into a folder, simulations
 // stepped from Python, Python controllers. python/tubeswarm/ wraps it in the package users import.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -162,6 +164,54 @@ PYBIND11_MODULE(_tubeswarm, m) {
       .def_property_readonly("body_radius", [](const SceneHandle& h) { return h.scene->robots.body_radius; })
       .def_property_readonly("v_max", [](const SceneHandle& h) { return h.scene->controller.v_max; })
       .def_property_readonly("text", [](const SceneHandle& h) { return h.scene->text; })
+      .def_property_readonly("placement_blocks", [](const SceneHandle& h) { return h.scene->placement_follows_seed.size(); },
+                             "how many entries robots.placement has (robots.placement.K.jitter for K below it)")
+      .def_property_readonly("overrides", [](const SceneHandle& h) { return h.scene->overrides; },
+                             "the overrides it was loaded with, as 'field=value' texts (load_scene takes them back)")
+      .def("widths", [](const SceneHandle& h, py::array_t<double, py::array::forcecast> l) {
+        py::array_t<double> upper(l.request().shape), lower(l.request().shape);
+        const double* in = l.data();
+        double *u = upper.mutable_data(), *d = lower.mutable_data();
+        for (py::ssize_t k = 0; k < l.size(); ++k) {
+          u[k] = h.scene->tube.r_u(in[k]).value;
+          d[k] = h.scene->tube.r_d(in[k]).value;
+        }
+        return py::make_tuple(upper, lower);
+      }, py::arg("l"), "(r_u(l), r_d(l)) [m]: the half-widths above and below C(l) at each l")
+      .def("frames", [](const SceneHandle& h, py::array_t<double, py::array::forcecast> l) {
+        const auto n = l.size();
+        py::array_t<double> point({n, py::ssize_t{2}}), tangent({n, py::ssize_t{2}}), curvature(n);
+        auto p = point.mutable_unchecked<2>(), t = tangent.mutable_unchecked<2>();
+        for (py::ssize_t k = 0; k < n; ++k) {
+          const Tube& tube = h.scene->tube;
+          const double at = tube.closed() ? l.data()[k] - tube.length() * std::floor(l.data()[k] / tube.length())
+                                          : std::clamp(l.data()[k], 0.0, tube.length());
+          const CurveFrame f = tube.frame(at);
+          p(k, 0) = f.point.x();
+          p(k, 1) = f.point.y();
+          t(k, 0) = f.tangent.x();
+          t(k, 1) = f.tangent.y();
+          curvature.mutable_data()[k] = f.curvature;
+        }
+        return py::make_tuple(point, tangent, curvature);
+      }, py::arg("l"), "(C(l), t_c(l), kappa(l)) at each l: N x 2, N x 2, N")
+      .def("walls", [](const SceneHandle& h) {
+        auto polyline = [](const std::vector<Vec2>& points) {
+          py::array_t<double> a({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
+          auto v = a.mutable_unchecked<2>();
+          for (size_t k = 0; k < points.size(); ++k) {
+            v(static_cast<py::ssize_t>(k), 0) = points[k].x();
+            v(static_cast<py::ssize_t>(k), 1) = points[k].y();
+          }
+          return a;
+        };
+        return py::make_tuple(polyline(h.scene->walls.upper()), polyline(h.scene->walls.lower()));
+      }, "(p_u, p_d): the walls as Box2D sees them, two polylines M x 2 [m]")
+      .def_property_readonly("arena", [](const SceneHandle& h) -> py::object {
+        if (!h.scene->arena.present) return py::none();
+        const ArenaParams& a = h.scene->arena;
+        return py::make_tuple(a.lo.x(), a.lo.y(), a.hi.x(), a.hi.y());
+      }, "(x_lo, y_lo, x_hi, y_hi) of the arena, or None")
       .def("describe", [](const SceneHandle& h) { return describe_scene(*h.scene); },
            "What `tubeswarm validate` prints of it")
       .def("preflight", [](const SceneHandle& h) { return preflight_of(*h.scene); },

@@ -7,6 +7,8 @@
 
 #include <pybind11/numpy.h>
 
+#include "engine/controllers/controller_factory.hpp"
+
 namespace py = pybind11;
 
 namespace tubeswarm::python {
@@ -73,6 +75,51 @@ py::dtype robot_input_dtype() {
   return py::dtype::from_args(spec);
 }
 
+ControllerState controller_state(const api::StepInput& in, const py::dict& config) {
+  // Made once and never destroyed: a static Python object would be released after the interpreter is gone.
+  static const py::dtype& dtype = *new py::dtype(robot_input_dtype());
+  ControllerState state;
+  state.step = in.step;
+  state.time = in.time;
+  state.l_b = in.l_b;
+  state.l_f = in.l_f;
+  state.area = in.area;
+  const auto n = static_cast<py::ssize_t>(in.count);
+  state.robots = py::array(dtype, std::vector<py::ssize_t>{n});  // its own copy: whatever f keeps stays valid
+  if (n > 0) std::memcpy(state.robots.mutable_data(), in.robots, sizeof(api::RobotInput) * static_cast<size_t>(n));
+  state.config = config;
+  return state;
+}
+
+py::dict controller_config(const Scene& scene) { return config_of(scene); }
+
+BuiltinController::BuiltinController(std::shared_ptr<const Scene> scene)
+    : scene_(std::move(scene)), controller_(make_controller(*scene_, 1)) {}
+
+py::array BuiltinController::operator()(const ControllerState& state) {
+  const py::dtype dtype = robot_input_dtype();
+  if (!state.robots.dtype().equal(dtype) || state.robots.ndim() != 1 || !(state.robots.flags() & py::array::c_style))
+    throw py::type_error("expected a ControllerState (a Python controller's argument, or Simulation.controller_input())");
+  const auto n = state.robots.shape(0);
+  api::StepInput in{state.step, state.time, static_cast<const api::RobotInput*>(state.robots.data()), static_cast<int>(n),
+                    state.l_b, state.l_f, state.area};
+  std::vector<api::Vector> command(static_cast<size_t>(n)), u4(static_cast<size_t>(n));
+  std::vector<api::Estimate> estimate(static_cast<size_t>(n));
+  api::StepOutput out;
+  out.command = command.data();
+  out.u4 = u4.data();
+  out.estimate = estimate.data();
+  out.link = [](void*, int, int) {};
+  controller_->control(in, out);
+  py::array_t<double> commands(std::vector<py::ssize_t>{n, 2});
+  auto c = commands.mutable_unchecked<2>();
+  for (py::ssize_t k = 0; k < n; ++k) {
+    c(k, 0) = command[static_cast<size_t>(k)].x;
+    c(k, 1) = command[static_cast<size_t>(k)].y;
+  }
+  return commands;
+}
+
 PythonController::PythonController(py::object function, bool density, const Scene& scene)
     : function_(std::move(function)), config_(config_of(scene)), density_(density) {}
 
@@ -88,17 +135,7 @@ void PythonController::control(const api::StepInput& in, api::StepOutput& out) {
   const auto n = static_cast<py::ssize_t>(in.count);
   std::string problem;
   try {
-    static const py::dtype dtype = robot_input_dtype();
-    ControllerState state;
-    state.step = in.step;
-    state.time = in.time;
-    state.l_b = in.l_b;
-    state.l_f = in.l_f;
-    state.area = in.area;
-    state.robots = py::array(dtype, std::vector<py::ssize_t>{n});  // f's own copy of this step: whatever it keeps stays valid
-    if (n > 0) std::memcpy(state.robots.mutable_data(), in.robots, sizeof(api::RobotInput) * static_cast<size_t>(n));
-    state.config = config_;
-    const py::object result = function_(py::cast(std::move(state)));
+    const py::object result = function_(py::cast(controller_state(in, config_)));
     const auto commands = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
     if (!commands || commands.ndim() != 2 || commands.shape(0) != n || commands.shape(1) != 2) {
       const py::object shape = py::hasattr(result, "shape") ? result.attr("shape") : py::object(py::str("no shape"));
@@ -126,6 +163,18 @@ std::optional<py::object> PythonController::take_error() {
 }
 
 void bind_controller(py::module_& m) {
+  py::class_<BuiltinController>(m, "BuiltinController",
+                                "One of tubeswarm's own controllers, called from Python: c(state) -> N x 2 commands")
+      .def("__call__", &BuiltinController::operator(), py::arg("state"))
+      .def_property_readonly("needs_density", [](const BuiltinController& c) { return c.needs().density; });
+  m.def("_builtin_controller", [](const SceneHandle& scene, const std::string& name) {
+    const std::optional<ControllerType> type = controller_type(name);
+    if (!type || *type == ControllerType::Python || *type == ControllerType::Plugin)
+      throw py::value_error("expected flow_adaptive, baseline or decentralized, got " + name);
+    auto copy = std::make_shared<Scene>(*scene.scene);
+    copy->controller.type = *type;
+    return std::make_unique<BuiltinController>(copy);
+  });
   py::class_<ControllerState>(m, "ControllerState",
                               "What a Python controller receives each step: the robots in the tube (by increasing "
                               "id) and the step's scalars. Every array is the controller's own copy.")

@@ -4,6 +4,7 @@
 // the GIL released; the controller takes it for f alone.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -46,6 +47,28 @@ struct ControllerState {
   double l_b = 0.0, l_f = 0.0, area = 0.0;
   pybind11::array robots;
   pybind11::dict config;
+};
+
+// The ControllerState of a step's input (a copy), and the config dict every Python controller sees.
+ControllerState controller_state(const api::StepInput& in, const pybind11::dict& config);
+pybind11::dict controller_config(const Scene& scene);
+
+// A loaded scene, as Python holds it: immutable, shared by the simulations and runs made of it.
+struct SceneHandle {
+  std::shared_ptr<const Scene> scene;
+};
+
+// tubeswarm.builtin_controller(scene, name): a built-in controller (flow_adaptive, baseline, decentralized)
+// applied to a ControllerState, whose robots array has api::RobotInput's layout: read without a copy.
+class BuiltinController {
+ public:
+  explicit BuiltinController(std::shared_ptr<const Scene> scene);
+  pybind11::array operator()(const ControllerState& state);
+  api::Needs needs() const { return controller_->needs(); }
+
+ private:
+  std::shared_ptr<const Scene> scene_;
+  std::unique_ptr<api::Controller> controller_;
 };
 
 void bind_controller(pybind11::module_& m);

@@ -38,6 +38,11 @@ bool PythonSignals::keep_going(std::vector<Take>&) {
 void raise_fault(const Scene& scene, const State& state, PythonController* controller, const std::string& wrote) {
   const State::Fault& f = state.fault;
   std::optional<py::object> cause = controller ? controller->take_error() : std::nullopt;
+  if (cause && PyErr_GivenExceptionMatches(cause->ptr(), PyExc_KeyboardInterrupt)) {
+    // Ctrl-C while f ran: the step stopped in its control stage, and the caller sees KeyboardInterrupt.
+    PyErr_SetObject(PyExc_KeyboardInterrupt, cause->ptr());
+    throw py::error_already_set();
+  }
   const std::string message = scene.source + ": the run stopped at step " + std::to_string(f.step) + " (t = " +
                               std::to_string(static_cast<double>(f.step) * scene.simulation.dt) + " s) in the " +
                               f.stage + " stage: robot " + std::to_string(f.robot) + ": " + f.what + wrote;
@@ -236,6 +241,7 @@ py::array Simulation::view(const char* name) const {
   else if (n == "u3") a = pairs(s.u3);
   else if (n == "u123") a = pairs(s.u123);
   else if (n == "u4") a = pairs(s.u4);
+  else if (n == "wall_distances") a = values(s.scratch_wall.data(), d);
   else if (n == "exit_times") a = values(s.exit_time.data(), d);
   else if (n == "in_tube") a = flags(s.in_tube.data());
   else if (n == "breaching") a = flags(s.breaching.data());
@@ -245,6 +251,19 @@ py::array Simulation::view(const char* name) const {
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;  // read-only
   views_.emplace_back(n, a);
   return a;
+}
+
+ControllerState Simulation::controller_input(bool density) {
+  State& s = takes_ ? takes_->front().state : const_cast<State&>(state());
+  const api::Needs needs = s.controller_needs;
+  s.controller_needs.density = density;  // for this probe only: the next step computes what its controller needs
+  project_robots(*scene_, s);
+  estimate_density(*scene_, s);
+  controller_inputs(*scene_, s);
+  s.controller_needs = needs;
+  const api::StepInput in{s.step, s.time, s.control_in.data(), static_cast<int>(s.control_in.size()), s.occupied.l_b,
+                          s.occupied.l_f, s.occupied.A};
+  return controller_state(in, controller_config(*scene_));
 }
 
 py::array Simulation::step_contacts() const {
@@ -316,10 +335,11 @@ void bind_simulation(py::module_& m) {
       .def("view", &Simulation::view, py::arg("name"))
       .def("step_contacts", &Simulation::step_contacts)
       .def("metrics_csv", &Simulation::metrics_csv)
+      .def("controller_input", &Simulation::controller_input, py::arg("density") = true)
       .def_property_readonly("done", &Simulation::done)
       .def_property_readonly("t", [](const Simulation& s) { return s.state().time; })
       .def_property_readonly("steps", [](const Simulation& s) { return s.state().step; })
-      .def_property_readonly("active", [](const Simulation& s) { return s.state().active; })
+      .def_property_readonly("active", [](const Simulation& s) { return py::array_t<int>(static_cast<py::ssize_t>(s.state().active.size()), s.state().active.data()); })
       .def_property_readonly("exited", [](const Simulation& s) { return s.state().exited(); })
       .def_property_readonly("contacts_robot_robot", [](const Simulation& s) { return s.state().contacts_robot_robot; })
       .def_property_readonly("contacts_robot_wall", [](const Simulation& s) { return s.state().contacts_robot_wall; })

@@ -18,11 +18,6 @@
 
 namespace tubeswarm::python {
 
-// A loaded scene, as Python holds it: immutable, shared by the simulations and runs made of it.
-struct SceneHandle {
-  std::shared_ptr<const Scene> scene;
-};
-
 // The run loop's observer that checks Python's signals (KeyboardInterrupt) every kSignalSeconds, taking the
 // GIL only then; what PyErr_CheckSignals raised is kept to raise again once the loop has stopped.
 class PythonSignals : public RunObserver {
@@ -65,6 +60,9 @@ class Simulation {
   // The last step's contact events (begins and ends), as a structured array.
   pybind11::array step_contacts() const;
   std::string metrics_csv() const;
+  // The controller's inputs for the robots where they are now, the density's if `density` (a probe between
+  // steps: what the next step's controller will be given).
+  ControllerState controller_input(bool density);
 
  private:
   class Logs;

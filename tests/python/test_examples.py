@@ -1,0 +1,35 @@
+"""docs/python.md's worked examples (docs/examples/*.py), each run as a user would run it."""
+import re
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+
+def run_example(name, *args):
+    done = subprocess.run([sys.executable, f"docs/examples/{name}", *map(str, args)], cwd=ROOT, capture_output=True,
+                          text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def test_the_controller_example_runs_and_reports_its_run(tmp_path):
+    out = run_example("python_controller.py", tmp_path)
+    exited, robots = map(int, re.match(r"(\d+) of (\d+) exited in 40 s", out).groups())
+    assert robots == 25 and 0 < exited <= 25
+    assert (tmp_path / "summary.json").exists() and "contacts robot-robot 0" in out
+
+
+def test_the_stepping_example_draws_its_plot(tmp_path):
+    out = run_example("python_stepping.py", tmp_path / "stepping.png")
+    assert (tmp_path / "stepping.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert re.match(r"\d+ exited by t = 30.0 s", out)
+
+
+def test_the_sweep_example_prints_its_points(tmp_path):
+    out = run_example("python_sweep.py", tmp_path / "sweep")
+    rows = [line.split() for line in out.splitlines()[1:4]]
+    assert [r[0] for r in rows] == ["0.5", "1", "2"] and all(r[1] == "3" for r in rows)
+    assert "9 runs" in out
