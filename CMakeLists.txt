@@ -224,7 +224,7 @@ if(TUBESWARM_BUILD_PYTHON)
     target_compile_definitions(_tubeswarm PRIVATE TUBESWARM_VERSION="${PROJECT_VERSION}")
     target_compile_options(_tubeswarm PRIVATE -Wall -Wextra)
     set_target_properties(_tubeswarm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${python_package})
-    add_dependencies(_tubeswarm tubeswarm tubeswarm_trajectories)  # sweeps run the executable beside the core
+    add_dependencies(_tubeswarm tubeswarm tubeswarm_trajectories tubeswarm_render)  # beside the core: sweeps run the executable
     # The package's Python files beside the module, copied whenever one changes.
     file(GLOB python_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/tubeswarm/*.py)
     set(python_copies)

@@ -11,10 +11,10 @@ Box2D physics as the `tubeswarm` command.
 from ._tubeswarm import __version__, ControllerError, ControllerState, RunFault, Scene, SceneError
 from .scene import builtin_controller, load_scene
 from .simulation import Simulation
-from .runs import RunResult, read_run, read_table, run
+from .runs import RunResult, read_run, read_table, render, run
 from .sweeps import SweepResult, sweep
 
 __all__ = [
     "__version__", "ControllerError", "ControllerState", "RunFault", "RunResult", "Scene", "SceneError",
-    "Simulation", "SweepResult", "builtin_controller", "load_scene", "read_run", "read_table", "run", "sweep",
+    "Simulation", "SweepResult", "builtin_controller", "load_scene", "read_run", "read_table", "render", "run", "sweep",
 ]

@@ -73,6 +73,7 @@ DURATION = 3600.0
 _ENV_OUT = "TUBESWARM_ROBOTARIUM_OUT"
 _ENV_FIGURE = "TUBESWARM_ROBOTARIUM_FIGURE"
 _ENV_REAL_TIME = "TUBESWARM_ROBOTARIUM_REAL_TIME"
+_ENV_VIDEO = "TUBESWARM_ROBOTARIUM_VIDEO"
 _DRAW_EVERY = 10  # steps between figure updates
 
 
@@ -168,14 +169,17 @@ class Robotarium:
     tube: a scene file whose tube and walls replace the arena's tube (its robots are replaced by these, with
     its r_s, r_a and gains kept; its v_max kept for tube_velocities). out: a folder for the run's files,
     written by debug() / call_at_scripts_end(). seed: the random initial poses' and the scene's seed (1 if
-    None). duration: the longest run [s]; step() past it raises RuntimeError.
+    None). duration: the longest run [s]; step() past it raises RuntimeError. video, trajectories: debug()
+    also writes video.mp4 (the arena, the tube, the robots over the density heat map, as `tubeswarm render`
+    draws) and trajectories.h5 into `out`, by running the script's commands again, step for step, through
+    tubeswarm.render (or tubeswarm.run): the same run bit for bit, which debug() checks.
 
     The loop of a script: x = r.get_poses() (3 x N), r.set_velocities(ids, dxu) (2 x N, v [m/s] and omega
     [rad/s]), r.step(); get_poses() must come once before each step(), as on the Robotarium."""
 
     def __init__(self, number_of_robots=-1, show_figure=True, sim_in_real_time=True, initial_conditions=np.array([]),
                  use_distance_sensors=False, obstacles=None, skip_initialization=False, tube=None, out=None,
-                 seed=None, duration=DURATION, **display_options):
+                 seed=None, duration=DURATION, video=False, trajectories=False, **display_options):
         # The Robotarium's own checks of its arguments (their messages' meaning).
         if not isinstance(number_of_robots, int) or isinstance(number_of_robots, bool):
             raise AssertionError("The number of robots used argument (number_of_robots) provided to create the "
@@ -219,6 +223,11 @@ class Robotarium:
             out = os.environ.get(_ENV_OUT) or None
         self.out = None if out is None else os.fspath(out)
         self.seed = 1 if seed is None else int(seed)
+        env_video = _env_bool(_ENV_VIDEO)
+        self.video = bool(video) if env_video is None else env_video
+        self.trajectories = bool(trajectories)
+        if (self.video or self.trajectories) and self.out is None:
+            raise ValueError("video=True and trajectories=True write into out=DIR: give the folder")
 
         # The Robotarium's constants, which scripts read.
         self.time_step = TIME_STEP
@@ -251,6 +260,7 @@ class Robotarium:
 
         self._scene, self._controller_scene, self.lookahead = self._scenes(poses, float(duration))
         self._u = np.zeros((n, 2))  # the point velocities of this step, by robot index
+        self._history = []  # every step's, for the replay that draws the video
         commands = self._u
 
         def execute(state):  # the engine's control stage: each robot's point velocity of this step
@@ -397,6 +407,8 @@ class Robotarium:
         # The controlled point's velocity that the engine's unicycle model turns back into exactly (v, omega).
         self._u[:, 0] = v * c - w * d * s
         self._u[:, 1] = v * s + w * d * c
+        if self.video or self.trajectories:
+            self._history.append(self._u.copy())
         if self._sim.step(1) != 1:
             raise RuntimeError("tubeswarm.robotarium: the simulation took no step (its duration reached)")
         self._iterations += 1
@@ -559,13 +571,35 @@ class Robotarium:
 
     def _write(self, rep):
         os.makedirs(self.out, exist_ok=True)
-        self._sim.save(self.out)
+        if self.video or self.trajectories:
+            self._replay()
+        else:
+            self._sim.save(self.out)
         with open(os.path.join(self.out, "robotarium.json"), "w", encoding="utf-8") as f:
             json.dump(rep, f, indent=2)
             f.write("\n")
         if self.figure is not None:
             self._draw()
             self.figure.savefig(os.path.join(self.out, "figure.png"), dpi=100)
+
+    def _replay(self):
+        """The script's run again from its recorded commands, through tubeswarm.render (video) or
+        tubeswarm.run, into `out`: the same scene, the same commands at each step, hence the same run."""
+        from .runs import render, run
+        history = self._history
+
+        def replay(state):
+            return history[state.step][np.asarray(state.id, dtype=np.intp)]
+
+        replay.needs_density = False
+        extra = [f"simulation.duration={len(history) * TIME_STEP!r}"]
+        if self.trajectories:
+            extra.append("output.trajectories=true")
+        scene = load_scene(self._scene.source, set=list(self._scene.overrides) + extra)
+        result = (render if self.video else run)(scene, self.out, controller=replay)
+        if result.summary["steps"] != self._sim.steps or \
+                result.summary["min_robot_distance"] != self._sim.min_robot_distance:
+            raise RuntimeError("tubeswarm.robotarium: the replay that drew the video differs from the script's run")
 
     # -- the figure -----------------------------------------------------------------------------------------
     def _open_figure(self):

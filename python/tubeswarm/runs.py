@@ -108,3 +108,17 @@ def run(scene, out, controller=None, density=None, set=None):
         raise ValueError("set= applies to a scene given as a path; load_scene(path, set=...) for a Scene")
     _tubeswarm._run(scene, os.fspath(out), controller, density)
     return read_run(out)
+
+
+def render(scene, out, controller=None, density=None, set=None, frames=False):
+    """Runs `scene` as `tubeswarm render SCENE --out OUT` does: video.mp4 (H.264, with ffmpeg on PATH) drawn
+    offscreen over the density heat map, frames/*.png with frames=True, the run's files (summary.json's
+    "render" says how it was drawn), trajectories.h5 when the scene asks; the render: block's fields through
+    `set` (render.layer, render.width, ...). Plots are not drawn: tools/plots.py --out OUT/plots OUT draws
+    them. `controller` and `density` as for Simulation. Returns read_run(out)."""
+    if isinstance(scene, (str, os.PathLike)):
+        scene = load_scene(scene, set=set)
+    elif set:
+        raise ValueError("set= applies to a scene given as a path; load_scene(path, set=...) for a Scene")
+    _tubeswarm._render(scene, os.fspath(out), controller, density, bool(frames))
+    return read_run(out)

@@ -17,8 +17,10 @@
 #include "load/preflight.hpp"
 #include "load/scene_error.hpp"
 #include "load/scene_loader.hpp"
+#include "base/process.hpp"
 #include "python/python_controller.hpp"
 #include "python/simulation.hpp"
+#include "render/renderer_module.hpp"
 #include "run/output.hpp"
 #include "run/run.hpp"
 #include "trajectories/trajectory_module.hpp"
@@ -119,6 +121,55 @@ void run_into(const SceneHandle& handle, const std::string& out, py::object cont
   if (outcome == RunOutcome::Fault)
     raise_fault(*scene, state, python_ptr, "; wrote " + out + "/metrics.csv and " + out + "/summary.json up to t = " +
                                                std::to_string(state.time) + " s, marked incomplete");
+}
+
+// tubeswarm.render: what `tubeswarm render SCENE --out DIR` writes but the plots: video.mp4 (with ffmpeg on
+// PATH), frames/ if asked, the run's files with the recording in summary.json, trajectories.h5 if asked.
+void render_into(const SceneHandle& handle, const std::string& out, py::object controller, py::object density,
+                 bool frames) {
+  const std::shared_ptr<const Scene> scene = controlled_by(handle.scene, controller);
+  namespace fs = std::filesystem;
+  RecordingOptions options;
+  if (find_program("ffmpeg")) options.video_path = (fs::path(out) / "video.mp4").string();
+  else if (!frames)
+    throw py::value_error("ffmpeg is not on PATH, so no video can be written (apt-get install ffmpeg); PNG frames "
+                          "need no ffmpeg: render(..., frames=True)");
+  std::unique_ptr<PythonController> python;
+  if (scene->controller.type == ControllerType::Python) python = python_controller(*scene, controller, density);
+  PythonController* python_ptr = python.get();
+  const RendererModule& renderer = load_renderer(core_folder());
+  const TrajectoryModule* trajectories = scene->output.trajectories ? &load_trajectories(core_folder()) : nullptr;
+  const OutputFolder folder(out, expected_output_bytes(*scene));
+  if (frames) {
+    options.frames_dir = (fs::path(out) / "frames").string();
+    prepare_output_dir(options.frames_dir);
+  }
+  RunFiles files(out);
+  std::vector<Take> takes(1);
+  takes[0].scene = scene.get();
+  takes[0].label = to_string(scene->controller.type);
+  takes[0].state = initial_state(*scene, std::move(python));
+  PythonSignals signals;
+  std::vector<RunObserver*> observers = {&files, &signals};
+  std::unique_ptr<RunObserver> trajectory_file;
+  if (trajectories) observers.push_back((trajectory_file = trajectories->open(*scene, out, 0)).get());
+  RecordingReport report;
+  {
+    py::gil_scoped_release release;
+    report = renderer.record(takes, options, observers);
+  }
+  State& state = takes[0].state;
+  const bool interrupted = signals.raised.has_value();
+  files.publish(*scene, state, report.wall_seconds, takes[0].outcome == RunOutcome::Completed,
+                interrupted ? "SIGINT" : "", renderer.render_json(report));
+  if (interrupted) {
+    py::error_already_set raised = std::move(*signals.raised);
+    signals.raised.reset();
+    throw raised;
+  }
+  if (takes[0].outcome == RunOutcome::Fault)
+    raise_fault(*scene, state, python_ptr, "; wrote " + out + " up to t = " + std::to_string(state.time) +
+                                               " s, marked incomplete");
 }
 
 }  // namespace
@@ -223,6 +274,8 @@ PYBIND11_MODULE(_tubeswarm, m) {
 
   m.def("_load_scene", &load, py::arg("path"), py::arg("assignments"));
   m.def("_run", &run_into, py::arg("scene"), py::arg("out"), py::arg("controller"), py::arg("density"));
+  m.def("_render", &render_into, py::arg("scene"), py::arg("out"), py::arg("controller"), py::arg("density"),
+        py::arg("frames"));
   m.def("_core_folder", &core_folder);
 
   bind_controller(m);

@@ -33,3 +33,13 @@ def test_the_sweep_example_prints_its_points(tmp_path):
     rows = [line.split() for line in out.splitlines()[1:4]]
     assert [r[0] for r in rows] == ["0.5", "1", "2"] and all(r[1] == "3" for r in rows)
     assert "9 runs" in out
+
+
+def test_the_papers_robotarium_experiment_runs_as_a_robotarium_script(tmp_path):
+    out = run_example("robotarium_tube.py", tmp_path)
+    assert "No errors or warnings in your simulation! Your script will run on the Robotarium!" in out
+    assert "Box2D contacts begun: 0 robot-robot, 0 robot-wall" in out
+    low, high = map(float, re.search(r"after 150 s: ([\d.]+) to ([\d.]+) laps", out).groups())
+    assert 0.5 < low <= high < 2  # the swarm went round the ring, at v_max = 0.1 m/s
+    summary = __import__("json").loads((tmp_path / "summary.json").read_text())
+    assert summary["steps"] == 4545 and summary["contacts"]["robot_robot"] == 0

@@ -270,3 +270,27 @@ def test_a_tube_scene_refuses_robots_outside_its_tube_and_draws_its_walls():
     outer, inner = sorted(walls, key=lambda w: -np.abs(w[:, 0]).max())
     assert np.abs(outer[:, 0]).max() == pytest.approx(1.15 + 0.15, abs=2e-3)  # 2 r_s at the long axis' ends
     assert np.abs(inner[:, 1]).max() == pytest.approx(0.6 - 0.25, abs=2e-3)  # 0.25 m at the short axis' ends
+
+
+@pytest.mark.parametrize("tube", [None, ANNULAR])
+def test_the_video_and_trajectories_are_the_scripts_run_replayed(tmp_path, tube):
+    h5py = pytest.importorskip("h5py")
+    poses = annular_poses() if tube else generate_initial_conditions(6, seed=3)
+    r = quiet(poses.shape[1], poses, tube=tube, out=tmp_path, video=True, trajectories=True)
+    n = poses.shape[1]
+    for k in range(120):
+        x = r.get_poses()
+        r.set_velocities(np.arange(n), np.vstack((np.full(n, 0.08), np.full(n, 0.6 * math.sin(k / 20)))))
+        r.step()
+    last = r.get_poses()
+    report = r.debug()
+    assert report["iterations"] == 120
+    assert (tmp_path / "video.mp4").stat().st_size > 1000
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["steps"] == 120 and summary["render"]["frames"] > 0
+    with h5py.File(tmp_path / "trajectories.h5") as f:
+        centres, headings, t = f["centres"][()], f["headings"][()], f["t"][()]
+    assert t[-1] == pytest.approx(120 * 0.033)
+    assert np.array_equal(centres[-1].T, last[:2])  # the same run, bit for bit
+    assert np.array_equal(np.arctan2(np.sin(headings[-1]), np.cos(headings[-1])), last[2])  # get_poses wraps theta
+    assert (tmp_path / "robotarium.json").exists()
