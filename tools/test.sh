@@ -23,6 +23,12 @@ cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -
   -DTUBESWARM_SANITIZE=ON -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-asan -j "$(nproc)" >/dev/null
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
+# The Python tests on the instrumented module: the interpreter is not instrumented, so the sanitizers' shared
+# runtime is preloaded into it (tests/python/conftest.py keeps it from the instrumented executables, which
+# have their own); leak checking is off, since CPython keeps much of its memory to the end on purpose.
+echo "== the Python module's tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/python)"
+LD_PRELOAD="$(clang++ -print-file-name=libclang_rt.asan-x86_64.so)" ASAN_OPTIONS=detect_leaks=0 \
+  TUBESWARM_BUILD_DIR="$PWD/build-asan" PYTHONDONTWRITEBYTECODE=1 tools/python.sh -m pytest -q -p no:cacheprovider tests/python
 
 echo "== the fuzzers, 30 s each (build-fuzz/)"
 tools/fuzz.sh 30

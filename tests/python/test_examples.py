@@ -1,16 +1,15 @@
 """docs/python.md's worked examples (docs/examples/*.py), each run as a user would run it."""
 import re
 import subprocess
-import sys
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, python_command, python_env
 
 
 def run_example(name, *args):
-    done = subprocess.run([sys.executable, f"docs/examples/{name}", *map(str, args)], cwd=ROOT, capture_output=True,
-                          text=True, timeout=300)
+    done = subprocess.run(python_command(f"docs/examples/{name}") + [str(a) for a in args], cwd=ROOT,
+                          capture_output=True, text=True, timeout=300, env=python_env())
     assert done.returncode == 0, done.stderr
     return done.stdout
 

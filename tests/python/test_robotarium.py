@@ -5,14 +5,13 @@ import math
 import os
 import re
 import subprocess
-import sys
 import time
 
 import numpy as np
 import pytest
 
 import tubeswarm
-from conftest import ROOT
+from conftest import ROOT, python_command, python_env
 from tubeswarm.robotarium import Robotarium, generate_initial_conditions, tube_velocities
 
 SCRIPT = ROOT / "docs/examples/robotarium_go_to_goal.py"
@@ -28,10 +27,10 @@ def quiet(n, poses, **kw):
 
 def run_script(path, tmp_path, *args, pythonpath=()):
     out = tmp_path / "out"
-    env = dict(os.environ, TUBESWARM_ROBOTARIUM_OUT=str(out), TUBESWARM_ROBOTARIUM_REAL_TIME="0",
-               TUBESWARM_ROBOTARIUM_FIGURE="0")
+    env = python_env(dict(TUBESWARM_ROBOTARIUM_OUT=str(out), TUBESWARM_ROBOTARIUM_REAL_TIME="0",
+                          TUBESWARM_ROBOTARIUM_FIGURE="0"))
     env["PYTHONPATH"] = os.pathsep.join([*map(str, pythonpath), *filter(None, [env.get("PYTHONPATH")])])
-    done = subprocess.run([sys.executable, str(path), *args], capture_output=True, text=True, env=env, cwd=ROOT,
+    done = subprocess.run(python_command(path) + list(args), capture_output=True, text=True, env=env, cwd=ROOT,
                           timeout=120)
     assert done.returncode == 0, done.stdout + done.stderr
     with open(out / "robotarium.json", encoding="utf-8") as f:
