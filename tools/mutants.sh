@@ -34,9 +34,12 @@ for top, dirs, files in os.walk(new):
     for f in files:
         src = os.path.join(top, f)
         dst = os.path.join(old, os.path.relpath(src, new))
-        if not os.path.isfile(dst) or not filecmp.cmp(src, dst, shallow=False):
+        if os.path.islink(dst) or os.path.islink(src) or not os.path.isfile(dst) or \
+                not filecmp.cmp(src, dst, shallow=False):
             os.makedirs(os.path.dirname(dst), exist_ok=True)
-            shutil.copy2(src, dst)
+            if os.path.lexists(dst) and not os.path.isdir(dst):
+                os.remove(dst)  # a link there is replaced, never written through
+            shutil.copy2(src, dst, follow_symlinks=False)
             os.utime(dst)  # newer than any object built from an earlier version
 PY
 rm -rf "$scratch/incoming"

@@ -1,5 +1,6 @@
 #include "python/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -158,7 +159,14 @@ bool Simulation::done() const {
          (scene_->simulation.until_all_exited && t.state.active.empty());
 }
 
+void Simulation::refuse_while_stepping(const char* what) const {
+  if (stepping_)
+    throw std::runtime_error(std::string(what) + " from inside this simulation's own step (its controller): the step is "
+                             "not finished; do it after step() returns");
+}
+
 long Simulation::step(long n) {
+  refuse_while_stepping("step()");
   if (!takes_) throw std::runtime_error("this simulation is closed");
   if (n < 0) throw py::value_error("step(n): n must be at least 0, got " + std::to_string(n));
   Take& take = takes_->front();
@@ -167,8 +175,13 @@ long Simulation::step(long n) {
   MetricsRows rows({logs_.get()});
   const std::vector<RunObserver*> observers = {&rows, logs_.get(), &signals_};
   const Clock::time_point start = Clock::now();
+  stepping_ = true;
+  struct Stepped {
+    bool& flag;
+    ~Stepped() { flag = false; }
+  } stepped{stepping_};
   try {
-    run_released(*takes_, observers, before + n, signals_);
+    run_released(*takes_, observers, before + std::min(n, scene_->total_steps()), signals_);  // no overflow
   } catch (py::error_already_set&) {
     take.outcome = RunOutcome::Completed;  // Ctrl-C: the simulation stays usable where it stopped
     wall_ += seconds_since(start);
@@ -180,6 +193,7 @@ long Simulation::step(long n) {
 }
 
 void Simulation::close() {
+  refuse_while_stepping("close()");
   takes_.reset();  // the state goes with the last view of it
   views_.clear();
 }
@@ -190,6 +204,7 @@ std::string Simulation::metrics_csv() const {
 }
 
 void Simulation::save(const std::string& dir) const {
+  refuse_while_stepping("save()");
   const State& s = state();
   const OutputFolder folder(dir, expected_output_bytes(*scene_));
   namespace fs = std::filesystem;
@@ -254,6 +269,7 @@ py::array Simulation::view(const char* name) const {
 }
 
 ControllerState Simulation::controller_input(bool density) {
+  refuse_while_stepping("controller_input()");
   State& s = takes_ ? takes_->front().state : const_cast<State&>(state());
   const api::Needs needs = s.controller_needs;
   s.controller_needs.density = density;  // for this probe only: the next step computes what its controller needs

@@ -72,6 +72,8 @@ class Simulation {
   std::unique_ptr<Logs> logs_;
   PythonSignals signals_;
   double wall_ = 0.0;
+  bool stepping_ = false;  // inside step(): its controller may call back, but not step, close, save or probe
+  void refuse_while_stepping(const char* what) const;
   mutable std::vector<std::pair<std::string, pybind11::object>> views_;  // made once each
 };
 

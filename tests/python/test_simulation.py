@@ -125,3 +125,20 @@ def test_ctrl_c_stops_a_step_loop_with_keyboard_interrupt_and_the_simulation_sta
     assert lines[0].startswith("KeyboardInterrupt at"), err
     steps = int(lines[0].split()[-1])
     assert 0 < steps < 10_000_000 and lines[1] == f"then {steps + 3}"
+
+
+@pytest.mark.parametrize("call", ["step", "close", "save", "controller_input"])
+def test_a_controller_cannot_step_close_or_save_its_own_simulation_mid_step(tmp_path, call):
+    holder = {}
+
+    def meddling(state):
+        sim = holder["sim"]
+        {"step": lambda: sim.step(), "close": sim.close, "save": lambda: sim.save(tmp_path),
+         "controller_input": sim.controller_input}[call]()
+        return np.zeros((state.count, 2))
+
+    sim = holder["sim"] = tubeswarm.Simulation(ROOT / "scenes/paper_narrow.yaml", controller=meddling, density=False)
+    with pytest.raises(tubeswarm.ControllerError, match="inside this simulation's own step") as raised:
+        sim.step(5)
+    assert raised.value.step == 0 and isinstance(raised.value.__cause__, RuntimeError)
+    assert np.all(np.isfinite(sim.positions))  # the state is whole: the step stopped before it moved anything
