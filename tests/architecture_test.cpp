@@ -201,6 +201,35 @@ TEST(Architecture, EveryTestFileIsBuilt) {
   }
 }
 
+// tests/python/test_X.py tests the package's python/tubeswarm/X.py, or the module's src/python/X.cpp, or (X =
+// examples) docs/examples/: the Python tests mirror their sources as the C++ ones do.
+std::vector<std::string> unmirrored_python_tests(const std::filesystem::path& root) {
+  std::vector<std::string> out;
+  for (const auto& entry : std::filesystem::directory_iterator(root / "tests/python")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("test_", 0) != 0 || entry.path().extension() != ".py") continue;
+    const std::string x = name.substr(5, name.size() - 8);
+    if (!std::filesystem::exists(root / "python/tubeswarm" / (x + ".py")) &&
+        !std::filesystem::exists(root / "src/python" / (x + ".cpp")) && !(x == "examples" && std::filesystem::is_directory(root / "docs/examples")))
+      out.push_back(name);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Architecture, EveryPythonTestMirrorsASourceFile) {
+  EXPECT_EQ(unmirrored_python_tests(test::source_path("")), std::vector<std::string>{});
+  const std::filesystem::path root = test::temp_dir("python_mirror");
+  std::filesystem::create_directories(root / "tests/python");
+  std::filesystem::create_directories(root / "python/tubeswarm");
+  std::filesystem::create_directories(root / "src/python");
+  test::write_file((root / "python/tubeswarm/runs.py").string(), "");
+  test::write_file((root / "src/python/simulation.cpp").string(), "");
+  for (const char* t : {"test_runs.py", "test_simulation.py", "test_gone.py", "test_examples.py", "conftest.py"})
+    test::write_file((root / "tests/python" / t).string(), "");
+  EXPECT_EQ(unmirrored_python_tests(root), (std::vector<std::string>{"test_examples.py", "test_gone.py"}));
+}
+
 TEST(Architecture, TheMirrorCheckFindsATestWithoutItsSource) {
   const std::filesystem::path root = test::temp_dir("mirror");
   std::filesystem::create_directories(root / "tests/engine");

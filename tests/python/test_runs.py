@@ -79,18 +79,25 @@ def test_an_interrupted_run_writes_its_outputs_marked_incomplete(tmp_path):
     import time
     child = python_script(
         "import sys, tubeswarm\n"
-        "print('started', flush=True)\n"
         "try:\n"
         "    tubeswarm.run('scenes/robotarium_annular.yaml', sys.argv[1], set={'simulation.duration': 36000})\n"
         "except KeyboardInterrupt:\n"
         "    print('KeyboardInterrupt', flush=True)\n", tmp_path / "out")
-    assert child.stdout.readline().strip() == "started"
-    time.sleep(1.5)  # the run under way: it would take about 30 s
+    # The event: metrics.csv's temporary holds rows beyond t = 0, so the run loop is stepping (about 30 s to go).
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and child.poll() is None:
+        temporaries = list((tmp_path / "out").glob("metrics.csv.tmp.*")) if (tmp_path / "out").exists() else []
+        if temporaries and temporaries[0].read_text().count("\n") >= 3:
+            break
+        time.sleep(0.005)
+    else:
+        raise AssertionError("the run never began writing its rows: " + child.stderr.read())
     start = time.monotonic()
     child.send_signal(signal.SIGINT)
     out, err = child.communicate(timeout=30)
     assert time.monotonic() - start < 5, "Ctrl-C must stop a run at once"
     assert "KeyboardInterrupt" in out, err
-    result = tubeswarm.read_run(tmp_path / "out")
+    result = tubeswarm.read_run(tmp_path / "out", frame=False)
     assert result.summary["completed"] is False and result.summary["stopped_by"] == "SIGINT"
-    assert 0 < result.metrics["t"].iloc[-1] < 36000
+    assert 0 < result.metrics["t"][-1] < 36000
+    assert not list((tmp_path / "out").glob("*.tmp.*"))  # every temporary published or removed

@@ -105,18 +105,23 @@ def test_the_gil_is_released_while_it_steps():
 
 
 def test_ctrl_c_stops_a_step_loop_with_keyboard_interrupt_and_the_simulation_stays_usable():
+    # A watcher thread says "started" once the loop has taken a step: the signal then lands inside step().
     child = python_script(
-        "import tubeswarm\n"
-        "sim = tubeswarm.Simulation(tubeswarm.load_scene('scenes/robotarium_annular.yaml', set={'simulation.duration': 36000}))\n"
-        "print('started', flush=True)\n"
+        "import threading, time, tubeswarm\n"
+        "sim = tubeswarm.Simulation(tubeswarm.load_scene('scenes/robotarium_annular.yaml', "
+        "set={'simulation.duration': 36000}))\n"
+        "def watch():\n"
+        "    while sim.steps == 0:\n"
+        "        time.sleep(0.001)\n"
+        "    print('started', flush=True)\n"
+        "threading.Thread(target=watch, daemon=True).start()\n"
         "try:\n"
         "    sim.step(10_000_000)\n"
         "except KeyboardInterrupt:\n"
         "    print('KeyboardInterrupt at', sim.steps, flush=True)\n"
         "    sim.step(3)\n"
         "    print('then', sim.steps, flush=True)\n")
-    assert child.stdout.readline().strip() == "started"
-    time.sleep(1.0)
+    assert child.stdout.readline().strip() == "started", child.stderr.read()
     start = time.monotonic()
     child.send_signal(signal.SIGINT)
     out, err = child.communicate(timeout=30)
