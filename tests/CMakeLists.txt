@@ -28,6 +28,7 @@ add_executable(tubeswarm_tests
   engine/swarm_test.cpp
   load/expression_test.cpp
   load/preflight_test.cpp
+  load/placement_reader_test.cpp
   load/scene_loader_test.cpp
   load/yaml_reader_test.cpp
   render/camera_test.cpp

@@ -1,6 +1,7 @@
 #include "load/scene_loader.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
@@ -197,6 +198,55 @@ robots:
 )");
   EXPECT_TRUE(s.tube.closed());
   EXPECT_NEAR(s.tube.length(), 2.4 * M_PI, 1e-9);
+}
+
+}  // namespace
+}  // namespace tubeswarm
+
+namespace tubeswarm {
+namespace {
+
+TEST(SceneLoader, APythonControllerLoadsOnlyForAPythonCallerAndNamesItsFile) {
+  const std::filesystem::path dir = test::temp_dir("python_controller");
+  test::write_file((dir / "mine.py").string(), "def steer(state):\n    return state.u_safe\n");
+  const std::string grid = "    - grid: {origin: [2, -0.5], rows: 2, columns: 2, spacing: 1}\n";
+  auto scene_with = [&](const std::string& controller) {
+    const std::string path = (dir / "scene.yaml").string();
+    test::write_file(path, test::straight_tube_yaml(20, 2, grid, "controller:\n" + controller));
+    return path;
+  };
+  SceneLimits python;
+  python.python_controllers = true;
+  const std::string path = scene_with("  type: python\n  module: mine.py\n  function: steer\n  params: {gain: 2}\n");
+  const Scene s = load_scene(path, {}, python);
+  EXPECT_EQ(s.controller.type, ControllerType::Python);
+  EXPECT_EQ(s.controller.python_module, (dir / "mine.py").string());  // relative to the scene's folder
+  EXPECT_EQ(s.controller.python_function, "steer");
+  ASSERT_EQ(s.controller.plugin_params.size(), 1u);
+  EXPECT_EQ(s.controller.plugin_params[0].second, 2.0);
+  // The command line's load refuses it at controller.type, saying how to run it.
+  try {
+    load_scene(path);
+    FAIL() << "loaded";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.field(), "controller.type");
+    EXPECT_NE(std::string(e.what()).find("a python controller runs from Python"), std::string::npos) << e.what();
+  }
+  auto refusal = [&](const std::string& controller) {
+    try {
+      load_scene(scene_with(controller), {}, python);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refusal("  type: python\n  module: gone.py\n").find("no such file"), std::string::npos);
+  EXPECT_NE(refusal("  type: python\n  module: mine.py\n  function: \"os.system\"\n").find("the name of a function"),
+            std::string::npos);
+  EXPECT_NE(refusal("  type: python\n  function: steer\n").find("needs controller.module"), std::string::npos);
+  EXPECT_NE(refusal("  type: baseline\n  module: mine.py\n").find("read only by controller.type: python"),
+            std::string::npos);
+  EXPECT_EQ(refusal("  type: python\n"), "");  // the function then comes from the caller
 }
 
 }  // namespace

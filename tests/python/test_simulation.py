@@ -25,7 +25,8 @@ def test_views_are_the_simulations_memory_read_only_and_without_copies(paper_sce
     assert views["positions"] is sim.positions  # the same array, now showing step 50
     assert not np.array_equal(views["positions"], before)
     assert sim.t == pytest.approx(50 * paper_scene.dt) and sim.steps == 50
-    assert np.array_equal(sim.u123, sim.u1 + sim.u2 + sim.u3) or np.allclose(sim.u123, sim.u1 + sim.u2 + sim.u3)
+    assert np.array_equal(sim.u123, sim.u1 + sim.u2 + sim.u3)  # summed in that order, as the step does
+    assert np.array_equal(np.flatnonzero(sim.in_tube), sim.active)
     assert np.all(sim.rho_hat > 0) and np.all(sim.rho_d >= 0)
 
 
