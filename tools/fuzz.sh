@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 only=${2:-}
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUBESWARM_FUZZ=ON \
-  -DTUBESWARM_BUILD_TESTS=OFF -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
+  -DTUBESWARM_BUILD_TESTS=OFF -DTUBESWARM_BUILD_BENCHMARKS=OFF -DTUBESWARM_BUILD_PYTHON=OFF >/dev/null
 # -timeout: an input that takes longer than 30 s counts as a hang (a valid 400 m tube takes 3.5 s under the
 # sanitizers alone, and more than 10 s on a loaded machine); -rss_limit_mb bounds memory.
 fuzz() {

@@ -44,7 +44,8 @@ for top, dirs, files in os.walk(new):
 PY
 rm -rf "$scratch/incoming"
 echo "== commit $commit"
-cmake -S "$scratch/src" -B "$scratch/build" -DCMAKE_BUILD_TYPE=Release -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
+cmake -S "$scratch/src" -B "$scratch/build" -DCMAKE_BUILD_TYPE=Release -DTUBESWARM_BUILD_BENCHMARKS=OFF \
+  -DTUBESWARM_BUILD_PYTHON=OFF >/dev/null  # the mutants are judged by the C++ suite
 cmake --build "$scratch/build" -j "$(nproc)" >/dev/null
 # The unmutated suite must pass; once it has for these sources and tests, a later run of them skips it.
 built=$(git -C "$root" rev-parse HEAD:src HEAD:tests HEAD:CMakeLists.txt HEAD:scenes | sha256sum | cut -c1-16)
