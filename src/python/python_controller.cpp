@@ -44,35 +44,39 @@ py::object field(const ControllerState& s, const char* name) { return s.robots[p
 
 }  // namespace
 
-py::dtype robot_input_dtype() {
-  using api::RobotInput;
+py::dtype structured_dtype(const std::vector<Field>& fields, size_t itemsize) {
   py::list names, formats, offsets;
-  auto add = [&](const char* name, const char* format, size_t offset) {
-    names.append(name);
-    formats.append(format);
-    offsets.append(offset);
-  };
-  add("id", "<i4", offsetof(RobotInput, id));
-  add("p", "(2,)<f8", offsetof(RobotInput, p));
-  add("l", "<f8", offsetof(RobotInput, l));
-  add("lambda", "<f8", offsetof(RobotInput, lambda));
-  add("tangent", "(2,)<f8", offsetof(RobotInput, tangent));
-  add("normal", "(2,)<f8", offsetof(RobotInput, normal));
-  add("curvature", "<f8", offsetof(RobotInput, curvature));
-  add("u_line", "(2,)<f8", offsetof(RobotInput, u_line));
-  add("u_avoid", "(2,)<f8", offsetof(RobotInput, u_avoid));
-  add("u_keep", "(2,)<f8", offsetof(RobotInput, u_keep));
-  add("u_safe", "(2,)<f8", offsetof(RobotInput, u_safe));
-  add("last_command", "(2,)<f8", offsetof(RobotInput, last_command));
-  add("rho_hat", "<f8", offsetof(RobotInput, rho_hat));
-  add("grad_rho_hat", "(2,)<f8", offsetof(RobotInput, grad_rho_hat));
-  add("grad_rho_d", "(2,)<f8", offsetof(RobotInput, grad_rho_d));
+  for (const Field& f : fields) {
+    names.append(f.name);
+    formats.append(f.format);
+    offsets.append(f.offset);
+  }
   py::dict spec;
   spec["names"] = names;
   spec["formats"] = formats;
   spec["offsets"] = offsets;
-  spec["itemsize"] = sizeof(RobotInput);
+  spec["itemsize"] = itemsize;
   return py::dtype::from_args(spec);
+}
+
+py::dtype robot_input_dtype() {
+  using api::RobotInput;
+  return structured_dtype({{"id", "<i4", offsetof(RobotInput, id)},
+                           {"p", "(2,)<f8", offsetof(RobotInput, p)},
+                           {"l", "<f8", offsetof(RobotInput, l)},
+                           {"lambda", "<f8", offsetof(RobotInput, lambda)},
+                           {"tangent", "(2,)<f8", offsetof(RobotInput, tangent)},
+                           {"normal", "(2,)<f8", offsetof(RobotInput, normal)},
+                           {"curvature", "<f8", offsetof(RobotInput, curvature)},
+                           {"u_line", "(2,)<f8", offsetof(RobotInput, u_line)},
+                           {"u_avoid", "(2,)<f8", offsetof(RobotInput, u_avoid)},
+                           {"u_keep", "(2,)<f8", offsetof(RobotInput, u_keep)},
+                           {"u_safe", "(2,)<f8", offsetof(RobotInput, u_safe)},
+                           {"last_command", "(2,)<f8", offsetof(RobotInput, last_command)},
+                           {"rho_hat", "<f8", offsetof(RobotInput, rho_hat)},
+                           {"grad_rho_hat", "(2,)<f8", offsetof(RobotInput, grad_rho_hat)},
+                           {"grad_rho_d", "(2,)<f8", offsetof(RobotInput, grad_rho_d)}},
+                          sizeof(RobotInput));
 }
 
 ControllerState controller_state(const api::StepInput& in, const py::dict& config) {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -35,6 +36,14 @@ class PythonController final : public api::Controller {
   bool density_;
   std::optional<pybind11::object> error_;
 };
+
+// A numpy structured dtype of a C++ struct: each field's name, numpy format ("<f8", "(2,)<f8") and offset.
+struct Field {
+  const char* name;
+  const char* format;
+  size_t offset;
+};
+pybind11::dtype structured_dtype(const std::vector<Field>& fields, size_t itemsize);
 
 // The numpy dtype of api::RobotInput, field for field at its offsets.
 pybind11::dtype robot_input_dtype();

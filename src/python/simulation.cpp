@@ -292,32 +292,22 @@ py::array Simulation::step_contacts() const {
     int a, b, wall_side, wall_segment;
     double x, y, depth, impulse;
   };
-  py::list names, formats, offsets;
-  auto add = [&](const char* name, const char* format, size_t offset) {
-    names.append(name);
-    formats.append(format);
-    offsets.append(offset);
-  };
-  add("t", "<f8", offsetof(Row, time));  // contacts.csv's columns
-  add("step", "<i8", offsetof(Row, step));
-  add("event", "S6", offsetof(Row, phase));
-  add("kind", "S12", offsetof(Row, kind));
-  add("robot", "<i4", offsetof(Row, a));
-  add("other", "<i4", offsetof(Row, b));
-  add("wall_side", "<i4", offsetof(Row, wall_side));
-  add("wall_segment", "<i4", offsetof(Row, wall_segment));
-  add("x", "<f8", offsetof(Row, x));
-  add("y", "<f8", offsetof(Row, y));
-  add("depth", "<f8", offsetof(Row, depth));
-  add("impulse", "<f8", offsetof(Row, impulse));
-  py::dict spec;
-  spec["names"] = names;
-  spec["formats"] = formats;
-  spec["offsets"] = offsets;
-  spec["itemsize"] = sizeof(Row);
+  const py::dtype dtype = structured_dtype({{"t", "<f8", offsetof(Row, time)},  // contacts.csv's columns
+                                            {"step", "<i8", offsetof(Row, step)},
+                                            {"event", "S6", offsetof(Row, phase)},
+                                            {"kind", "S12", offsetof(Row, kind)},
+                                            {"robot", "<i4", offsetof(Row, a)},
+                                            {"other", "<i4", offsetof(Row, b)},
+                                            {"wall_side", "<i4", offsetof(Row, wall_side)},
+                                            {"wall_segment", "<i4", offsetof(Row, wall_segment)},
+                                            {"x", "<f8", offsetof(Row, x)},
+                                            {"y", "<f8", offsetof(Row, y)},
+                                            {"depth", "<f8", offsetof(Row, depth)},
+                                            {"impulse", "<f8", offsetof(Row, impulse)}},
+                                           sizeof(Row));
   const auto& all = logs_->contacts;
   const size_t from = logs_->step_contacts_from;
-  py::array out(py::dtype::from_args(spec), std::vector<py::ssize_t>{static_cast<py::ssize_t>(all.size() - from)});
+  py::array out(dtype, std::vector<py::ssize_t>{static_cast<py::ssize_t>(all.size() - from)});
   Row* rows = static_cast<Row*>(out.mutable_data());
   for (size_t k = from; k < all.size(); ++k) {
     const ContactEvent& e = all[k];
