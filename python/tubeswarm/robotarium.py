@@ -27,6 +27,7 @@ Environment variables set these for a script that cannot change: TUBESWARM_ROBOT
 TUBESWARM_ROBOTARIUM_FIGURE and TUBESWARM_ROBOTARIUM_REAL_TIME (0 or 1: replace show_figure and
 sim_in_real_time).
 """
+import io
 import json
 import math
 import os
@@ -35,6 +36,7 @@ import sys
 import tempfile
 import time
 import warnings
+import weakref
 
 import numpy as np
 
@@ -304,18 +306,17 @@ class Robotarium:
                 text = _ARENA_SCENE % {"rs": SAFETY_RADIUS, "ra": AVOIDANCE_RADIUS, "robot_fields": fields,
                                        "placement": _placement_yaml(poses), "dt": TIME_STEP, "duration": duration,
                                        "seed": self.seed}
-                # Beside the run's files when there are any (summary.json names it), else a temporary file.
-                folder = self.out if self.out is not None else tempfile.mkdtemp(prefix="tubeswarm_robotarium_")
-                os.makedirs(folder, exist_ok=True)
-                path = os.path.join(folder, "robotarium_scene.yaml")
-                with open(path, "w", encoding="utf-8") as f:
+                # In a private folder of this process's (mode 0700, removed with the object): nobody else can
+                # put a link or another scene there between writing and loading. debug() copies the text into
+                # `out` beside the run's files, and the replay loads it again from here.
+                self._scene_folder = tempfile.mkdtemp(prefix="tubeswarm_robotarium_")
+                weakref.finalize(self, shutil.rmtree, self._scene_folder, True)
+                path = os.path.join(self._scene_folder, "robotarium_scene.yaml")
+                with open(path, "x", encoding="utf-8") as f:
                     f.write(text)
-                try:
-                    scene = load_scene(path)
-                    controller_scene = load_scene(path, set={"controller.v_max": 0.1})
-                finally:
-                    if self.out is None:
-                        shutil.rmtree(folder, ignore_errors=True)
+                self._scene_text = text
+                scene = load_scene(path)
+                controller_scene = load_scene(path, set={"controller.v_max": 0.1})
                 return scene, controller_scene, lookahead
             lookahead = TUBE_LOOKAHEAD
             common = {
@@ -570,17 +571,20 @@ class Robotarium:
         return self.debug()
 
     def _write(self, rep):
-        os.makedirs(self.out, exist_ok=True)
+        # The run's files first: tubeswarm's output folder checks `out` (no link, not someone else's folder)
+        # and locks it while it writes; then this backend's own files, each written safely.
         if self.video or self.trajectories:
             self._replay()
         else:
             self._sim.save(self.out)
-        with open(os.path.join(self.out, "robotarium.json"), "w", encoding="utf-8") as f:
-            json.dump(rep, f, indent=2)
-            f.write("\n")
+        _write_new(self.out, "robotarium.json", (json.dumps(rep, indent=2) + "\n").encode())
+        if getattr(self, "_scene_text", None) is not None:
+            _write_new(self.out, "robotarium_scene.yaml", self._scene_text.encode())
         if self.figure is not None:
             self._draw()
-            self.figure.savefig(os.path.join(self.out, "figure.png"), dpi=100)
+            picture = io.BytesIO()
+            self.figure.savefig(picture, format="png", dpi=100)
+            _write_new(self.out, "figure.png", picture.getvalue())
 
     def _replay(self):
         """The script's run again from its recorded commands, through tubeswarm.render (video) or
@@ -663,6 +667,22 @@ class Robotarium:
             plt.close(self.figure)
             self.figure = None
         self._sim.close()
+
+
+def _write_new(folder, name, data):
+    """Writes folder/name through a temporary created anew (O_EXCL | O_NOFOLLOW: never through a link or
+    over a file someone else placed there) and renamed over the name, which replaces a link at the name
+    rather than writing through it."""
+    temporary = os.path.join(folder, f"{name}.tmp.{os.getpid()}")
+    fd = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(temporary, os.path.join(folder, name))
+    except BaseException:
+        if os.path.lexists(temporary):
+            os.remove(temporary)
+        raise
 
 
 def tube_velocities(r):

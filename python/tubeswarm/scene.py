@@ -27,6 +27,8 @@ def load_scene(path, set=None):
     message say where and what, as the command line prints them. A scene whose controller.type is python
     names a Python file that is imported when a simulation of it starts: such a scene is code."""
     assignments = []
+    if set is not None and not isinstance(set, (dict, list, tuple)):
+        raise TypeError(f"set: expected a dict of field: value (or a list of 'field=value' texts), got {set!r}")
     if isinstance(set, (list, tuple)):  # "field=value" texts, such as a Scene's overrides
         for text in set:
             assignments.append((str(text), ""))

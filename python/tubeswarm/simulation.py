@@ -2,6 +2,8 @@
 arrays."""
 import os
 
+import numpy as np
+
 from . import _tubeswarm
 from .runs import _table_from_text
 from .scene import load_scene
@@ -55,7 +57,9 @@ class Simulation:
 
     def step(self, n=1):
         """Advances n steps (fewer at the end of the duration); returns how many it took."""
-        return self._sim.step(n)
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+            raise TypeError(f"step(n): n is a whole number of steps, got {n!r}")
+        return self._sim.step(int(n))
 
     def run(self):
         """Steps to the end of the scene's duration."""
@@ -63,6 +67,8 @@ class Simulation:
 
     t = property(lambda self: self._sim.t, doc="[s] simulated time")
     steps = property(lambda self: self._sim.steps, doc="steps taken")
+    stepping = property(lambda self: self._sim.stepping,
+                        doc="inside step() (another thread may ask): then nothing else may be read or done")
     done = property(lambda self: self._sim.done, doc="the duration reached (or the tube empty with until: all_exited)")
     active = property(lambda self: self._sim.active, doc="indices of the robots in the tube")
     exited = property(lambda self: self._sim.exited, doc="how many robots have left through C(L)")

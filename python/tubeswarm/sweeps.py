@@ -36,7 +36,8 @@ def sweep(spec, out, jobs=None, executor="local", retry=0, quiet=True, frame=Non
     executor: "local" or "slurm"; extra: more command-line options, as a list of words. A sweep whose runs
     failed raises subprocess.CalledProcessError after the tables are written (exit status 1); a bad spec
     raises it with status 2 and the error on stderr."""
-    command = [executable(), "sweep", os.fspath(spec), "--out", os.fspath(out), "--executor", executor,
+    # Absolute paths: a name beginning with "-" is then never read as an option.
+    command = [executable(), "sweep", os.path.abspath(spec), "--out", os.path.abspath(out), "--executor", executor,
                "--retry", str(int(retry))]
     if jobs is not None:
         command += ["--jobs", str(int(jobs))]

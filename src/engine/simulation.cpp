@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cxxabi.h>
 #include <optional>
 #include <thread>
 
@@ -230,6 +231,8 @@ void compute_control(const Scene& scene, State& state) {
     state.controller->control(in, out);
   } catch (const std::exception& e) {
     thrown = std::string("the controller threw: ") + e.what();
+  } catch (abi::__forced_unwind&) {
+    throw;  // the thread is being cancelled (an interpreter exiting under a Python controller): let it end
   } catch (...) {
     thrown = "the controller threw something that is not a std::exception";
   }
@@ -244,11 +247,14 @@ void compute_control(const Scene& scene, State& state) {
   // Every command held to v_max, a plugin's too (the speed the scene says robots have), before the safety
   // filter sees it: the filter's answer is then what the body is driven at.
   const double v_max = c.v_max;
-  for (int i : state.active)
-    if (const double speed = state.vel.col(i).norm(); speed > v_max * (1.0 + 1e-12)) {
+  for (int i : state.active) {
+    double speed = state.vel.col(i).norm();
+    if (std::isinf(speed)) speed = state.vel.col(i).stableNorm();  // |v| near 1e154: the plain norm overflows
+    if (speed > v_max * (1.0 + 1e-12)) {
       state.vel.col(i) *= v_max / speed;
       ++state.commands_held;
     }
+  }
   if (needs.estimates) {
     std::erase_if(state.links, [&](const std::pair<int, int>& e) {  // only links between robots in the tube
       return std::max(e.first, e.second) >= scene.robot_count() || std::min(e.first, e.second) < 0 ||

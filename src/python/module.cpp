@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <regex>
 #include <string>
 #include <vector>
@@ -91,85 +92,87 @@ py::dict preflight_of(const Scene& s) {
   return d;
 }
 
-// tubeswarm.run: what `tubeswarm run SCENE --out DIR` writes, in the same order, from this process.
-void run_into(const SceneHandle& handle, const std::string& out, py::object controller, py::object density) {
-  const std::shared_ptr<const Scene> scene = controlled_by(handle.scene, controller);
-  std::unique_ptr<PythonController> python;
-  if (scene->controller.type == ControllerType::Python) python = python_controller(*scene, controller, density);
-  PythonController* python_ptr = python.get();
-  const TrajectoryModule* trajectories = scene->output.trajectories ? &load_trajectories(core_folder()) : nullptr;
-  const OutputFolder folder(out, expected_output_bytes(*scene));
-  RunFiles files(out);
-  const Clock::time_point start = Clock::now();
-  State state = initial_state(*scene, std::move(python));
+// What tubeswarm.run and tubeswarm.render share, in the command's order: the scene's controller, the
+// trajectory writer, the output folder and its files, the take at t = 0, the observers (files, Ctrl-C,
+// trajectories); then finish(): publish, and raise what stopped the run.
+struct FolderRun {
+  FolderRun(const SceneHandle& handle, const std::string& out, const py::object& controller, const py::object& density)
+      : out(out), scene(controlled_by(handle.scene, controller)) {
+    std::unique_ptr<PythonController> owned;
+    if (scene->controller.type == ControllerType::Python) owned = python_controller(*scene, controller, density);
+    python = owned.get();
+    const TrajectoryModule* trajectories = scene->output.trajectories ? &load_trajectories(core_folder()) : nullptr;
+    folder.emplace(out, expected_output_bytes(*scene));
+    files.emplace(out);
+    start = Clock::now();
+    takes.resize(1);
+    takes[0].scene = scene.get();
+    takes[0].label = to_string(scene->controller.type);
+    takes[0].state = initial_state(*scene, std::move(owned));
+    observers = {&*files, &signals};
+    if (trajectories) observers.push_back((trajectory_file = trajectories->open(*scene, out, 0)).get());
+  }
+
+  void finish(double wall_seconds, const std::string& render = "") {
+    State& state = takes[0].state;
+    // Ctrl-C between steps, or while a Python controller ran (the run then stopped in that step's control stage).
+    const bool interrupted = signals.raised.has_value() || (python && python->interrupted());
+    files->publish(*scene, state, wall_seconds, takes[0].outcome == RunOutcome::Completed, interrupted ? "SIGINT" : "",
+                   render);
+    if (signals.raised) {
+      py::error_already_set raised = std::move(*signals.raised);
+      signals.raised.reset();
+      throw raised;
+    }
+    if (takes[0].outcome == RunOutcome::Fault)  // KeyboardInterrupt too, when f was interrupted
+      raise_fault(*scene, state, python, "; wrote " + out + "/metrics.csv and " + out + "/summary.json up to t = " +
+                                             std::to_string(state.time) + " s, marked incomplete");
+  }
+
+  std::string out;
+  std::shared_ptr<const Scene> scene;
+  PythonController* python = nullptr;  // the take's controller, if it is Python's
+  std::optional<OutputFolder> folder;
+  std::optional<RunFiles> files;
+  Clock::time_point start;
+  std::vector<Take> takes;
   PythonSignals signals;
-  std::vector<RunObserver*> observers = {&files, &signals};
   std::unique_ptr<RunObserver> trajectory_file;
-  if (trajectories) observers.push_back((trajectory_file = trajectories->open(*scene, out, 0)).get());
-  RunOutcome outcome;
+  std::vector<RunObserver*> observers;
+};
+
+// tubeswarm.run: what `tubeswarm run SCENE --out DIR` writes, from this process.
+void run_into(const SceneHandle& handle, const std::string& out, py::object controller, py::object density) {
+  FolderRun r(handle, out, controller, density);
   {
     py::gil_scoped_release release;
-    outcome = run(*scene, state, observers);
+    r.takes[0].outcome = run(*r.scene, r.takes[0].state, r.observers);
   }
-  const bool interrupted = signals.raised.has_value();
-  files.publish(*scene, state, seconds_since(start), outcome == RunOutcome::Completed, interrupted ? "SIGINT" : "");
-  if (interrupted) {
-    py::error_already_set raised = std::move(*signals.raised);
-    signals.raised.reset();
-    throw raised;
-  }
-  if (outcome == RunOutcome::Fault)
-    raise_fault(*scene, state, python_ptr, "; wrote " + out + "/metrics.csv and " + out + "/summary.json up to t = " +
-                                               std::to_string(state.time) + " s, marked incomplete");
+  r.finish(seconds_since(r.start));
 }
 
 // tubeswarm.render: what `tubeswarm render SCENE --out DIR` writes but the plots: video.mp4 (with ffmpeg on
 // PATH), frames/ if asked, the run's files with the recording in summary.json, trajectories.h5 if asked.
 void render_into(const SceneHandle& handle, const std::string& out, py::object controller, py::object density,
                  bool frames) {
-  const std::shared_ptr<const Scene> scene = controlled_by(handle.scene, controller);
   namespace fs = std::filesystem;
   RecordingOptions options;
   if (find_program("ffmpeg")) options.video_path = (fs::path(out) / "video.mp4").string();
   else if (!frames)
     throw py::value_error("ffmpeg is not on PATH, so no video can be written (apt-get install ffmpeg); PNG frames "
                           "need no ffmpeg: render(..., frames=True)");
-  std::unique_ptr<PythonController> python;
-  if (scene->controller.type == ControllerType::Python) python = python_controller(*scene, controller, density);
-  PythonController* python_ptr = python.get();
   const RendererModule& renderer = load_renderer(core_folder());
-  const TrajectoryModule* trajectories = scene->output.trajectories ? &load_trajectories(core_folder()) : nullptr;
-  const OutputFolder folder(out, expected_output_bytes(*scene));
+  FolderRun r(handle, out, controller, density);
   if (frames) {
     options.frames_dir = (fs::path(out) / "frames").string();
     prepare_output_dir(options.frames_dir);
   }
-  RunFiles files(out);
-  std::vector<Take> takes(1);
-  takes[0].scene = scene.get();
-  takes[0].label = to_string(scene->controller.type);
-  takes[0].state = initial_state(*scene, std::move(python));
-  PythonSignals signals;
-  std::vector<RunObserver*> observers = {&files, &signals};
-  std::unique_ptr<RunObserver> trajectory_file;
-  if (trajectories) observers.push_back((trajectory_file = trajectories->open(*scene, out, 0)).get());
   RecordingReport report;
   {
     py::gil_scoped_release release;
-    report = renderer.record(takes, options, observers);
+    report = renderer.record(r.takes, options, r.observers);
   }
-  State& state = takes[0].state;
-  const bool interrupted = signals.raised.has_value();
-  files.publish(*scene, state, report.wall_seconds, takes[0].outcome == RunOutcome::Completed,
-                interrupted ? "SIGINT" : "", renderer.render_json(report));
-  if (interrupted) {
-    py::error_already_set raised = std::move(*signals.raised);
-    signals.raised.reset();
-    throw raised;
-  }
-  if (takes[0].outcome == RunOutcome::Fault)
-    raise_fault(*scene, state, python_ptr, "; wrote " + out + " up to t = " + std::to_string(state.time) +
-                                               " s, marked incomplete");
+  r.finish(report.wall_seconds, renderer.render_json(report));
 }
 
 }  // namespace
@@ -219,7 +222,7 @@ PYBIND11_MODULE(_tubeswarm, m) {
                              "how many entries robots.placement has (robots.placement.K.jitter for K below it)")
       .def_property_readonly("overrides", [](const SceneHandle& h) { return h.scene->overrides; },
                              "the overrides it was loaded with, as 'field=value' texts (load_scene takes them back)")
-      .def("widths", [](const SceneHandle& h, py::array_t<double, py::array::forcecast> l) {
+      .def("widths", [](const SceneHandle& h, py::array_t<double, py::array::c_style | py::array::forcecast> l) {
         py::array_t<double> upper(l.request().shape), lower(l.request().shape);
         const double* in = l.data();
         double *u = upper.mutable_data(), *d = lower.mutable_data();
@@ -229,7 +232,7 @@ PYBIND11_MODULE(_tubeswarm, m) {
         }
         return py::make_tuple(upper, lower);
       }, py::arg("l"), "(r_u(l), r_d(l)) [m]: the half-widths above and below C(l) at each l")
-      .def("frames", [](const SceneHandle& h, py::array_t<double, py::array::forcecast> l) {
+      .def("frames", [](const SceneHandle& h, py::array_t<double, py::array::c_style | py::array::forcecast> l) {
         const auto n = l.size();
         py::array_t<double> point({n, py::ssize_t{2}}), tangent({n, py::ssize_t{2}}), curvature(n);
         auto p = point.mutable_unchecked<2>(), t = tangent.mutable_unchecked<2>();

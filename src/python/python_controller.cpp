@@ -105,7 +105,15 @@ py::array BuiltinController::operator()(const ControllerState& state) {
   if (!state.robots.dtype().equal(dtype) || state.robots.ndim() != 1 || !(state.robots.flags() & py::array::c_style))
     throw py::type_error("expected a ControllerState (a Python controller's argument, or Simulation.controller_input())");
   const auto n = state.robots.shape(0);
-  api::StepInput in{state.step, state.time, static_cast<const api::RobotInput*>(state.robots.data()), static_cast<int>(n),
+  // The controllers index their own per-robot tables by id: ids of this scene, increasing, as a step gives them.
+  const auto* robots = static_cast<const api::RobotInput*>(state.robots.data());
+  const int count = scene_->robot_count();
+  if (n > count) throw py::value_error("the state has " + std::to_string(n) + " robots, the scene " + std::to_string(count));
+  for (py::ssize_t k = 0; k < n; ++k)
+    if (robots[k].id < 0 || robots[k].id >= count || (k > 0 && robots[k].id <= robots[k - 1].id))
+      throw py::value_error("the state's robot ids must be this scene's (0 to " + std::to_string(count - 1) +
+                            "), each once, increasing: got " + std::to_string(robots[k].id) + " at " + std::to_string(k));
+  api::StepInput in{state.step, state.time, robots, static_cast<int>(n),
                     state.l_b, state.l_f, state.area};
   std::vector<api::Vector> command(static_cast<size_t>(n)), u4(static_cast<size_t>(n));
   std::vector<api::Estimate> estimate(static_cast<size_t>(n));
@@ -135,17 +143,23 @@ PythonController::~PythonController() {
 }
 
 void PythonController::control(const api::StepInput& in, api::StepOutput& out) {
+  // A daemon thread stepping while the interpreter exits: taking the GIL would end the thread mid-step.
+  if (_Py_IsFinalizing()) throw std::runtime_error("the Python interpreter is exiting");
   py::gil_scoped_acquire gil;
   const auto n = static_cast<py::ssize_t>(in.count);
   std::string problem;
   try {
     const py::object result = function_(py::cast(controller_state(in, config_)));
-    const auto commands = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
-    if (!commands || commands.ndim() != 2 || commands.shape(0) != n || commands.shape(1) != 2) {
+    const bool complex = py::isinstance<py::array>(result) && py::reinterpret_borrow<py::array>(result).dtype().kind() == 'c';
+    const auto commands = complex ? py::array_t<double, py::array::c_style | py::array::forcecast>()
+                                  : py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
+    if (complex || !commands || commands.ndim() != 2 || commands.shape(0) != n || commands.shape(1) != 2) {
       const py::object shape = py::hasattr(result, "shape") ? result.attr("shape") : py::object(py::str("no shape"));
-      problem = "the controller returned " + std::string(py::str(py::type::of(result).attr("__name__"))) + " of shape " +
-                std::string(py::repr(shape)) + ", expected an array of shape (" + std::to_string(n) +
-                ", 2): one command (v_x, v_y) per robot in the tube";
+      problem = complex ? "the controller returned complex numbers: expected a real array of shape (" +
+                              std::to_string(n) + ", 2)"
+                        : "the controller returned " + std::string(py::str(py::type::of(result).attr("__name__"))) +
+                              " of shape " + std::string(py::repr(shape)) + ", expected an array of shape (" +
+                              std::to_string(n) + ", 2): one command (v_x, v_y) per robot in the tube";
       PyErr_Clear();
       error_ = py::module_::import("builtins").attr("ValueError")(problem);
     } else {
@@ -158,6 +172,10 @@ void PythonController::control(const api::StepInput& in, api::StepOutput& out) {
     error_ = e.value();
   }
   throw std::runtime_error(problem);  // a fault of the control stage at this step (compute_control)
+}
+
+bool PythonController::interrupted() const {
+  return error_ && PyErr_GivenExceptionMatches(error_->ptr(), PyExc_KeyboardInterrupt);
 }
 
 std::optional<py::object> PythonController::take_error() {

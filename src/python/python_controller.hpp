@@ -29,6 +29,7 @@ class PythonController final : public api::Controller {
   // What f raised (or what was wrong with its answer), the step it happened at: raised again to the
   // caller once the step has stopped. Taken with the GIL held.
   std::optional<pybind11::object> take_error();
+  bool interrupted() const;  // what f raised was KeyboardInterrupt (Ctrl-C while it ran)
 
  private:
   pybind11::object function_;

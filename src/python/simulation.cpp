@@ -30,6 +30,7 @@ bool PythonSignals::keep_going(std::vector<Take>&) {
   if (raised) return false;
   if (seconds_since(last_) < kSignalSeconds) return true;
   last_ = Clock::now();
+  if (_Py_IsFinalizing()) return false;  // the interpreter is exiting under a daemon thread: stop, take no GIL
   py::gil_scoped_acquire gil;
   if (PyErr_CheckSignals() == 0) return true;
   raised.emplace();  // fetches KeyboardInterrupt (or what a signal handler raised)
@@ -40,14 +41,17 @@ void raise_fault(const Scene& scene, const State& state, PythonController* contr
   const State::Fault& f = state.fault;
   std::optional<py::object> cause = controller ? controller->take_error() : std::nullopt;
   if (cause && PyErr_GivenExceptionMatches(cause->ptr(), PyExc_KeyboardInterrupt)) {
-    // Ctrl-C while f ran: the step stopped in its control stage, and the caller sees KeyboardInterrupt.
+    // Ctrl-C while f ran: the step stopped in its control stage (it cannot be finished: the simulation raises
+    // RunFault from then on), and the caller sees KeyboardInterrupt.
     PyErr_SetObject(PyExc_KeyboardInterrupt, cause->ptr());
     throw py::error_already_set();
   }
   const std::string message = scene.source + ": the run stopped at step " + std::to_string(f.step) + " (t = " +
                               std::to_string(static_cast<double>(f.step) * scene.simulation.dt) + " s) in the " +
                               f.stage + " stage: robot " + std::to_string(f.robot) + ": " + f.what + wrote;
-  py::object type = module_attr(cause ? "ControllerError" : "RunFault");
+  // A Python controller's fault of the control stage is its own: it raised, answered wrongly, or with NaN.
+  const bool controllers = cause || (controller && f.stage == "control");
+  py::object type = module_attr(controllers ? "ControllerError" : "RunFault");
   py::object error = type(message);
   error.attr("step") = f.step;
   error.attr("time") = static_cast<double>(f.step) * scene.simulation.dt;
@@ -93,8 +97,12 @@ std::unique_ptr<PythonController> python_controller(const Scene& scene, py::obje
   if (!PyCallable_Check(function.ptr()))
     throw py::type_error("a controller is a callable f(state) -> N x 2 commands, or an object with control(state)");
   bool wants_density = true;  // the same inputs as the C++ controllers, unless it says it reads no density
-  if (!density.is_none()) wants_density = density.cast<bool>();
-  else if (py::hasattr(function, "needs_density")) wants_density = function.attr("needs_density").cast<bool>();
+  const py::object said = !density.is_none() ? density : py::getattr(function, "needs_density", py::none());
+  if (!said.is_none()) {
+    if (!py::isinstance<py::bool_>(said))
+      throw py::type_error("density (or the controller's needs_density) is True or False, got " + std::string(py::repr(said)));
+    wants_density = said.cast<bool>();
+  }
   return std::make_unique<PythonController>(function, wants_density, scene);
 }
 
@@ -144,16 +152,19 @@ Simulation::Simulation(std::shared_ptr<const Scene> scene, py::object controller
   take.state = initial_state(*scene_, std::move(python));
   logs_->keep(take.state);
   if (auto row = MetricsRows::record(*scene_, take.state)) logs_->rows.push_back(*row);  // the row at t = 0
+  make_views();
 }
 
 Simulation::~Simulation() = default;
 
 const State& Simulation::state() const {
+  refuse_while_stepping("reading the simulation");
   if (!takes_) throw std::runtime_error("this simulation is closed");
   return takes_->front().state;
 }
 
 bool Simulation::done() const {
+  state();
   const Take& t = takes_->front();
   return t.outcome != RunOutcome::Completed || t.state.step >= scene_->total_steps() ||
          (scene_->simulation.until_all_exited && t.state.active.empty());
@@ -161,8 +172,8 @@ bool Simulation::done() const {
 
 void Simulation::refuse_while_stepping(const char* what) const {
   if (stepping_)
-    throw std::runtime_error(std::string(what) + " from inside this simulation's own step (its controller): the step is "
-                             "not finished; do it after step() returns");
+    throw std::runtime_error(std::string(what) + " while this simulation is inside its own step (from its controller, "
+                             "or from another thread): the step is not finished; do it after step() returns");
 }
 
 long Simulation::step(long n) {
@@ -223,9 +234,16 @@ void Simulation::save(const std::string& dir) const {
 }
 
 py::array Simulation::view(const char* name) const {
+  if (!takes_) throw std::runtime_error("this simulation is closed");
   for (const auto& [n, v] : views_)
     if (n == name) return v;
-  const State& s = state();
+  throw std::invalid_argument(std::string("no view ") + name);
+}
+
+// Every view, made once before any step: during a step, the control stage swaps the positions with what the
+// robots sense (noise, latency), and a view made then would point at the wrong buffer for good.
+void Simulation::make_views() {
+  const State& s = takes_->front().state;
   const auto count = static_cast<py::ssize_t>(scene_->robot_count());
   const py::ssize_t d = sizeof(double);
   py::capsule keeper(new std::shared_ptr<std::vector<Take>>(takes_),
@@ -237,40 +255,38 @@ py::array Simulation::view(const char* name) const {
     return py::array(py::dtype::of<double>(), {count}, {stride}, first, keeper);
   };
   auto flags = [&](const void* first) { return py::array(py::dtype::of<bool>(), {count}, {py::ssize_t{1}}, first, keeper); };
-  const std::string n = name;
-  py::array a;
-  if (n == "positions") a = pairs(s.pos);
-  else if (n == "velocities") a = pairs(s.vel);
-  else if (n == "centres") a = pairs(s.centre);
-  else if (n == "body_velocities") a = pairs(s.body_velocity);
-  else if (n == "headings") a = values(s.heading.data(), d);
-  else if (n == "turn_rates") a = values(s.turn_rate.data(), d);
-  else if (n == "l") a = values(&s.coord.front().l, sizeof(Curvilinear));
-  else if (n == "lambda_") a = values(&s.coord.front().lambda, sizeof(Curvilinear));
-  else if (n == "rho_hat") a = values(s.rho_hat.data(), d);
-  else if (n == "rho_d") a = values(s.rho_d.data(), d);
-  else if (n == "grad_rho_hat") a = pairs(s.grad_rho_hat);
-  else if (n == "grad_rho_d") a = pairs(s.grad_rho_d);
-  else if (n == "u1") a = pairs(s.u1);
-  else if (n == "u2") a = pairs(s.u2);
-  else if (n == "u3") a = pairs(s.u3);
-  else if (n == "u123") a = pairs(s.u123);
-  else if (n == "u4") a = pairs(s.u4);
-  else if (n == "wall_distances") a = values(s.scratch_wall.data(), d);
-  else if (n == "exit_times") a = values(s.exit_time.data(), d);
-  else if (n == "in_tube") a = flags(s.in_tube.data());
-  else if (n == "breaching") a = flags(s.breaching.data());
-  else if (n == "filtered") a = flags(s.filtered.data());
-  else throw std::invalid_argument(std::string("no view ") + name);
+  auto keep = [&](const char* n, py::array a) {
+    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;  // read-only
+    views_.emplace_back(n, std::move(a));
+  };
   static_assert(sizeof(bool) == sizeof(unsigned char) && sizeof(char) == 1);
-  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;  // read-only
-  views_.emplace_back(n, a);
-  return a;
+  keep("positions", pairs(s.pos));
+  keep("velocities", pairs(s.vel));
+  keep("centres", pairs(s.centre));
+  keep("body_velocities", pairs(s.body_velocity));
+  keep("headings", values(s.heading.data(), d));
+  keep("turn_rates", values(s.turn_rate.data(), d));
+  keep("l", values(&s.coord.front().l, sizeof(Curvilinear)));
+  keep("lambda_", values(&s.coord.front().lambda, sizeof(Curvilinear)));
+  keep("rho_hat", values(s.rho_hat.data(), d));
+  keep("rho_d", values(s.rho_d.data(), d));
+  keep("grad_rho_hat", pairs(s.grad_rho_hat));
+  keep("grad_rho_d", pairs(s.grad_rho_d));
+  keep("u1", pairs(s.u1));
+  keep("u2", pairs(s.u2));
+  keep("u3", pairs(s.u3));
+  keep("u123", pairs(s.u123));
+  keep("u4", pairs(s.u4));
+  keep("wall_distances", values(s.scratch_wall.data(), d));
+  keep("exit_times", values(s.exit_time.data(), d));
+  keep("in_tube", flags(s.in_tube.data()));
+  keep("breaching", flags(s.breaching.data()));
+  keep("filtered", flags(s.filtered.data()));
 }
 
 ControllerState Simulation::controller_input(bool density) {
-  refuse_while_stepping("controller_input()");
-  State& s = takes_ ? takes_->front().state : const_cast<State&>(state());
+  state();  // refuses a closed or stepping simulation
+  State& s = takes_->front().state;
   const api::Needs needs = s.controller_needs;
   s.controller_needs.density = density;  // for this probe only: the next step computes what its controller needs
   project_robots(*scene_, s);
@@ -343,6 +359,7 @@ void bind_simulation(py::module_& m) {
       .def("metrics_csv", &Simulation::metrics_csv)
       .def("controller_input", &Simulation::controller_input, py::arg("density") = true)
       .def_property_readonly("done", &Simulation::done)
+      .def_property_readonly("stepping", &Simulation::stepping)
       .def_property_readonly("t", [](const Simulation& s) { return s.state().time; })
       .def_property_readonly("steps", [](const Simulation& s) { return s.state().step; })
       .def_property_readonly("active", [](const Simulation& s) { return py::array_t<int>(static_cast<py::ssize_t>(s.state().active.size()), s.state().active.data()); })

@@ -55,6 +55,7 @@ class Simulation {
   const Scene& scene() const { return *scene_; }
   const State& state() const;  // refuses a closed simulation
   bool done() const;
+  bool stepping() const { return stepping_; }
   // A read-only view of the state's memory, kept alive by the view itself.
   pybind11::array view(const char* name) const;
   // The last step's contact events (begins and ends), as a structured array.
@@ -74,7 +75,8 @@ class Simulation {
   double wall_ = 0.0;
   bool stepping_ = false;  // inside step(): its controller may call back, but not step, close, save or probe
   void refuse_while_stepping(const char* what) const;
-  mutable std::vector<std::pair<std::string, pybind11::object>> views_;  // made once each
+  void make_views();
+  std::vector<std::pair<std::string, pybind11::array>> views_;  // made once, before any step
 };
 
 void bind_simulation(pybind11::module_& m);

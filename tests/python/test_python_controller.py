@@ -82,6 +82,7 @@ def test_density_is_given_when_asked_for_and_not_otherwise():
     (lambda s: np.full((s.count, 2), np.nan), "not finite"),
     (lambda s: np.zeros((s.count, 3)), "of shape (25, 3), expected an array of shape (25, 2)"),
     (lambda s: "fast", "returned str"),
+    (lambda s: s.u_safe.astype(complex), "returned complex numbers"),
 ])
 def test_a_controller_that_fails_stops_the_run_at_its_step_with_outputs_marked_incomplete(tmp_path, answer, expected):
     calls = []
@@ -90,7 +91,7 @@ def test_a_controller_that_fails_stops_the_run_at_its_step_with_outputs_marked_i
         calls.append(state.step)
         return np.zeros((state.count, 2)) if state.step < 7 else answer(state)
 
-    with pytest.raises(tubeswarm.ControllerError if expected != "not finite" else tubeswarm.RunFault) as raised:
+    with pytest.raises(tubeswarm.ControllerError) as raised:
         tubeswarm.run(ROOT / "scenes/paper_narrow.yaml", tmp_path, controller=controller)
     assert raised.value.step == 7 and "step 7" in str(raised.value) and expected in str(raised.value)
     assert calls[-1] == 7
@@ -120,3 +121,34 @@ def test_a_scene_names_its_python_controller_and_the_command_line_refuses_it(tmp
     assert refused.returncode == 2
     assert "python_controller.yaml:12:9: controller.type: a python controller runs from Python" in refused.stderr
     assert not (tmp_path / "cli" / "summary.json").exists()
+
+
+def test_ctrl_c_inside_the_controller_stops_the_run_as_an_interrupt(tmp_path):
+    def interrupted(state):
+        if state.step == 5:
+            raise KeyboardInterrupt  # what Python raises in f when Ctrl-C lands while it runs
+        return np.zeros((state.count, 2))
+
+    with pytest.raises(KeyboardInterrupt):
+        tubeswarm.run(ROOT / "scenes/paper_narrow.yaml", tmp_path, controller=interrupted)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["completed"] is False and summary["stopped_by"] == "SIGINT"
+    sim = tubeswarm.Simulation(ROOT / "scenes/paper_narrow.yaml", controller=interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        sim.step(10)
+    with pytest.raises(tubeswarm.RunFault, match="step 5"):  # that step cannot be finished
+        sim.step()
+
+
+def test_a_built_in_controller_refuses_a_state_not_of_its_scene():
+    small = tubeswarm.load_scene(ROOT / "scenes/paper_narrow.yaml", set={"robots.limit": 9})
+    big = tubeswarm.Simulation(ROOT / "scenes/paper_narrow.yaml")
+    law = tubeswarm.builtin_controller(small, "decentralized")
+    with pytest.raises(ValueError, match="robots, the scene 9"):
+        law(big.controller_input())
+    state = tubeswarm.Simulation(small).controller_input()
+    state.robots["id"][0] = 7  # ids out of order
+    with pytest.raises(ValueError, match="increasing"):
+        law(state)
+    with pytest.raises(ValueError, match="expected flow_adaptive, baseline or decentralized"):
+        tubeswarm.builtin_controller(small, "python")

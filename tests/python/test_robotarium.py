@@ -166,8 +166,11 @@ def test_out_writes_the_run_files_the_report_and_the_figure(tmp_path):
         assert (out / name).is_file(), name
     summary = json.loads((out / "summary.json").read_text())
     assert summary["robotarium"]["collisions"] == 0 and summary["model"]["wheel_saturation"] == "clip"
-    assert summary["source"] == str(out / "robotarium_scene.yaml")  # the scene that ran, beside its results
-    assert tubeswarm.load_scene(out / "robotarium_scene.yaml").robot_count == 3
+    # The scene ran from the backend's private copy (no one else could change it between writing and loading);
+    # its text is written beside the results, and loads as the scene that ran.
+    assert summary["source"].endswith("/robotarium_scene.yaml") and not summary["source"].startswith(str(out))
+    copy = tubeswarm.load_scene(out / "robotarium_scene.yaml")
+    assert copy.robot_count == 3 and copy.text == r._scene.text
     assert json.loads((out / "robotarium.json").read_text())["iterations"] == report["iterations"] == 40
     run = tubeswarm.read_run(out, frame=False)
     assert run.metrics["t"][0] == 0 and run.metrics["t"][-1] == pytest.approx(30 * 0.033)  # a row a second
@@ -293,3 +296,19 @@ def test_the_video_and_trajectories_are_the_scripts_run_replayed(tmp_path, tube)
     assert np.array_equal(centres[-1].T, last[:2])  # the same run, bit for bit
     assert np.array_equal(np.arctan2(np.sin(headings[-1]), np.cos(headings[-1])), last[2])  # get_poses wraps theta
     assert (tmp_path / "robotarium.json").exists()
+
+
+def test_the_backends_files_never_go_through_a_link_placed_in_out(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious")
+    for name in ("robotarium.json", "robotarium_scene.yaml", "figure.png"):
+        (out / name).symlink_to(victim)
+    r = quiet(2, generate_initial_conditions(2, seed=5), out=out)
+    r.get_poses()
+    r.set_velocities(np.arange(2), np.zeros((2, 2)))
+    r.step()
+    r.debug()
+    assert victim.read_text() == "precious"  # the links were replaced, not written through
+    assert not (out / "robotarium.json").is_symlink() and json.loads((out / "robotarium.json").read_text())

@@ -59,7 +59,9 @@ def test_the_preflight_is_what_run_prints(tmp_path, tubeswarm_cli):
 
 def test_the_tube_is_readable_for_plots():
     scene = tubeswarm.load_scene(ROOT / "scenes/paper_narrow.yaml")
-    upper, lower = scene.widths(np.linspace(0, scene.tube_length, 500))
+    l = np.linspace(0, scene.tube_length, 500)
+    upper, lower = scene.widths(l)
+    assert np.array_equal(scene.widths(l[::-3])[0], upper[::-3])  # any strides
     assert upper.min() == pytest.approx(0.8, abs=1e-3) and lower.max() == pytest.approx(5.0)
     points, tangents, curvature = scene.frames([0.0, scene.tube_length])
     assert np.allclose(np.linalg.norm(tangents, axis=1), 1) and points.shape == (2, 2)

@@ -40,6 +40,8 @@ def test_a_view_outliving_its_simulation_keeps_its_memory_and_a_closed_simulatio
         sim.positions
     with pytest.raises(RuntimeError, match="closed"):
         sim.step()
+    with pytest.raises(RuntimeError, match="closed"):
+        sim.done
     del sim
     gc.collect()
     junk = [np.ones(100_000) for _ in range(20)]  # would reuse freed memory, were it freed
@@ -106,13 +108,13 @@ def test_the_gil_is_released_while_it_steps():
 
 
 def test_ctrl_c_stops_a_step_loop_with_keyboard_interrupt_and_the_simulation_stays_usable():
-    # A watcher thread says "started" once the loop has taken a step: the signal then lands inside step().
+    # A watcher thread says "started" once step() has begun (the only thing it may ask of a stepping simulation).
     child = python_script(
         "import threading, time, tubeswarm\n"
         "sim = tubeswarm.Simulation(tubeswarm.load_scene('scenes/robotarium_annular.yaml', "
         "set={'simulation.duration': 36000}))\n"
         "def watch():\n"
-        "    while sim.steps == 0:\n"
+        "    while not sim.stepping:\n"
         "        time.sleep(0.001)\n"
         "    print('started', flush=True)\n"
         "threading.Thread(target=watch, daemon=True).start()\n"
@@ -130,7 +132,7 @@ def test_ctrl_c_stops_a_step_loop_with_keyboard_interrupt_and_the_simulation_sta
     lines = out.splitlines()
     assert lines[0].startswith("KeyboardInterrupt at"), err
     steps = int(lines[0].split()[-1])
-    assert 0 < steps < 10_000_000 and lines[1] == f"then {steps + 3}"
+    assert 0 <= steps < 10_000_000 and lines[1] == f"then {steps + 3}"
 
 
 @pytest.mark.parametrize("call", ["step", "close", "save", "controller_input"])
@@ -144,7 +146,29 @@ def test_a_controller_cannot_step_close_or_save_its_own_simulation_mid_step(tmp_
         return np.zeros((state.count, 2))
 
     sim = holder["sim"] = tubeswarm.Simulation(ROOT / "scenes/paper_narrow.yaml", controller=meddling, density=False)
-    with pytest.raises(tubeswarm.ControllerError, match="inside this simulation's own step") as raised:
+    with pytest.raises(tubeswarm.ControllerError, match="while this simulation is inside its own step") as raised:
         sim.step(5)
     assert raised.value.step == 0 and isinstance(raised.value.__cause__, RuntimeError)
     assert np.all(np.isfinite(sim.positions))  # the state is whole: the step stopped before it moved anything
+
+
+def test_another_thread_may_not_read_a_simulation_while_it_steps():
+    sim = tubeswarm.Simulation(tubeswarm.load_scene(ROOT / "scenes/robotarium_annular.yaml",
+                                                    set={"simulation.duration": 36000, "output.every": 1}))
+    refused = []
+
+    def read():
+        while not sim.stepping:
+            time.sleep(0.0005)
+        for what in (sim.metrics, lambda: sim.contacts, lambda: sim.t, lambda: sim.active):
+            try:
+                what()
+            except RuntimeError as e:
+                refused.append(str(e))
+
+    reader = threading.Thread(target=read)
+    reader.start()
+    sim.step(20_000)
+    reader.join()
+    assert len(refused) == 4 and all("while this simulation is inside its own step" in r for r in refused)
+    assert len(sim.metrics(frame=False)) == 20_001  # and afterwards, everything
