@@ -37,4 +37,4 @@ progress.set_xlabel("t [s]")
 progress.set_ylabel("mean l [m]")
 out = sys.argv[1] if len(sys.argv) > 1 else "out/stepping.png"
 fig.savefig(out, dpi=100)
-print(f"{sim.exited} exited by t = {sim.t:.1f} s; min robot distance {sim.min_robot_distance:.3f} m; wrote {out}")
+print(f"{sim.exited_count} exited by t = {sim.t:.1f} s; min robot distance {sim.min_robot_distance:.3f} m; wrote {out}")

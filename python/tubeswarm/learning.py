@@ -390,7 +390,7 @@ class _Core:
 
     def _info(self, exited, per_robot, rr, rw, events, breaching, in_tube):
         return {"t": self.sim.t, "step": self.sim.steps, "seed": self.seed,
-                "exits": len(exited), "exited": exited, "exited_total": self.sim.exited,
+                "exits": len(exited), "exited": exited, "exited_total": self.sim.exited_count,
                 "contacts": rr + rw, "contacts_robot_robot": rr, "contacts_robot_wall": rw,
                 "contacts_per_robot": per_robot, "contact_events": events,
                 "breaches": int(np.count_nonzero(breaching)), "breaching": breaching,

@@ -514,7 +514,7 @@ class Robotarium:
                 "wheels_limited": None if wheels_limited is None else int(wheels_limited),
                 "engine_checks": None if engine is None else dict(engine),
                 "in_tube": int(np.count_nonzero(self._sim.in_tube)),
-                "exited": int(self._sim.exited),
+                "exited": int(self._sim.exited_count),
             },
             "out": self.out,
         }

@@ -27,7 +27,7 @@ VIEWS = {
     "u123": "[m/s] u1 + u2 + u3", "u4": "[m/s] distribution regulation (scaled)",
     "wall_distances": "[m] the Euclidean distance to the nearest wall, exact up to max(min d_t, r_s + margin)",
     "exit_times": "[s] when l reached L; NaN while in the tube",
-    "in_tube": "bool: in the tube", "breaching": "bool: inside the safety envelope this step",
+    "in_tube": "bool: in the tube", "exited": "bool: left through C(L)", "breaching": "bool: inside the safety envelope this step",
     "filtered": "bool: the safety filter replaced the command this step",
 }
 
@@ -71,7 +71,7 @@ class Simulation:
                         doc="inside step() (another thread may ask): then nothing else may be read or done")
     done = property(lambda self: self._sim.done, doc="the duration reached (or the tube empty with until: all_exited)")
     active = property(lambda self: self._sim.active, doc="indices of the robots in the tube")
-    exited = property(lambda self: self._sim.exited, doc="how many robots have left through C(L)")
+    exited_count = property(lambda self: self._sim.exited_count, doc="how many robots have left through C(L)")
     contacts = property(lambda self: self._sim.step_contacts(),
                         doc="the last step's contact events (contacts.csv's columns), a structured array")
     contacts_robot_robot = property(lambda self: self._sim.contacts_robot_robot, doc="contacts begun so far")

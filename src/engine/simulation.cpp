@@ -66,6 +66,7 @@ State initial_state(const Scene& scene, std::unique_ptr<api::Controller> control
   s.rho_hat.assign(n, 0.0);
   s.rho_d.assign(n, 0.0);
   s.in_tube.assign(n, 1);
+  s.left.assign(n, 0);
   s.exit_time.assign(n, NAN);
   s.coord.resize(n);
   s.frame.resize(n);
@@ -405,6 +406,7 @@ void remove_exits(const Scene& scene, State& state) {
     if (state.coord[i].l < scene.tube.length()) return false;
     state.exit_time[i] = state.time;
     state.in_tube[static_cast<size_t>(i)] = 0;
+    state.left[static_cast<size_t>(i)] = 1;
     state.stalls.left(i, state.time);
     state.physics->remove(i);
     return true;

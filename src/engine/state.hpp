@@ -48,6 +48,7 @@ struct State {
   std::vector<double> exit_time;      // [s] when l reached L; NaN while in the tube
   std::vector<int> active;            // robots in the tube, increasing index
   std::vector<unsigned char> in_tube; // per robot: 1 while in the tube (the same robots as `active`)
+  std::vector<unsigned char> left;    // per robot: 1 once it left through C(L) (not in_tube: robots leave only so)
 
   // Density snapshot of this step (columns of active robots are valid).
   OccupiedRegion occupied;            // R_O the controller saw, at the step's start (occupied_now: at its end)

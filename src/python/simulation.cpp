@@ -280,6 +280,7 @@ void Simulation::make_views() {
   keep("wall_distances", values(s.scratch_wall.data(), d));
   keep("exit_times", values(s.exit_time.data(), d));
   keep("in_tube", flags(s.in_tube.data()));
+  keep("exited", flags(s.left.data()));
   keep("breaching", flags(s.breaching.data()));
   keep("filtered", flags(s.filtered.data()));
 }
@@ -363,7 +364,7 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("t", [](const Simulation& s) { return s.state().time; })
       .def_property_readonly("steps", [](const Simulation& s) { return s.state().step; })
       .def_property_readonly("active", [](const Simulation& s) { return py::array_t<int>(static_cast<py::ssize_t>(s.state().active.size()), s.state().active.data()); })
-      .def_property_readonly("exited", [](const Simulation& s) { return s.state().exited(); })
+      .def_property_readonly("exited_count", [](const Simulation& s) { return s.state().exited(); })
       .def_property_readonly("contacts_robot_robot", [](const Simulation& s) { return s.state().contacts_robot_robot; })
       .def_property_readonly("contacts_robot_wall", [](const Simulation& s) { return s.state().contacts_robot_wall; })
       .def_property_readonly("min_robot_distance", [](const Simulation& s) { return s.state().min_robot_distance; })

@@ -31,7 +31,7 @@ def test_a_python_copy_of_the_baseline_reproduces_the_built_in_one_bit_for_bit()
         for view in ("positions", "velocities", "centres", "l", "lambda_", "u123"):
             assert np.array_equal(getattr(built_in, view), getattr(python, view)), view
     assert built_in.steps == python.steps == 1000
-    assert built_in.exited == python.exited and built_in.contacts_robot_wall == python.contacts_robot_wall
+    assert np.array_equal(built_in.exited, python.exited) and built_in.exited_count == python.exited_count and built_in.contacts_robot_wall == python.contacts_robot_wall
     assert np.array_equal(built_in.metrics(frame=False)[["amd", "min_robot_distance"]],
                           python.metrics(frame=False)[["amd", "min_robot_distance"]])
 

@@ -27,6 +27,7 @@ def test_views_are_the_simulations_memory_read_only_and_without_copies(paper_sce
     assert sim.t == pytest.approx(50 * paper_scene.dt) and sim.steps == 50
     assert np.array_equal(sim.u123, sim.u1 + sim.u2 + sim.u3)  # summed in that order, as the step does
     assert np.array_equal(np.flatnonzero(sim.in_tube), sim.active)
+    assert np.array_equal(sim.exited, ~sim.in_tube) and sim.exited_count == np.count_nonzero(sim.exited)
     assert np.all(sim.rho_hat > 0) and np.all(sim.rho_d >= 0)
 
 
