@@ -74,7 +74,6 @@ import weakref
 
 import numpy as np
 
-from . import _tubeswarm
 from .scene import load_scene
 from .simulation import Simulation
 

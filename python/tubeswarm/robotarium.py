@@ -220,6 +220,9 @@ class Robotarium:
         self.use_distance_sensors = use_distance_sensors
         self.skip_initialization = skip_initialization
         self.obstacles = obstacles
+        if obstacles is not None and obstacles.size > 0:
+            warnings.warn("tubeswarm.robotarium draws the obstacles but does not simulate them: robots pass through "
+                          "them (a tube= scene's walls are Box2D walls)", stacklevel=2)
         self.tube = None if tube is None else os.fspath(tube)
         if out is None:
             out = os.environ.get(_ENV_OUT) or None

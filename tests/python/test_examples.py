@@ -2,8 +2,6 @@
 import re
 import subprocess
 
-import pytest
-
 from conftest import ROOT, python_command, python_env
 
 
