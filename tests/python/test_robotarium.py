@@ -207,8 +207,9 @@ def test_the_robotariums_argument_checks():
         quiet(1, [[1.58], [0], [0]])
     with pytest.raises(ValueError, match="Assumption 3"):
         quiet(2, [[0, 0.1], [0, 0], [0, 0]])  # the bodies overlap
-    r = quiet(1, [[0], [0], [0]], use_distance_sensors=True, skip_initialization=True,
-              obstacles=np.full((1, 2, 2), np.nan))
+    with pytest.warns(UserWarning, match="draws the obstacles but does not simulate them"):
+        r = quiet(1, [[0], [0], [0]], use_distance_sensors=True, skip_initialization=True,
+                  obstacles=np.full((1, 2, 2), np.nan))
     assert r.get_distances().shape == (7, 1)
     with pytest.warns(UserWarning, match="show_robot_ids"):
         quiet(1, [[0], [0], [0]], show_robot_ids=True)  # a display switch: accepted, ignored
