@@ -40,3 +40,11 @@ def test_the_papers_robotarium_experiment_runs_as_a_robotarium_script(tmp_path):
     assert 0.5 < low <= high < 2  # the swarm went round the ring, at v_max = 0.1 m/s
     summary = __import__("json").loads((tmp_path / "summary.json").read_text())
     assert summary["steps"] == 4545 and summary["contacts"]["robot_robot"] == 0
+
+
+def test_a_frame_is_redrawn_from_trajectories_h5_alone(tmp_path, tubeswarm_cli):
+    tubeswarm_cli("run", "scenes/paper_narrow.yaml", "--out", tmp_path / "run", "-q", "--duration", "20",
+                  "--set", "output.trajectories=true")
+    out = run_example("redraw_frame.py", tmp_path / "run/trajectories.h5", 20, tmp_path / "frame.png")
+    assert out.startswith("t = 20.00 s: 25 robots drawn")
+    assert (tmp_path / "frame.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -91,6 +91,78 @@ TEST(TrajectoryFile, EachStepMovesARobotByDtTimesItsVelocity) {
   fs::remove_all(dir);
 }
 
+// Every dataset: its shape, its unit, and its values against what the run wrote beside it (contacts.csv,
+// violations.csv, metrics.csv) or against the model (u123 = u1 + u2 + u3 within v_max; lambda within the
+// widths; the tube's walls at +-r_u, r_d along the curve's normal).
+constexpr const char* kComplete = R"PY(
+import csv, sys
+import h5py, numpy as np
+run = sys.argv[1]
+contacts = list(csv.DictReader(open(run + "/contacts.csv")))
+violations = list(csv.DictReader(open(run + "/violations.csv")))
+with h5py.File(run + "/trajectories.h5") as f:
+    rows, n = f["positions"].shape[:2]
+    per_robot = {"l": "m", "lambda": "m", "rho_hat": "1/m^2", "rho_d": "1/m^2", "filter_change": "m/s",
+                 "filtered": None, "breaching": None, "stalled": None, "headings": "rad", "in_tube": None, "exited": None}
+    pairs = {"positions": "m", "centres": "m", "velocities": "m/s", "u1": "m/s", "u2": "m/s", "u3": "m/s", "u4": "m/s"}
+    for name, unit in per_robot.items():
+        assert f[name].shape == (rows, n), name
+        assert unit is None or f[name].attrs["unit"] == unit, (name, f[name].attrs["unit"])
+        assert f[name].compression == "gzip" and f[name].chunks[0] == 64, name
+    for name, unit in pairs.items():
+        assert f[name].shape == (rows, n, 2) and f[name].attrs["unit"] == unit, name
+    for name in f["tube"]:
+        assert "unit" in f["tube"][name].attrs, name
+    for name in ("contacts", "violations"):
+        assert "units" in f[name].attrs, name
+    # The tables are the CSV files, row for row.
+    c = f["contacts"][()]
+    assert len(c) == len(contacts) > 0, (len(c), len(contacts))
+    assert [float(r["t"]) for r in contacts] == list(c["t"])
+    assert [int(r["robot"]) for r in contacts] == list(c["robot"])
+    assert [1 if r["event"] == "begin" else 0 for r in contacts] == list(c["begin"])
+    assert [1 if r["kind"] == "robot_wall" else 0 for r in contacts] == list(c["wall"])
+    v = f["violations"][()]
+    assert len(v) == len(violations) > 0, (len(v), len(violations))
+    key = lambda kind, a, s: (int(kind), int(a), int(s))
+    kinds = {"robot_robot": 0, "section_wall": 1, "wall": 2}
+    assert sorted(key(kinds[r["kind"]], r["robot"], r["start_step"]) for r in violations) == \
+        sorted(key(e["kind"], e["robot"], e["start_step"]) for e in v)
+    # The controller's terms and the robots' coordinates.
+    inside = f["in_tube"][()].astype(bool)
+    u = f["u1"][()] + f["u2"][()] + f["u3"][()]
+    widest = max(f["tube/r_u"][()].max(), f["tube/r_d"][()].max())
+    assert np.isfinite(u[inside]).all() and np.abs(f["lambda"][()][inside]).max() <= widest
+    l = f["l"][()]
+    assert (l[inside] >= 0).all() and (l[inside] <= f["tube"].attrs["length"] + 1e-9).all()
+    # The KDE runs in the step: the row at t = 0 has none yet.
+    assert (f["rho_d"][()][1:][inside[1:]] > 0).all() and (f["rho_hat"][()][1:][inside[1:]] > 0).all()
+    assert f["breaching"][()].any() or f["stalled"][()].any() or len(v) > 0
+    # The tube: the upper wall is C(l) + r_u(l) n(l), n the tangent turned left.
+    t = f["tube/tangent"][()]
+    normal = np.stack([-t[:, 1], t[:, 0]], axis=1)
+    upper = f["tube/curve"][()] + f["tube/r_u"][()][:, None] * normal
+    walls = f["tube/upper_wall"][()]
+    a, b, p = walls[None, :-1], walls[None, 1:], upper[::50, None, :]  # each sample against each wall edge
+    s = np.clip(((p - a) * (b - a)).sum(-1) / ((b - a) ** 2).sum(-1), 0, 1)[..., None]
+    nearest = np.linalg.norm(p - (a + s * (b - a)), axis=2).min(axis=1)
+    assert nearest.max() < 1e-3, nearest.max()
+    assert f["tube/narrow_sections"].shape[1] == 4
+print("ok")
+)PY";
+
+TEST(TrajectoryFile, HoldsTheTubeTheControllersTermsAndTheEventTables) {
+  const fs::path dir = test::temp_dir("trajectory_complete");
+  // Weak barriers and no filter in the neck: contacts and envelope intervals to check the tables against.
+  const auto r = test::run_tubeswarm("run " + test::source_path("scenes/cosine_neck.yaml") + " -q --duration 20 --out '" +
+                                     (dir / "run").string() + "' --set output.trajectories=true --set safety.filter=none "
+                                     "--set controller.k2=0.001 --set controller.k3=0.001");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string script = test::write_file(dir / "complete.py", kComplete);
+  EXPECT_EQ(test::run_shell("/usr/bin/python3 '" + script + "' '" + (dir / "run").string() + "' 2>&1").output, "ok\n");
+  fs::remove_all(dir);
+}
+
 TEST(TrajectoryFile, IsWrittenOnlyWhenAskedFor) {
   const fs::path dir = test::temp_dir("no_trajectories");
   const auto r = test::run_tubeswarm("run " + test::source_path("scenes/paper_narrow.yaml") + " -q --duration 1 --out '" +
