@@ -60,10 +60,18 @@ def read_table(path, frame=None):
         return _table_from_text(f.read(), frame)
 
 
+def _read_group(group, h5py):
+    """An HDF5 group as a dict: its datasets as numpy arrays (the tables as structured arrays), its groups
+    (the tube) as dicts, its attributes under "attrs"."""
+    out = {k: _read_group(v, h5py) if isinstance(v, h5py.Group) else v[()] for k, v in group.items()}
+    out["attrs"] = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in group.attrs.items()}
+    return out
+
+
 class RunResult:
     """A run folder read back: summary (dict, summary.json), metrics, contacts, violations and stalls
-    (tables: read_table), trajectories (a dict of numpy arrays and `attrs`, from trajectories.h5 when the
-    run wrote it and h5py is importable; else None)."""
+    (tables: read_table), trajectories (a dict of numpy arrays and `attrs`, the tube a dict of its own,
+    from trajectories.h5 when the run wrote it and h5py is importable; else None)."""
 
     def __init__(self, dir, frame=None):
         self.dir = os.fspath(dir)
@@ -79,8 +87,7 @@ class RunResult:
             except ImportError:
                 return
             with h5py.File(path, "r") as f:
-                self.trajectories = {k: f[k][()] for k in f.keys()}
-                self.trajectories["attrs"] = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+                self.trajectories = _read_group(f, h5py)
 
     @property
     def completed(self):

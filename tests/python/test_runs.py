@@ -52,8 +52,11 @@ def test_trajectories_from_python_are_the_commands(tmp_path, tubeswarm_cli):
     result = tubeswarm.run(ROOT / "scenes/paper_narrow.yaml", tmp_path / "py",
                            set={"simulation.duration": 2, "output.trajectories": True})
     with h5py.File(tmp_path / "cli/trajectories.h5") as f:
-        for name in ("t", "positions", "centres", "velocities", "headings", "in_tube", "exited"):
+        for name in ("t", "positions", "centres", "velocities", "headings", "in_tube", "exited", "l", "lambda", "u1",
+                     "u4", "rho_hat", "rho_d", "filter_change", "breaching", "contacts", "violations"):
             assert np.array_equal(result.trajectories[name], f[name][()]), name
+        assert np.array_equal(result.trajectories["tube"]["upper_wall"], f["tube/upper_wall"][()])
+        assert result.trajectories["tube"]["attrs"]["length"] == f["tube"].attrs["length"]
         assert result.trajectories["attrs"]["completed"] == f.attrs["completed"] == 1
     assert result.trajectories["positions"].shape == (len(result.metrics), 25, 2)
 
