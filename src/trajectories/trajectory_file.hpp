@@ -1,5 +1,6 @@
-// trajectories.h5 (output.trajectories): every robot at every output step, written through Debian's
-// libhdf5 by an observer of the run loop (docs/outputs.md). It lives in libtubeswarm_trajectories.so,
+// trajectories.h5 (output.trajectories): every robot at every output step (its point, body, command, l,
+// lambda, the controller's terms, densities and safety flags), the tube, and the contact and envelope
+// tables, written through Debian's libhdf5 by an observer of the run loop (docs/outputs.md). It lives in libtubeswarm_trajectories.so,
 // loaded only by runs that ask for it: HDF5 and the 35 libraries it links would cost every other
 // command's start-up (docs/performance.md).
 #pragma once

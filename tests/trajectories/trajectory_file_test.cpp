@@ -131,6 +131,13 @@ with h5py.File(run + "/trajectories.h5") as f:
     # The controller's terms and the robots' coordinates.
     inside = f["in_tube"][()].astype(bool)
     u = f["u1"][()] + f["u2"][()] + f["u3"][()]
+    # With no filter the command is the flow-adaptive law itself: v_i = sat(u1 + u2 + u3 + u4, v_max).
+    law = u + f["u4"][()]
+    speed = np.linalg.norm(law, axis=2, keepdims=True)
+    v_max = f.attrs["v_max"]
+    law = np.where(speed > v_max, v_max * law / np.where(speed > 0, speed, 1), law)
+    assert np.allclose(f["velocities"][()][1:][inside[1:]], law[1:][inside[1:]], rtol=1e-12, atol=1e-12)
+    assert np.abs(f["u4"][()][1:][inside[1:]]).max() > 0, "the density term acts"
     widest = max(f["tube/r_u"][()].max(), f["tube/r_d"][()].max())
     assert np.isfinite(u[inside]).all() and np.abs(f["lambda"][()][inside]).max() <= widest
     l = f["l"][()]
