@@ -40,6 +40,7 @@ import weakref
 
 import numpy as np
 
+from . import _tubeswarm
 from .scene import load_scene
 from .simulation import Simulation
 
@@ -673,19 +674,9 @@ class Robotarium:
 
 
 def _write_new(folder, name, data):
-    """Writes folder/name through a temporary created anew (O_EXCL | O_NOFOLLOW: never through a link or
-    over a file someone else placed there) and renamed over the name, which replaces a link at the name
-    rather than writing through it."""
-    temporary = os.path.join(folder, f"{name}.tmp.{os.getpid()}")
-    fd = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(temporary, os.path.join(folder, name))
-    except BaseException:
-        if os.path.lexists(temporary):
-            os.remove(temporary)
-        raise
+    """Writes folder/name with tubeswarm's own writer (base/file_system): a temporary created anew and renamed
+    over the name; a link at the name is refused (RuntimeError), never written through."""
+    _tubeswarm._write_atomically(os.path.join(folder, name), data)
 
 
 def tube_velocities(r):

@@ -142,7 +142,8 @@ std::string describe_scene(const Scene& s) {
         << " m, " << s.controller.hop_steps << " step(s) a hop, " << s.controller.message_loss << " of them lost, N "
         << (s.controller.known_n ? "known" : "counted") << ", reports kept " << s.controller.report_lifetime << " s\n";
   if (s.controller.type == ControllerType::Python)
-    out << "    function " << s.controller.python_function << " of " << s.controller.python_module << "\n";
+    out << "    function " << s.controller.python_function << " of "
+        << (s.controller.python_module.empty() ? "the Python caller" : s.controller.python_module) << "\n";
   if (s.controller.type == ControllerType::Plugin)
     out << "    plugin " << (s.controller.plugin ? s.controller.plugin->entry().name : "(not loaded)") << " from "
         << s.controller.plugin_path << "\n";

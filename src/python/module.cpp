@@ -15,10 +15,11 @@
 #include <pybind11/stl.h>
 
 #include "engine/simulation.hpp"
+#include "base/file_system.hpp"
+#include "base/process.hpp"
 #include "load/preflight.hpp"
 #include "load/scene_error.hpp"
 #include "load/scene_loader.hpp"
-#include "base/process.hpp"
 #include "python/python_controller.hpp"
 #include "python/simulation.hpp"
 #include "render/renderer_module.hpp"
@@ -280,6 +281,9 @@ PYBIND11_MODULE(_tubeswarm, m) {
   m.def("_render", &render_into, py::arg("scene"), py::arg("out"), py::arg("controller"), py::arg("density"),
         py::arg("frames"));
   m.def("_core_folder", &core_folder);
+  m.def("_write_atomically", [](const std::string& path, const py::bytes& data) { write_atomically(path, data); },
+        py::arg("path"), py::arg("data"), "base/file_system's writer: a new temporary renamed over the name, never "
+        "through a link");
 
   bind_controller(m);
   bind_simulation(m);

@@ -310,6 +310,6 @@ def test_the_backends_files_never_go_through_a_link_placed_in_out(tmp_path):
     r.get_poses()
     r.set_velocities(np.arange(2), np.zeros((2, 2)))
     r.step()
-    r.debug()
-    assert victim.read_text() == "precious"  # the links were replaced, not written through
-    assert not (out / "robotarium.json").is_symlink() and json.loads((out / "robotarium.json").read_text())
+    with pytest.raises(RuntimeError, match="robotarium.json is a symbolic link"):
+        r.debug()  # refused, as every file tubeswarm writes (base/file_system)
+    assert victim.read_text() == "precious"  # never written through

@@ -40,7 +40,7 @@ def test_overrides_take_python_values():
     scene = tubeswarm.load_scene(ROOT / "scenes/paper_narrow.yaml", set={
         "simulation.duration": 2.5, "output.trajectories": True, "controller.type": "baseline", "simulation.seed": 7})
     assert scene.duration == 2.5 and scene.controller == "baseline" and scene.total_steps == 250
-    assert "output.trajectories=true" in scene.describe() or scene.robot_count == 25
+    assert "output.trajectories=true" in scene.overrides and "simulation.seed=7" in scene.overrides
 
 
 def test_describe_is_what_validate_prints(tubeswarm_cli):
