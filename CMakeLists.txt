@@ -68,6 +68,7 @@ add_library(tubeswarm_core SHARED
   src/engine/controllers/flow_adaptive.cpp
   src/engine/controllers/plugin.cpp
   src/engine/density.cpp
+  src/engine/inflow.cpp
   src/engine/metrics.cpp
   src/engine/perturbation.cpp
   src/engine/physics.cpp
@@ -79,10 +80,12 @@ add_library(tubeswarm_core SHARED
   src/engine/safety.cpp
   src/engine/safety_filter.cpp
   src/engine/scene.cpp
+  src/engine/sections.cpp
   src/engine/simulation.cpp
   src/engine/swarm.cpp
   # loading: YAML scenes, expressions, overrides, preflight
   src/load/expression.cpp
+  src/load/inflow_reader.cpp
   src/load/physics_limits.cpp
   src/load/placement_reader.cpp
   src/load/preflight.cpp

@@ -17,6 +17,7 @@ add_executable(tubeswarm_tests
   engine/controller_test.cpp
   engine/controllers/decentralized_test.cpp
   engine/density_test.cpp
+  engine/inflow_test.cpp
   engine/metrics_test.cpp
   engine/perturbation_test.cpp
   engine/physics_test.cpp
@@ -24,9 +25,11 @@ add_executable(tubeswarm_tests
   engine/robotarium_test.cpp
   engine/safety_filter_test.cpp
   engine/safety_test.cpp
+  engine/sections_test.cpp
   engine/simulation_test.cpp
   engine/swarm_test.cpp
   load/expression_test.cpp
+  load/inflow_reader_test.cpp
   load/preflight_test.cpp
   load/placement_reader_test.cpp
   load/scene_loader_test.cpp
@@ -44,6 +47,7 @@ add_executable(tubeswarm_tests
   scenarios/gallery_test.cpp
   scenarios/safety_scenario_test.cpp
   scenarios/scale_test.cpp
+  scenarios/traffic_test.cpp
   scenarios/scenario_test.cpp
   sweep/aggregate_test.cpp
   sweep/statistics_test.cpp

@@ -26,9 +26,12 @@ VIEWS = {
     "u1": "[m/s] line following", "u2": "[m/s] avoidance", "u3": "[m/s] tube keeping",
     "u123": "[m/s] u1 + u2 + u3", "u4": "[m/s] distribution regulation (scaled)",
     "wall_distances": "[m] the Euclidean distance to the nearest wall, exact up to max(min d_t, r_s + margin)",
-    "exit_times": "[s] when l reached L; NaN while in the tube",
-    "in_tube": "bool: in the tube", "exited": "bool: left through C(L)", "breaching": "bool: inside the safety envelope this step",
+    "exit_times": "[s] when l last reached L; NaN before",
+    "in_tube": "bool: in the tube", "exited": "bool: left through C(L) for good (not recycled)",
+    "breaching": "bool: inside the safety envelope this step",
     "filtered": "bool: the safety filter replaced the command this step",
+    "waiting": "bool: out of the world, waiting to enter (robots.inflow, robots.recycle; docs/traffic.md)",
+    "laps": "int: exits through C(L) so far",
 }
 
 

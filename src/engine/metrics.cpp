@@ -17,8 +17,20 @@ double amd_mean(const std::vector<MetricsRow>& rows, double from) {
   return n > 0 ? sum / n : NAN;
 }
 
-void MetricsTotals::add(const MetricsRow& row, double amd_from) {
+void MetricsTotals::add(const MetricsRow& row, double amd_from, double measure_from) {
   ++rows;
+  if (row.t >= measure_from) {  // the measurement window's rows (output.measure_from)
+    ++flow_rows;
+    in_tube_sum += row.in_tube;
+    waiting_sum += static_cast<double>(row.waiting);
+    sections.resize(row.sections.size());
+    for (size_t k = 0; k < row.sections.size(); ++k) {
+      const SectionMeasure& m = row.sections[k];
+      sections[k].density_sum += m.density;
+      sections[k].robots += m.count;
+      if (m.count > 0) sections[k].speed_sum += m.speed * m.count;  // robot-weighted: the space-mean speed
+    }
+  }
   last = row;
   exit_rate_max = std::max(exit_rate_max, row.exit_rate);
   if (row.estimates && std::isfinite(row.l_b_error_mean)) {

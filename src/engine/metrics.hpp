@@ -7,6 +7,14 @@
 
 namespace tubeswarm {
 
+// What a metrics row holds of one section at its time.
+struct SectionMeasure {
+  double flux = 0.0;     // [robots/s] net crossings in the last output.exit_rate_window seconds over it
+  double density = 0.0;  // [robots/m] robots within half of output.section_length of C(l_k) over that length
+  double speed = 0.0;    // [m/s] their mean dl/dt = v_i . grad l(p_i) (NaN: none there)
+  int count = 0;         // those robots
+};
+
 struct MetricsRow {
   double t = 0.0;                   // [s]
   int in_tube = 0;
@@ -32,6 +40,11 @@ struct MetricsRow {
   double n_estimate_mean = NAN, n_estimate_min = NAN, n_estimate_max = NAN;  // N_i
   double graph_components = NAN;    // connected components of the communication graph
   double n_true = NAN;              // the robots the controller saw (not a column: in_tube at its step)
+  // Arrivals (robots.inflow, robots.recycle): robots waiting at the entrance, and entries so far.
+  bool inflow = false;              // the two columns are written
+  long waiting = 0;
+  long entered = 0;
+  std::vector<SectionMeasure> sections;  // one per output.sections entry
 };
 
 // Mean AMD over rows with t >= from (NaN when there are none).
@@ -50,7 +63,17 @@ struct MetricsTotals {
   double l_b_error_max = 0.0, l_f_error_max = 0.0, rho_hat_error_max = 0.0;
   double components_max = 0.0;
 
-  void add(const MetricsRow& row, double amd_from);
+  // Over the rows with t >= output.measure_from (summary.json's "flow").
+  long flow_rows = 0;
+  double in_tube_sum = 0.0, waiting_sum = 0.0;
+  struct Section {
+    double density_sum = 0.0;  // [robots/m] over the rows
+    double speed_sum = 0.0;    // [m/s] x robots, over the rows' robots near the section
+    long robots = 0;
+  };
+  std::vector<Section> sections;
+
+  void add(const MetricsRow& row, double amd_from, double measure_from = 0.0);
   double amd_mean() const;
 };
 

@@ -39,6 +39,12 @@ void Perturbation::sense(const RobotParams& r, const Eigen::Matrix2Xd& pos, cons
   }
 }
 
+void Perturbation::enter(const RobotParams& r, int i, const Vec2& p) {
+  for (Eigen::Matrix2Xd& then : history) then.col(i) = p;  // seen late, it is seen where it entered
+  if (perceives(r)) seen.col(i) = p;
+  if (r.dropout > 0.0) last_command.col(i).setZero();
+}
+
 Vec2 Perturbation::gaussian() {
   const double u1 = 1.0 - uniform(rng), u2 = uniform(rng);  // u1 in (0, 1]: log(u1) is finite
   const double radius = std::sqrt(-2.0 * std::log(u1)), angle = 2.0 * std::numbers::pi * u2;

@@ -38,6 +38,8 @@ struct Perturbation {
              const std::vector<Curvilinear>& coord, const std::vector<CurveFrame>& frame);
   // `seen` for this step from the true positions `pos` of the robots in the tube.
   void sense(const RobotParams& robots, const Eigen::Matrix2Xd& pos, const std::vector<int>& active);
+  // Robot i enters the world at p (robots.inflow): what the controller saw of its id before is forgotten.
+  void enter(const RobotParams& robots, int i, const Vec2& p);
   // A pair of independent standard normal numbers (Box-Muller on 53-bit uniforms).
   Vec2 gaussian();
   // True with probability p.

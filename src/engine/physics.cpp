@@ -45,8 +45,10 @@ void add_chain(b2Body* ground, std::vector<Vec2> points, bool reverse, bool loop
 struct PhysicsWorld::Box2d {
   explicit Box2d(int lower_vertices) : world(b2Vec2(0.0f, 0.0f)), recorder(lower_vertices) {}
   b2World world;
-  std::vector<b2Body*> bodies;  // nullptr once a robot has left
+  std::vector<b2Body*> bodies;  // nullptr while a robot is out of the world (left, or waiting to enter)
   ContactRecorder recorder;
+  float radius = 0.0f;          // [m] every body's disc
+  bool turn = false;            // bodies rotate (unicycles)
 };
 
 static_assert(kMaxStepTranslation == b2_maxTranslation, "Box2D's b2_maxTranslation changed: see physics.hpp");
@@ -72,23 +74,29 @@ PhysicsWorld::PhysicsWorld(const Scene& scene, const std::vector<double>& headin
     add_chain(ground, {{lo.x(), hi.y()}, hi, {hi.x(), lo.y()}, lo}, false, true, 3);  // side 2 + 1
   }
 
+  box2d_->radius = static_cast<float>(scene.robots.body_radius);
+  box2d_->turn = turn;
+  box2d_->bodies.assign(static_cast<size_t>(scene.robot_count()), nullptr);  // arrivals' ids: no body yet
+  for (int i = 0; i < scene.placed_count(); ++i)
+    add(i, scene.initial_positions[i], headings.empty() ? 0.0 : headings[static_cast<size_t>(i)]);
+}
+
+void PhysicsWorld::add(int robot, const Vec2& centre, double heading) {
   b2CircleShape disc;
-  disc.m_radius = static_cast<float>(scene.robots.body_radius);
+  disc.m_radius = box2d_->radius;
   b2FixtureDef fixture;
   fixture.shape = &disc;
   fixture.density = 1.0f;
   fixture.friction = 0.0f;
-  for (int i = 0; i < scene.robot_count(); ++i) {
-    b2BodyDef def;
-    def.type = b2_dynamicBody;
-    def.fixedRotation = !turn;
-    def.position = to_b2(scene.initial_positions[i]);
-    if (!headings.empty()) def.angle = static_cast<float>(headings[static_cast<size_t>(i)]);
-    def.userData.pointer = static_cast<uintptr_t>(i) + 1;
-    b2Body* body = world.CreateBody(&def);
-    body->CreateFixture(&fixture);
-    box2d_->bodies.push_back(body);
-  }
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  def.fixedRotation = !box2d_->turn;
+  def.position = to_b2(centre);
+  def.angle = static_cast<float>(heading);
+  def.userData.pointer = static_cast<uintptr_t>(robot) + 1;
+  b2Body* body = box2d_->world.CreateBody(&def);
+  body->CreateFixture(&fixture);
+  box2d_->bodies[static_cast<size_t>(robot)] = body;
 }
 
 PhysicsWorld::~PhysicsWorld() = default;

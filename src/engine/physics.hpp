@@ -30,7 +30,8 @@ struct BodyMotion {
 
 class PhysicsWorld {
  public:
-  // Bodies at the scene's initial positions, turned to `headings` [rad] (all 0 if empty); bodies that
+  // Bodies at the placed robots' initial positions, turned to `headings` [rad] (all 0 if empty), none yet
+  // for the ids reserved for arrivals; bodies that
   // `turn` rotate (the robot model's RobotModelSpec::turns), the others keep their angle.
   explicit PhysicsWorld(const Scene& scene, const std::vector<double>& headings = {}, bool turn = false);
   ~PhysicsWorld();
@@ -43,6 +44,8 @@ class PhysicsWorld {
   double heading(int robot) const;  // [rad] the body's angle, 0 at the start
   // The robot leaves the world (Assumption 4).
   void remove(int robot);
+  // A robot out of the world enters it, at rest (robots.inflow, robots.recycle).
+  void add(int robot, const Vec2& centre, double heading);
   // Is the robot's body in the world (false once it has left)?
   bool present(int robot) const;
   // Is the robot touching another robot or a wall now (a contact of Box2D's, touching after the last step)?

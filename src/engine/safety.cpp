@@ -121,6 +121,7 @@ void StallWatch::observe(int i, const Vec2& p, double l, double t, double reach,
 void StallWatch::left(int i, double t) {
   const size_t k = static_cast<size_t>(i);
   if (open_[k].robot >= 0) end(k, t);
+  anchor_[k] = Vec2(NAN, NAN);  // a recycled robot's window starts afresh where it enters
 }
 
 std::vector<Stall> StallWatch::stalls() const {

@@ -4,6 +4,14 @@
 
 namespace tubeswarm {
 
+double InflowParams::rate_at(double t) const {
+  if (!arrivals_on || t < 0.0 || t > until) return 0.0;
+  double rate = 0.0;
+  for (const auto& [from, r] : schedule)
+    if (t >= from) rate = r;
+  return rate;
+}
+
 long Scene::total_steps() const { return std::lround(simulation.duration / simulation.dt); }
 
 const char* to_string(WheelSaturation saturation) { return saturation == WheelSaturation::Scale ? "scale" : "clip"; }

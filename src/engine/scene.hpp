@@ -166,6 +166,37 @@ struct OutputParams {
   double amd_window_start = 5.0;  // [s] amd_mean averages AMD over rows with t >= this
   bool trajectories = false;      // also trajectories.h5, every robot at every output step (HDF5)
   double exit_rate_window = 5.0;  // [s] metrics.csv's exit_rate counts the exits of this last window
+  // Cross-sections C(l) whose flux, density and speed are measured (docs/traffic.md), increasing l.
+  std::vector<double> sections;   // [m]
+  double section_length = 2.0;    // [m] density and speed count the robots within half this of C(l) (loader: 4 r_s)
+  double measure_from = 0.0;      // [s] summary.json's flow figures are over t >= this: the warm-up is left out
+};
+
+// Robots that arrive while the run goes on (robots.inflow, robots.recycle; docs/traffic.md). They take the
+// ids after the placed robots', reserved up front, and wait out of the world until a slot on the spawn
+// line C(at) is free: views and trajectories.h5 keep one column per id.
+enum class Arrivals {
+  Regular,  // one each time the rate's integral passes a whole number
+  Poisson,  // exponential gaps of the rate (thinned where a schedule lowers it), seeded from simulation.seed
+};
+enum class WhenBlocked {
+  Defer,   // an arrival that finds every slot taken waits, in arrival order, and is counted
+  Refuse,  // it never enters, and is counted
+};
+struct InflowParams {
+  bool arrivals_on = false;           // robots.inflow given
+  bool recycle = false;               // an exited robot re-enters at the entrance, its id kept, its laps counted
+  // Piecewise-constant rate: (from [s], rate [robots/s]), `from` increasing from 0.
+  std::vector<std::pair<double, double>> schedule;
+  Arrivals arrivals = Arrivals::Regular;
+  double until = 0.0;                 // [s] no arrivals after this (the loader: the duration)
+  WhenBlocked when_blocked = WhenBlocked::Defer;
+  double at = 0.0;                    // [m] l of the spawn line
+  std::vector<double> slots;          // [m] lambda of each slot on C(at), apart by `clearance`
+  double clearance = 0.0;             // [m] a slot is free with every robot in the tube's centre at least this far
+  int capacity = 0;                   // ids reserved for arrivals
+  bool on() const { return arrivals_on || recycle; }
+  double rate_at(double t) const;     // [robots/s] 0 outside [0, until]
 };
 
 // What a rendered frame shows under the robots (the `render:` block, docs/scene-format.md).
@@ -220,8 +251,11 @@ struct Scene {
   ArenaParams arena;
   OutputParams output;
   RenderParams render;
+  InflowParams inflow;
 
-  int robot_count() const { return static_cast<int>(initial_positions.size()); }
+  // Every id the run may use: the placed robots, then those reserved for arrivals.
+  int robot_count() const { return placed_count() + inflow.capacity; }
+  int placed_count() const { return static_cast<int>(initial_positions.size()); }
   long total_steps() const;
 };
 

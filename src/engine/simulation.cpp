@@ -13,9 +13,11 @@
 #include "engine/controller.hpp"
 #include "engine/controllers/api_vectors.hpp"
 #include "engine/controllers/controller_factory.hpp"
+#include "engine/inflow.hpp"
 #include "engine/physics.hpp"
 #include "engine/robot_model.hpp"
 #include "engine/safety_filter.hpp"
+#include "engine/sections.hpp"
 #include "engine/swarm.hpp"
 
 namespace tubeswarm {
@@ -51,10 +53,10 @@ bool all_finite(State& state, const char* stage, const char* what, Value&& value
 
 State initial_state(const Scene& scene, std::unique_ptr<api::Controller> controller) {
   State s;
-  const int n = scene.robot_count();
+  const int n = scene.robot_count(), placed = scene.placed_count();
   s.threads = resolve_threads(scene.simulation.threads);
-  s.pos.resize(2, n);
-  for (int i = 0; i < n; ++i) s.pos.col(i) = scene.initial_positions[i];
+  s.pos.setConstant(2, n, NAN);  // the ids reserved for arrivals are nowhere until they enter
+  for (int i = 0; i < placed; ++i) s.pos.col(i) = scene.initial_positions[i];
   s.vel.setZero(2, n);
   s.u1.setZero(2, n);
   s.u2.setZero(2, n);
@@ -65,19 +67,20 @@ State initial_state(const Scene& scene, std::unique_ptr<api::Controller> control
   s.grad_rho_d.setZero(2, n);
   s.rho_hat.assign(n, 0.0);
   s.rho_d.assign(n, 0.0);
-  s.in_tube.assign(n, 1);
+  s.in_tube.assign(n, 0);
+  std::fill_n(s.in_tube.begin(), placed, 1);
   s.left.assign(n, 0);
   s.exit_time.assign(n, NAN);
-  s.coord.resize(n);
+  s.coord.assign(n, Curvilinear{NAN, NAN});
   s.frame.resize(n);
-  s.active.resize(n);
+  s.active.resize(placed);
   s.scratch_l.reserve(n);
   s.scratch_nearest.assign(n, 0.0);
   s.scratch_wall.assign(n, 0.0);
   s.scratch_density.reserve(12 * static_cast<size_t>(n));  // kDensityChunks x (rho, grad) per robot
   std::vector<TubeLocation> scratch;
   const std::vector<TubeLocation>& located = located_swarm(scene, scratch);
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < placed; ++i) {
     s.active[i] = i;
     s.coord[i] = located[static_cast<size_t>(i)].q;
     s.frame[i] = located[static_cast<size_t>(i)].frame;
@@ -89,7 +92,7 @@ State initial_state(const Scene& scene, std::unique_ptr<api::Controller> control
   if (model_spec(scene.robots.model).turns) {
     // Unicycles start along the curve's tangent at their cross-section, unless the placement gives their
     // headings; the controller steers the point ahead of each centre, which is then located anew.
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < placed; ++i) {
       const double given = i < static_cast<int>(scene.initial_headings.size()) ? scene.initial_headings[i] : NAN;
       s.heading[i] = std::isfinite(given) ? given : std::atan2(s.frame[i].tangent.y(), s.frame[i].tangent.x());
       s.pos.col(i) = controlled_point(scene.robots, s.centre.col(i), s.heading[i]);
@@ -110,6 +113,9 @@ State initial_state(const Scene& scene, std::unique_ptr<api::Controller> control
   s.filter_relaxation.assign(n, 0.0);
   s.stalls.reset(n);
   s.breaching.assign(n, 0);
+  start_inflow(scene, s);
+  s.section_counts.reset(n, scene.output.sections.size());
+  for (int i : s.active) s.section_counts.enter(i, s.coord[i].l);
   measure_distances(scene, s);
   watch_safety(scene, s);
   if (scene.arena.robotarium_checks) check_robotarium(scene.arena, s.centre, s.heading, s.active, s.robotarium);
@@ -405,10 +411,16 @@ void remove_exits(const Scene& scene, State& state) {
   std::erase_if(state.active, [&](int i) {
     if (state.coord[i].l < scene.tube.length()) return false;
     state.exit_time[i] = state.time;
+    state.exits.push_back(state.time);
+    ++state.inflow.laps[static_cast<size_t>(i)];
     state.in_tube[static_cast<size_t>(i)] = 0;
-    state.left[static_cast<size_t>(i)] = 1;
+    state.section_counts.last_l[static_cast<size_t>(i)] = NAN;
     state.stalls.left(i, state.time);
     state.physics->remove(i);
+    if (scene.inflow.recycle)
+      recycle_robot(state, i);  // back to the entrance's queue, its id kept
+    else
+      state.left[static_cast<size_t>(i)] = 1;
     return true;
   });
 }
@@ -570,7 +582,12 @@ void advance(const Scene& scene, State& state, bool overlap) {
   }
   if (!all_finite(state, "physics", "its position after the Box2D step is not finite", [&](int i) { return state.pos.col(i).sum(); }))
     return;
-  timed(t.projection, [&] { remove_exits(scene, state); });
+  timed(t.projection, [&] {
+    project_robots(scene, state);
+    count_crossings(scene, state);  // before exits: a robot reaching C(L) passed every section before it
+    remove_exits(scene, state);
+    admit_arrivals(scene, state);
+  });
   timed(t.contacts, [&] { record_contacts(scene, state); });
   if (overlap)
     state.observation_pending = true;

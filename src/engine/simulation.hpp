@@ -22,7 +22,8 @@ void controller_inputs(const Scene& scene, State& state);
 void filter_commands(const Scene& scene, State& state);   // each command made safe by the barrier certificates
 void apply_control(const Scene& scene, State& state);     // each command through the robot model onto its body
 void step_physics(const Scene& scene, State& state);      // Box2D integrates and resolves contacts
-void remove_exits(const Scene& scene, State& state);      // robots with l >= L leave (Assumption 4)
+void remove_exits(const Scene& scene, State& state);      // robots with l >= L leave (Assumption 4), or recycle
+// count_crossings (sections.hpp) and admit_arrivals (inflow.hpp) run beside it, at the step's end.
 void record_contacts(const Scene& scene, State& state);   // contacts Box2D saw begin
 void measure_distances(const Scene& scene, State& state); // nearest neighbours, walls, running minima
 void watch_safety(const Scene& scene, State& state);      // the envelope's breaches and near misses, stalls

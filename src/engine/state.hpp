@@ -3,6 +3,9 @@
 // envelope intervals, stalls); metrics rows leave through the run loop's observers, never through here.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <string>
@@ -25,11 +28,53 @@
 
 namespace tubeswarm {
 
+struct InflowState {  // robots.inflow, robots.recycle (inflow.hpp: the stages)
+  struct Waiting {
+    int robot = -1;        // a recycled robot, or -1: a new arrival, which takes its id as it enters
+    double since = 0.0;    // [s] when it arrived (or left through C(L))
+  };
+  bool on = false;             // the scene has arrivals or recycling
+  std::deque<Waiting> queue;   // in arrival order
+  int next_id = 0;             // the next id reserved for arrivals
+  int queued_new = 0;          // new arrivals in the queue, ids not yet taken
+  double owed = 0.0;           // regular arrivals: the rate's integral not yet turned into robots
+  double next_candidate = 0.0; // [s] Poisson: the next candidate arrival of the thinned stream
+  std::uint64_t draws = 0;     // Poisson: the draws so far (a counter-based stream of simulation.seed)
+  size_t next_slot = 0;        // the slot tried first, round robin: entries spread across C(at)
+  std::vector<int> laps;       // per robot, exits through C(L) so far
+  std::vector<unsigned char> waiting;  // per robot: 1 while out of the world, before it enters or between laps
+  struct Totals {
+    long arrivals = 0;         // arrivals that joined the queue (or entered at once)
+    long entered = 0;          // robots that entered the tube at C(at), recycled ones included
+    long deferred = 0;         // of those, entered later than they arrived: every slot was taken
+    long refused = 0;          // arrivals that never entered (when_blocked: refuse, or beyond the reserved ids)
+    long recycled = 0;         // exits that went back to the entrance
+    double wait_sum = 0.0;     // [s] over the robots that entered, time from arrival to entry
+    size_t queue_max = 0;
+  } totals;
+};
+
+struct SectionCounts {  // output.sections (sections.hpp: the stages)
+  std::vector<double> last_l;          // [m] per robot, its l when last counted (NaN: not in the tube)
+  std::vector<long> crossings;         // per section, net crossings since t = 0
+  std::vector<long> measured;          // per section, net crossings at t >= output.measure_from
+  std::vector<std::deque<std::pair<double, int>>> recent;  // per section, (time [s], +1 or -1) in the last window
+
+  void reset(int robots, size_t sections) {
+    last_l.assign(static_cast<size_t>(robots), std::numeric_limits<double>::quiet_NaN());
+    crossings.assign(sections, 0);
+    measured.assign(sections, 0);
+    recent.assign(sections, {});
+  }
+  void enter(int robot, double l) { last_l[static_cast<size_t>(robot)] = l; }
+};
+
 struct State {
   long step = 0;      // steps taken
   double time = 0.0;  // [s] simulated time of `pos`
 
-  // Per robot, N columns or entries; entries of robots that left keep their last values.
+  // Per robot, N columns or entries, one per id (Scene::robot_count); entries of robots that left keep their
+  // last values, those of ids reserved for arrivals are NaN (positions, <l, lambda>) until they enter.
   Eigen::Matrix2Xd pos;               // [m] 2 x N, the controlled points p_i: what the controller steers
   Eigen::Matrix2Xd vel;               // [m/s] 2 x N, last commanded velocity of p_i (v_i or w_i)
   // The bodies (robot_model.hpp): for a unicycle p_i lies `lookahead` ahead of the centre, for the other
@@ -45,10 +90,13 @@ struct State {
   std::vector<Curvilinear> coord;     // <l, lambda> of pos
   std::vector<CurveFrame> frame;      // the curve's frame at coord[i].l
   long projected_step = -1;           // the step whose positions coord and frame describe
-  std::vector<double> exit_time;      // [s] when l reached L; NaN while in the tube
+  std::vector<double> exit_time;      // [s] when l last reached L; NaN before
+  std::vector<double> exits;          // [s] every exit through C(L), in time order (a recycled robot: one a lap)
   std::vector<int> active;            // robots in the tube, increasing index
   std::vector<unsigned char> in_tube; // per robot: 1 while in the tube (the same robots as `active`)
-  std::vector<unsigned char> left;    // per robot: 1 once it left through C(L) (not in_tube: robots leave only so)
+  std::vector<unsigned char> left;    // per robot: 1 once it left through C(L) for good (not recycled)
+  InflowState inflow;                 // arrivals, the entrance's queue, laps (robots.inflow, robots.recycle)
+  SectionCounts section_counts;       // crossings of output.sections
 
   // Density snapshot of this step (columns of active robots are valid).
   OccupiedRegion occupied;            // R_O the controller saw, at the step's start (occupied_now: at its end)
@@ -157,7 +205,7 @@ struct State {
   std::vector<double> scratch_nearest;  // [m] per robot, distance to the nearest other robot
   std::vector<double> scratch_wall;     // [m] per robot, Euclidean distance to the walls, capped (measure_distances)
 
-  int exited() const { return static_cast<int>(exit_time.size() - active.size()); }
+  int exited() const { return static_cast<int>(exits.size()); }  // exits through C(L), laps counted
   // l of the robots in the tube, in index order, into `out`.
   void active_l(std::vector<double>& out) const {
     out.clear();

@@ -2,6 +2,8 @@
 // limits of one load a caller may tighten (the fuzzer) or loosen (validate --no-plugins).
 #pragma once
 
+#include <cstddef>
+
 namespace tubeswarm {
 
 inline constexpr long kMaxRobots = 2'000'000;          // bigger swarms are refused before anything is allocated
@@ -9,6 +11,8 @@ inline constexpr double kMaxTubeLength = 10'000.0;     // [m]
 inline constexpr double kMaxCoordinate = 1e6;          // [m] largest |x|, |y|, radius or width
 inline constexpr long kMaxPieces = 10'000;             // curve pieces after expansion (splines, polylines, ...)
 inline constexpr long kMaxListEntries = 100'000;       // points of a piece, knots of a width
+inline constexpr size_t kMaxSections = 64;            // output.sections: each adds three metrics columns
+inline constexpr double kMaxInflowRate = 1000.0;      // [robots/s] robots.inflow's rate
 inline constexpr double kMaxHeadingDegrees = 3600.0;  // [deg] a robot's heading given at t = 0
 inline constexpr long kMaxSceneBytes = 64L << 20;      // the scene file
 inline constexpr long kMinFrameSize = 32;              // [px] a rendered frame's width or height

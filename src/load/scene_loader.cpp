@@ -15,6 +15,7 @@
 #include "engine/controllers/plugin.hpp"
 #include "engine/density.hpp"
 #include "engine/robot_model.hpp"
+#include "load/inflow_reader.hpp"
 #include "load/physics_limits.hpp"
 #include "load/placement_reader.hpp"
 #include "load/scene_values.hpp"
@@ -61,6 +62,9 @@ class SceneReader {
   std::optional<YamlValue> latency_;     // robots.latency_steps, checked once the robots are placed
   std::optional<YamlValue> until_;       // simulation.until: all_exited, refused on a loop (no robot leaves one)
   std::optional<YamlValue> plugin_, params_;  // loaded and checked once everything else is valid
+  // output.sections, section_length and measure_from, checked once the tube and duration are known
+  std::optional<YamlValue> sections_, section_length_, measure_from_given_;
+  void check_sections(Scene& s) const;
 };
 
 Scene SceneReader::read(const YAML::Node& root) {
@@ -112,7 +116,12 @@ Scene SceneReader::read(const YAML::Node& root) {
     YamlMap c(*arena_v);
     read_arena(c, s);
   }
-  placement_.read(robots.require("placement", "a list of grid, positions or random blocks"), s);
+  const std::optional<YamlValue> inflow_v = robots.get("inflow"), recycle_v = robots.get("recycle");
+  // With arrivals the tube may start empty; otherwise the placement is the swarm.
+  const std::optional<YamlValue> placement_v =
+      inflow_v ? robots.get("placement")
+               : std::optional<YamlValue>(robots.require("placement", "a list of grid, positions or random blocks"));
+  if (placement_v) placement_.read(*placement_v, s);
   if (auto limit = robots.get("limit")) {
     const long n = limit->integer(1, kMaxRobots);
     if (n > s.robot_count())
@@ -136,8 +145,14 @@ Scene SceneReader::read(const YAML::Node& root) {
                   std::to_string(s.robot_count()) + ": expected robotarium_checks: false or fewer robots");
   check_physics(s, given_);
   placement_.check_initial_swarm(s);
+  read_inflow(inflow_v, recycle_v, s, limits_);
+  check_sections(s);
   check_controller(s, given_);
-  check_work_per_step(s, s.robot_count(), robots.require("placement", ""), given_.bandwidth);
+  // The robots in the tube at once: no more than the tube's area packs, however many ids arrivals reserve.
+  const double at_once =
+      s.placed_count() + std::min<double>(s.inflow.capacity, kDiscPacking * s.tube.area() /
+                                                                 (std::numbers::pi * s.robots.safety_radius * s.robots.safety_radius));
+  check_work_per_step(s, at_once, placement_v ? *placement_v : *inflow_v, given_.bandwidth);
   load_plugin(s);
   return s;
 }
@@ -332,7 +347,27 @@ void SceneReader::read_output(YamlMap& m, Scene& s) {
   if (auto v = m.get("amd_window_start")) s.output.amd_window_start = v->at_least(0.0);
   if (auto v = m.get("trajectories")) s.output.trajectories = v->boolean();
   if (auto v = m.get("exit_rate_window")) s.output.exit_rate_window = v->positive();
+  if ((measure_from_given_ = m.get("measure_from"))) s.output.measure_from = measure_from_given_->at_least(0.0);
+  sections_ = m.get("sections");  // positions on the curve: read once the tube is (check_sections)
+  if ((section_length_ = m.get("section_length"))) s.output.section_length = section_length_->positive();
   m.finish();
+}
+
+void SceneReader::check_sections(Scene& s) const {
+  if (!section_length_) s.output.section_length = 4.0 * s.robots.safety_radius;  // two robots' diameters
+  if (s.output.measure_from >= s.simulation.duration && measure_from_given_)
+    measure_from_given_->fail("expected a time before the run's end (duration " + fmt(s.simulation.duration) + " s)");
+  if (!sections_) return;
+  const std::vector<YamlValue> items = sections_->items(1);
+  if (items.size() > kMaxSections) sections_->fail("expected at most " + std::to_string(kMaxSections) + " sections");
+  std::vector<double>& l = s.output.sections;
+  for (const YamlValue& item : items) {
+    l.push_back(read_position(item, s.tube.curve()));  // l in metres, or {x: ...} / {y: ...}
+    if (s.tube.closed() && l.back() >= s.tube.length()) l.back() = 0.0;  // C(L) is C(0) on a loop
+    if (l.size() > 1 && !(l.back() > l[l.size() - 2]))
+      item.fail("expected sections in increasing l, each after the one before (l = " + fmt(l[l.size() - 2]) +
+                " m), got l = " + fmt(l.back()) + " m");
+  }
 }
 
 void SceneReader::read_render(YamlMap& m, Scene& s) {

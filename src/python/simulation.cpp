@@ -211,7 +211,7 @@ void Simulation::close() {
 
 std::string Simulation::metrics_csv() const {
   state();
-  return metrics_columns(state().controller_needs.estimates) + "\n" + metrics_csv_rows(logs_->rows);
+  return metrics_columns(state()) + "\n" + metrics_csv_rows(logs_->rows);
 }
 
 void Simulation::save(const std::string& dir) const {
@@ -283,6 +283,8 @@ void Simulation::make_views() {
   keep("exited", flags(s.left.data()));
   keep("breaching", flags(s.breaching.data()));
   keep("filtered", flags(s.filtered.data()));
+  keep("waiting", flags(s.inflow.waiting.data()));  // robots.inflow: ids out of the world (docs/traffic.md)
+  keep("laps", py::array(py::dtype::of<int>(), {count}, {py::ssize_t{sizeof(int)}}, s.inflow.laps.data(), keeper));
 }
 
 ControllerState Simulation::controller_input(bool density) {

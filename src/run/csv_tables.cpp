@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "engine/state.hpp"
+
 namespace tubeswarm {
 
 const char* const kMetricsColumns =
@@ -13,8 +15,16 @@ const char* const kEstimateColumns =
     "l_b_error_mean,l_b_error_max,l_f_error_mean,l_f_error_max,rho_hat_error_mean,rho_hat_error_max,"
     "n_estimate_mean,n_estimate_min,n_estimate_max,graph_components";
 
-std::string metrics_columns(bool estimates) {
-  return estimates ? std::string(kMetricsColumns) + ',' + kEstimateColumns : std::string(kMetricsColumns);
+std::string metrics_columns(bool estimates, size_t sections, bool inflow) {
+  std::string columns = estimates ? std::string(kMetricsColumns) + ',' + kEstimateColumns : std::string(kMetricsColumns);
+  if (inflow) columns += ",waiting,entered";
+  for (size_t k = 1; k <= sections; ++k)  // output.sections, in their order
+    columns += ",flux_" + std::to_string(k) + ",density_" + std::to_string(k) + ",speed_" + std::to_string(k);
+  return columns;
+}
+
+std::string metrics_columns(const State& state) {
+  return metrics_columns(state.controller_needs.estimates, state.section_counts.crossings.size(), state.inflow.on);
 }
 
 void append_number(std::string& out, double v) {
@@ -32,7 +42,10 @@ void put(std::string& out, double v) { append_number(out, v); }
 }  // namespace
 
 std::string metrics_csv(const std::vector<MetricsRow>& rows) {
-  return metrics_columns(!rows.empty() && rows.front().estimates) + '\n' + metrics_csv_rows(rows);
+  const bool any = !rows.empty();
+  return metrics_columns(any && rows.front().estimates, any ? rows.front().sections.size() : 0,
+                         any && rows.front().inflow) +
+         '\n' + metrics_csv_rows(rows);
 }
 
 std::string metrics_csv_rows(const std::vector<MetricsRow>& rows) {
@@ -58,6 +71,13 @@ std::string metrics_csv_rows(const std::vector<MetricsRow>& rows) {
         out += ',';
         put(out, v);
       }
+    if (r.inflow) out += ',' + std::to_string(r.waiting) + ',' + std::to_string(r.entered);
+    for (const SectionMeasure& m : r.sections) {
+      for (double v : {m.flux, m.density, m.speed}) {
+        out += ',';
+        put(out, v);
+      }
+    }
     out += '\n';
   }
   return out;

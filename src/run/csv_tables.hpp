@@ -12,13 +12,17 @@
 
 namespace tubeswarm {
 
+struct State;
+
 // Appends the shortest text that reads back to the same double (byte-identical and lossless), or nan.
 void append_number(std::string& out, double v);
 
 // The header of metrics.csv, in column order; a controller that estimates adds kEstimateColumns.
 extern const char* const kMetricsColumns;
 extern const char* const kEstimateColumns;
-std::string metrics_columns(bool estimates);
+std::string metrics_columns(bool estimates, size_t sections = 0, bool inflow = false);
+// The columns of the state's run: its controller's, its arrivals' and its sections'.
+std::string metrics_columns(const State& state);
 // metrics.csv as text: the header, then one line per row; undefined values (no pair of robots) as nan.
 std::string metrics_csv(const std::vector<MetricsRow>& rows);
 // The lines of metrics.csv after its header, one per row.

@@ -5,6 +5,7 @@
 
 #include "base/stopwatch.hpp"
 #include "engine/density.hpp"
+#include "engine/sections.hpp"
 #include "engine/simulation.hpp"
 
 namespace tubeswarm {
@@ -74,8 +75,12 @@ MetricsRow metrics_row(const Scene& scene, State& state) {
   row.contacts_robot_wall = state.contacts_robot_wall;
   const double window = scene.output.exit_rate_window, from = state.time - window;
   long recent = 0;
-  for (double t : state.exit_time) recent += t > from;  // NaN (still in the tube) compares false
+  for (auto t = state.exits.rbegin(); t != state.exits.rend() && *t > from; ++t) ++recent;  // in time order
   row.exit_rate = static_cast<double>(recent) / window;
+  row.inflow = scene.inflow.on();
+  row.waiting = static_cast<long>(state.inflow.queue.size());
+  row.entered = state.inflow.totals.entered;
+  row.sections = measure_sections(scene, state);
   row.filtered = state.filter_since_row.robot_steps;
   row.filter_change_max = state.filter_since_row.max_change;
   row.filter_infeasible = state.filter_since_row.infeasible;
@@ -88,7 +93,7 @@ std::optional<MetricsRow> MetricsRows::record(const Scene& scene, State& state) 
   if (state.fault.raised || state.row_step == state.step || !output_step(scene, state)) return std::nullopt;
   const Clock::time_point start = Clock::now();
   const MetricsRow row = metrics_row(scene, state);
-  state.metrics_totals.add(row, scene.output.amd_window_start);
+  state.metrics_totals.add(row, scene.output.amd_window_start, scene.output.measure_from);
   state.row_step = state.step;
   state.filter_since_row = {};
   state.stage_seconds.metrics += seconds_since(start);

@@ -115,9 +115,12 @@ nlohmann::ordered_json stalls_json(const State& state) {
 // Times to a share of the swarm exited (null: not reached before the run ended), the mean exit time and
 // the exit rates (docs/outputs.md).
 nlohmann::ordered_json throughput_json(const Scene& scene, const State& state, const std::vector<double>& sorted_exits) {
-  const int n = scene.robot_count();
+  // With arrivals the swarm is the robots that entered; recycled robots exit once a lap, so shares of
+  // "the swarm exited" mean nothing there (null).
+  const int n = scene.inflow.arrivals_on ? state.inflow.next_id : scene.robot_count();
   auto time_to = [&](int percent) {
     const size_t k = static_cast<size_t>((percent * n + 99) / 100);  // robots that must have left, rounded up
+    if (scene.inflow.recycle) return nlohmann::json();
     if (k == 0) return nlohmann::json(0.0);
     return k <= sorted_exits.size() ? nlohmann::json(sorted_exits[k - 1]) : nlohmann::json();
   };
@@ -133,6 +136,61 @@ nlohmann::ordered_json throughput_json(const Scene& scene, const State& state, c
   j["exit_rate_max"] = state.metrics_totals.exit_rate_max;
   j["exit_rate_window"] = scene.output.exit_rate_window;
   j["ended"] = scene.simulation.until_all_exited && state.active.empty() ? "all_exited" : "duration";
+  return j;
+}
+
+// Steady-state traffic over the measurement window [measure_from, t_reached] (docs/traffic.md).
+nlohmann::ordered_json flow_json(const Scene& scene, const State& state) {
+  const double from = scene.output.measure_from, seconds = state.time - from;
+  const MetricsTotals& m = state.metrics_totals;
+  auto per_second = [&](double count) { return seconds > 0.0 ? nlohmann::json(count / seconds) : nlohmann::json(); };
+  auto per_row = [&](double sum) { return m.flow_rows > 0 ? nlohmann::json(sum / static_cast<double>(m.flow_rows)) : nlohmann::json(); };
+  nlohmann::ordered_json j;
+  j["measure_from"] = from;
+  j["measured_seconds"] = std::max(0.0, seconds);
+  j["rows"] = m.flow_rows;
+  j["in_tube_mean"] = per_row(m.in_tube_sum);
+  long exits = 0;
+  for (double t : state.exits) exits += t >= from;
+  j["exit"] = {{"exits", exits}, {"flux", per_second(static_cast<double>(exits))}};
+  if (scene.inflow.on()) {
+    const InflowState::Totals& in = state.inflow.totals;
+    nlohmann::ordered_json a;
+    a["arrivals"] = in.arrivals;
+    a["entered"] = in.entered;
+    a["deferred"] = in.deferred;
+    a["refused"] = in.refused;
+    a["recycled"] = in.recycled;
+    a["waiting_at_end"] = state.inflow.queue.size();
+    a["waiting_mean"] = per_row(m.waiting_sum);
+    a["queue_max"] = in.queue_max;
+    a["wait_mean"] = in.entered > 0 ? nlohmann::json(in.wait_sum / static_cast<double>(in.entered)) : nlohmann::json();
+    a["ids_reserved"] = scene.inflow.capacity;
+    a["ids_used"] = state.inflow.next_id;
+    int laps_max = 0;
+    for (int laps : state.inflow.laps) laps_max = std::max(laps_max, laps);
+    a["laps_max"] = laps_max;
+    j["inflow"] = a;
+  }
+  nlohmann::ordered_json sections = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < scene.output.sections.size(); ++k) {
+    const MetricsTotals::Section none;
+    const MetricsTotals::Section& t = k < m.sections.size() ? m.sections[k] : none;
+    const long crossings = state.section_counts.measured[k];
+    const nlohmann::json density = per_row(t.density_sum);
+    const nlohmann::json speed = t.robots > 0 ? nlohmann::json(t.speed_sum / static_cast<double>(t.robots)) : nlohmann::json();
+    sections.push_back({{"l", scene.output.sections[k]},
+                        {"crossings", crossings},
+                        {"flux", per_second(static_cast<double>(crossings))},
+                        {"density_mean", density},
+                        {"speed_mean", speed},
+                        // q = k v: the flux the density and speed imply (equal to the counted one in a steady flow)
+                        {"density_times_speed", density.is_number() && speed.is_number()
+                                                    ? nlohmann::json(density.get<double>() * speed.get<double>())
+                                                    : nlohmann::json()}});
+  }
+  j["section_length"] = scene.output.section_length;
+  j["sections"] = sections;
   return j;
 }
 
@@ -196,13 +254,11 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["model"] = robot_model_json(scene.robots, state);
   j["exited"] = state.exited();
   nlohmann::json exits = nlohmann::json::array();
-  std::vector<double> times;
-  for (double t : state.exit_time)
-    if (!std::isnan(t)) times.push_back(t);
-  std::sort(times.begin(), times.end());
+  const std::vector<double>& times = state.exits;  // in time order: every exit, a recycled robot's each lap
   for (double t : times) exits.push_back(t);
   j["exit_times"] = exits;
   j["throughput"] = throughput_json(scene, state, times);
+  if (scene.inflow.on() || !scene.output.sections.empty()) j["flow"] = flow_json(scene, state);
   j["safety_filter"] = filter_json(scene, state);
   j["commands_held_to_v_max"] = state.commands_held;  // robot-steps: a controller (a plugin's) asked for more
   j["min_robot_distance"] = finite_or_null(state.min_robot_distance);
@@ -423,7 +479,7 @@ void RunFiles::append(Stream& s, const std::string& text) {
 void RunFiles::recorded(size_t take, const MetricsRow& row) {
   if (take != take_) return;
   if (!metrics_header_) {  // its columns are the controller's (metrics.hpp)
-    append(metrics_, metrics_columns(row.estimates) + "\n");
+    append(metrics_, metrics_columns(row.estimates, row.sections.size(), row.inflow) + "\n");
     metrics_header_ = true;
   }
   append(metrics_, metrics_csv_rows({row}));
@@ -431,7 +487,7 @@ void RunFiles::recorded(size_t take, const MetricsRow& row) {
 
 void RunFiles::drain(State& state) {
   if (!metrics_header_) {
-    append(metrics_, metrics_columns(state.controller_needs.estimates) + "\n");
+    append(metrics_, metrics_columns(state) + "\n");
     metrics_header_ = true;
   }
   if (!state.contact_events.empty()) append(contacts_, contacts_csv_rows(state.contact_events));

@@ -231,6 +231,13 @@ class TrajectoryFile : public RunObserver {
     filtered_ = std::make_unique<Series>(file_, "filtered", H5T_NATIVE_UINT8, n_, 0, "1: the safety filter replaced the command");
     breaching_ = std::make_unique<Series>(file_, "breaching", H5T_NATIVE_UINT8, n_, 0, "1: inside the safety envelope");
     stalled_ = std::make_unique<Series>(file_, "stalled", H5T_NATIVE_UINT8, n_, 0, "1: stalled (no progress)");
+    if (scene.inflow.on()) {  // a changing population: who is out of the world, and each robot's laps
+      waiting_ = std::make_unique<Series>(file_, "waiting", H5T_NATIVE_UINT8, n_, 0,
+                                          "1: out of the world, waiting to enter (NaN positions before its first entry)");
+      laps_ = std::make_unique<Series>(file_, "laps", H5T_NATIVE_INT, n_, 0, "exits through C(L) so far");
+    }
+    number_attribute(file_, "placed_robots", H5T_NATIVE_INT, scene.placed_count());
+    number_attribute(file_, "ids_reserved_for_arrivals", H5T_NATIVE_INT, scene.inflow.capacity);
     write_tube(file_, scene);
     text_attribute(file_, "scene", scene.text);
     std::string overrides;
@@ -285,7 +292,7 @@ class TrajectoryFile : public RunObserver {
     in_tube_row_.assign(n, 0);
     exited_row_.assign(n, 0);
     for (int i : state.active) in_tube_row_[static_cast<size_t>(i)] = 1;
-    for (size_t i = 0; i < n; ++i) exited_row_[i] = !std::isnan(state.exit_time[i]);
+    for (size_t i = 0; i < n; ++i) exited_row_[i] = state.left[i];
     // Eigen's 2 x N column-major matrices are N rows of (x, y): the datasets' [robot][component].
     l_row_.resize(n);
     lambda_row_.resize(n);
@@ -307,7 +314,9 @@ class TrajectoryFile : public RunObserver {
                     rho_d_->append(rows_, state.rho_d.data()) &&
                     filter_change_->append(rows_, state.filter_change.data()) &&
                     filtered_->append(rows_, filtered_row_.data()) && breaching_->append(rows_, breaching_row_.data()) &&
-                    stalled_->append(rows_, stalled_row_.data());
+                    stalled_->append(rows_, stalled_row_.data()) &&
+                    (!waiting_ || (waiting_->append(rows_, state.inflow.waiting.data()) &&
+                                   laps_->append(rows_, state.inflow.laps.data())));
     if (!ok) throw std::runtime_error("writing " + path_ + " failed (HDF5; is the disk full?)");
     ++rows_;
   }
@@ -355,7 +364,7 @@ class TrajectoryFile : public RunObserver {
 
   void close() {
     for (auto* series : {&l_, &lambda_, &u1_, &u2_, &u3_, &u4_, &rho_hat_, &rho_d_, &filter_change_, &filtered_,
-                         &breaching_, &stalled_})
+                         &breaching_, &stalled_, &waiting_, &laps_})
       series->reset();
     t_.reset();
     positions_.reset();
@@ -373,7 +382,7 @@ class TrajectoryFile : public RunObserver {
   std::string path_, tmp_;
   hsize_t n_;
   hid_t file_ = -1;
-  std::unique_ptr<Series> t_, positions_, centres_, velocities_, headings_, in_tube_, exited_;
+  std::unique_ptr<Series> t_, positions_, centres_, velocities_, headings_, in_tube_, exited_, waiting_, laps_;
   std::unique_ptr<Series> l_, lambda_, u1_, u2_, u3_, u4_, rho_hat_, rho_d_, filter_change_, filtered_, breaching_,
       stalled_;
   std::vector<unsigned char> in_tube_row_, exited_row_, filtered_row_, breaching_row_, stalled_row_;
