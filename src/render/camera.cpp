@@ -11,21 +11,45 @@ constexpr double kFollowMinimumSpan = 8.0;  // [robot safety radii] smallest wid
 constexpr int kRegionSamples = 64;          // cross-sections sampled along R_O for its bounding box
 }  // namespace
 
-Vec2 View::to_pixel(const Vec2& world) const {
-  return {rect.x + 0.5 * rect.width + (world.x() - centre.x()) * pixels_per_metre,
-          rect.y + 0.5 * rect.height - (world.y() - centre.y()) * pixels_per_metre};
+namespace {
+
+// pixel - rect's centre = A (world - centre): upright A = s [1 0; 0 -1] (image y runs down), turned
+// A = s [0 1; 1 0], the upright map after a clockwise quarter turn (a rotation: no mirror image).
+Eigen::Matrix2d world_to_pixel_matrix(const View& v) {
+  const double s = v.pixels_per_metre;
+  Eigen::Matrix2d a;
+  if (v.turned) a << 0.0, s, s, 0.0;
+  else a << s, 0.0, 0.0, -s;
+  return a;
 }
 
+}  // namespace
+
+Vec2 View::to_pixel(const Vec2& world) const {
+  const Vec2 middle(rect.x + 0.5 * rect.width, rect.y + 0.5 * rect.height);
+  return middle + world_to_pixel_matrix(*this) * (world - centre);
+}
+
+Vec2 View::to_world(const Vec2& pixel) const {
+  const Vec2 middle(rect.x + 0.5 * rect.width, rect.y + 0.5 * rect.height);
+  // A / s is a rotation or a reflection, so A^-1 = A^T / s^2.
+  const double s2 = pixels_per_metre * pixels_per_metre;
+  return centre + world_to_pixel_matrix(*this).transpose() * (pixel - middle) / s2;
+}
+
+// Clip = -1 + 2 pixel / frame size on both axes (the frame's top row is clip y = -1: see the header).
 Mat3 View::world_to_clip(int frame_width, int frame_height) const {
-  const double s = pixels_per_metre;
-  const double a = 2.0 * s / frame_width, b = -2.0 * s / frame_height;
-  const double c = -1.0 + 2.0 * (rect.x + 0.5 * rect.width - centre.x() * s) / frame_width;
-  const double d = -1.0 + 2.0 * (rect.y + 0.5 * rect.height + centre.y() * s) / frame_height;
-  return {static_cast<float>(a), 0, 0, 0, static_cast<float>(b), 0, static_cast<float>(c), static_cast<float>(d), 1};
+  const Eigen::Matrix2d a = world_to_pixel_matrix(*this);
+  const Vec2 offset = Vec2(rect.x + 0.5 * rect.width, rect.y + 0.5 * rect.height) - a * centre;
+  const double sx = 2.0 / frame_width, sy = 2.0 / frame_height;
+  auto f = [](double v) { return static_cast<float>(v); };
+  return {f(sx * a(0, 0)), f(sy * a(1, 0)), 0, f(sx * a(0, 1)), f(sy * a(1, 1)), 0,
+          f(-1.0 + sx * offset.x()), f(-1.0 + sy * offset.y()), 1};
 }
 
 Bounds View::visible() const {
-  const Vec2 half(0.5 * rect.width / pixels_per_metre, 0.5 * rect.height / pixels_per_metre);
+  const double across = 0.5 * rect.width / pixels_per_metre, down = 0.5 * rect.height / pixels_per_metre;
+  const Vec2 half = turned ? Vec2(down, across) : Vec2(across, down);
   return {centre - half, centre + half};
 }
 
@@ -33,13 +57,15 @@ Mat3 pixel_to_clip(int frame_width, int frame_height) {
   return {2.0f / frame_width, 0, 0, 0, 2.0f / frame_height, 0, -1, -1, 1};
 }
 
-View fit_view(const Bounds& bounds, const PixelRect& rect, int margin) {
+View fit_view(const Bounds& bounds, const PixelRect& rect, int margin, bool may_turn) {
   View v;
   v.rect = rect;
   v.centre = 0.5 * (bounds.lo + bounds.hi);
   const Vec2 span = (bounds.hi - bounds.lo).cwiseMax(Vec2::Constant(1e-6));
   const double w = std::max(1, rect.width - 2 * margin), h = std::max(1, rect.height - 2 * margin);
-  v.pixels_per_metre = std::min(w / span.x(), h / span.y());
+  const double upright = std::min(w / span.x(), h / span.y()), turned = std::min(w / span.y(), h / span.x());
+  v.turned = may_turn && turned >= kTurnGain * upright;
+  v.pixels_per_metre = v.turned ? turned : upright;
   return v;
 }
 
@@ -62,7 +88,7 @@ Bounds scene_bounds(const Scene& scene) {
 View Camera::view(const Scene& scene, const State& state, const OccupiedRegion& region, const PixelRect& rect,
                   int margin, double frame_seconds) {
   if (mode_ == CameraMode::Fit || state.active.empty()) {
-    if (!started_ || mode_ == CameraMode::Fit) current_ = fit_view(scene_bounds(scene), rect, margin);
+    if (!started_ || mode_ == CameraMode::Fit) current_ = fit_view(scene_bounds(scene), rect, margin, mode_ == CameraMode::Fit);
     started_ = true;
     return current_;
   }

@@ -19,15 +19,16 @@ namespace {
 }  // namespace
 
 long frame_count(const Scene& scene) {
-  return static_cast<long>(std::floor(scene.simulation.duration * scene.render.fps + 1e-9)) + 1;
+  return static_cast<long>(std::floor(scene.simulation.duration * scene.render.fps + kFrameTimeTolerance)) + 1;
 }
 
 std::vector<PixelRect> panel_layout(const Scene& scene, int panels, int width, int height) {
   if (panels <= 1) return {{0, 0, width, height}};
   const Bounds b = scene_bounds(scene);
-  const double w = b.hi.x() - b.lo.x(), h = b.hi.y() - b.lo.y();
   const int across = width / panels, down = height / panels;
-  const bool stacked = std::min(width / w, down / h) >= std::min(across / w, height / h);
+  // Each panel's fit camera may turn the tube, so compare the scales the cameras will choose.
+  const bool stacked = fit_view(b, {0, 0, width, down}, 0, true).pixels_per_metre >=
+                       fit_view(b, {0, 0, across, height}, 0, true).pixels_per_metre;
   std::vector<PixelRect> rects;
   for (int k = 0; k < panels; ++k)
     rects.push_back(stacked ? PixelRect{0, k * down, width, down} : PixelRect{k * across, 0, across, height});
@@ -45,8 +46,10 @@ class FrameRecorder : public RunObserver {
         report_(report),
         renderer_(scene_, scene_.render.width, scene_.render.height),
         panels_(panel_layout(scene_, static_cast<int>(takes.size()), scene_.render.width, scene_.render.height)),
-        frames_(frame_count(scene_)) {
+        frames_(frame_count(scene_)),
+        window_(frames_between(scene_.simulation.duration, scene_.render.fps, options.from, options.to)) {
     const RenderParams& r = scene_.render;
+    report_.first_frame = window_.first;
     report_.renderer = renderer_.gl_renderer();
     report_.samples = renderer_.samples();
     double scale = r.density_scale;
@@ -59,7 +62,7 @@ class FrameRecorder : public RunObserver {
   }
 
   void started(std::vector<Take>& takes) override { draw_due(takes); }
-  bool reads_measures(const std::vector<Take>& takes) const override { return due(takes); }
+  bool reads_measures(const std::vector<Take>& takes) const override { return due(takes) && next_ >= window_.first; }
   void stepped(std::vector<Take>& takes) override { draw_due(takes); }
   void finished(std::vector<Take>&) override {
     if (!video_) return;
@@ -72,7 +75,7 @@ class FrameRecorder : public RunObserver {
  private:
   // Is the next frame's time reached by every take, none of them stopped or faulted?
   bool due(const std::vector<Take>& takes) const {
-    if (next_ >= frames_) return false;
+    if (next_ >= frames_ || next_ > window_.last) return false;
     for (const Take& t : takes) {
       if (t.outcome != RunOutcome::Completed) return false;
       const Scene& s = *t.scene;
@@ -84,6 +87,7 @@ class FrameRecorder : public RunObserver {
 
   void draw_due(std::vector<Take>& takes) {
     for (; due(takes); ++next_) {
+      if (next_ < window_.first) continue;  // before --from: simulated, not drawn
       renderer_.begin_frame();
       for (size_t p = 0; p < takes.size(); ++p)
         renderer_.draw_panel(takes[p].state, takes[p].label, cameras_[p], panels_[p]);
@@ -108,6 +112,7 @@ class FrameRecorder : public RunObserver {
   std::vector<Camera> cameras_;
   std::unique_ptr<VideoEncoder> video_;
   long frames_, next_ = 0;
+  FrameRange window_;
 };
 
 }  // namespace

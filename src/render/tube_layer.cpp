@@ -25,10 +25,12 @@ void FrameRenderer::splat_density(const State& state, const View& view, const Pi
   const double h = scene_.controller.h;
   const Bounds seen = view.visible();
   const double texel = std::max(kFieldTexel * h, 1.0 / view.pixels_per_metre);
+  // No more texels along a world axis than pixels it spans: a turned view spans world x down the frame.
+  const int x_pixels = view.turned ? rect.height : rect.width, y_pixels = view.turned ? rect.width : rect.height;
   const int nx = std::clamp(static_cast<int>(std::ceil((seen.hi.x() - seen.lo.x()) / texel)), kFieldMinTexels,
-                            std::min(rect.width, g.field_width));
+                            std::min(x_pixels, g.field_width));
   const int ny = std::clamp(static_cast<int>(std::ceil((seen.hi.y() - seen.lo.y()) / texel)), kFieldMinTexels,
-                            std::min(rect.height, g.field_height));
+                            std::min(y_pixels, g.field_height));
   // World -> the field's clip space over its nx x ny corner, and world -> its texture coordinates.
   const double sx = 1.0 / (seen.hi.x() - seen.lo.x()), sy = 1.0 / (seen.hi.y() - seen.lo.y());
   const Mat3 to_field_clip = {static_cast<float>(2 * sx), 0, 0, 0, static_cast<float>(2 * sy), 0,
@@ -105,8 +107,13 @@ void FrameRenderer::draw_interior(const OccupiedRegion& region, bool empty, cons
   glBindTexture(GL_TEXTURE_1D, g.maps[r.layer == DensityLayer::Error ? 1 : 0]);
   glActiveTexture(GL_TEXTURE0);
   glDisable(GL_BLEND);
+  // Stencil 1 where the interior is drawn: the robot layer clips the velocity arrows to it.
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_ALWAYS, 1, 0xFF);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
   glBindVertexArray(g.interior_vao);
   glDrawArrays(GL_TRIANGLE_STRIP, 0, g.interior_vertices);
+  glDisable(GL_STENCIL_TEST);
 }
 
 // Under the robots: narrow sections, the generating curve, the walls (and the arena's), the controller's

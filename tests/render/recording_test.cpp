@@ -22,7 +22,10 @@ TEST(Recording, FramesRunFromZeroToTheDurationAtTheFrameRate) {
   EXPECT_EQ(frame_count(scene), 6);   // t = 0, 0.25, ..., 1.25
 }
 
-TEST(Recording, TwoPanelsOfALongTubeAreStackedAndOfATallOneSideBySide) {
+// Panels are laid out for the scale their fit cameras reach, turned or not: a tall tube (4 x 20 m) turned
+// in two stacked 320 x 90 panels gets 16 px/m, upright side by side in 160 x 180 only 9; a square scene
+// (10 x 10 m) gets 9 px/m stacked, 16 side by side.
+TEST(Recording, TwoPanelsAreLaidOutForTheLargerScaleTheFitCameraReaches) {
   const Scene wide = test::scene_from(test::small_render_yaml("fps: 10"));
   const auto stacked = panel_layout(wide, 2, 320, 180);
   ASSERT_EQ(stacked.size(), 2u);
@@ -31,7 +34,13 @@ TEST(Recording, TwoPanelsOfALongTubeAreStackedAndOfATallOneSideBySide) {
   const Scene tall = test::scene_from(
       "tube:\n  curve:\n    - line: {from: [0, 0], to: [0, 20]}\n  radius: 2\n"
       "robots:\n  placement:\n    - positions: [[0, 2]]\n");
-  const auto across = panel_layout(tall, 2, 320, 180);
+  const auto turned = panel_layout(tall, 2, 320, 180);
+  EXPECT_EQ(turned[0].width, 320);
+  EXPECT_EQ(turned[1].y, 90);
+  const Scene square = test::scene_from(
+      "tube:\n  curve:\n    - line: {from: [0, 0], to: [10, 0]}\n  radius: 5\n"
+      "robots:\n  placement:\n    - positions: [[2, 0]]\n");
+  const auto across = panel_layout(square, 2, 320, 180);
   EXPECT_EQ(across[0].height, 180);
   EXPECT_EQ(across[1].x, 160);
 }
