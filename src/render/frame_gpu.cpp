@@ -57,7 +57,8 @@ FrameGpu::FrameGpu(const Scene& scene, int width, int height, const Font& font, 
 FrameGpu::~FrameGpu() {
   const GLuint framebuffers[] = {msaa_fbo, resolve_fbo, field_fbo};
   glDeleteFramebuffers(3, framebuffers);
-  glDeleteRenderbuffers(1, &msaa_colour);
+  const GLuint renderbuffers[] = {msaa_colour, msaa_stencil};
+  glDeleteRenderbuffers(2, renderbuffers);
   const GLuint textures[] = {resolve_colour, field_texture, maps[0], maps[1], glyph_texture};
   glDeleteTextures(5, textures);
   const GLuint arrays[] = {shape_vao, disc_vao, kernel_vao, interior_vao, bar_vao, text_vao};
@@ -85,6 +86,11 @@ void FrameGpu::make_frame_buffers(int width, int height, int wanted_samples, int
   glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_RGBA8, width, height);
   glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_colour);
+  // The stencil marks the tube's interior, so that velocity arrows stop at the walls.
+  glGenRenderbuffers(1, &msaa_stencil);
+  glBindRenderbuffer(GL_RENDERBUFFER, msaa_stencil);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_DEPTH24_STENCIL8, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, msaa_stencil);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("OpenGL cannot render " + std::to_string(width) + "x" + std::to_string(height) +
                              " frames with " + std::to_string(samples) + " samples");

@@ -68,7 +68,7 @@ struct FrameGpu {
   void draw_batch(const Batch& b, const Mat3& to_clip);
 
   ShaderProgram shape, disc, kernel, field, text;
-  GLuint msaa_fbo = 0, msaa_colour = 0, resolve_fbo = 0, resolve_colour = 0;
+  GLuint msaa_fbo = 0, msaa_colour = 0, msaa_stencil = 0, resolve_fbo = 0, resolve_colour = 0;
   GLuint field_fbo = 0, field_texture = 0;
   int field_width = 0, field_height = 0;
   int field_nx = 0, field_ny = 0;  // the corner of the field the last splat filled, over field_seen
@@ -83,7 +83,7 @@ struct FrameGpu {
   GLuint text_vao = 0, text_vbo = 0;
   int samples = 1;
 
-  Batch under, over, hud;           // world geometry under and over the robots; HUD pixels
+  Batch under, over, arrows, hud;  // world geometry under and over the robots; velocity arrows; HUD pixels
   std::vector<unsigned char> instances;  // per robot: centre (2 floats) + fill (4 bytes)
   std::vector<GlyphQuad> quads;
   std::vector<float> text_vertices;

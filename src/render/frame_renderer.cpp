@@ -48,7 +48,8 @@ void FrameRenderer::begin_frame() {
   glViewport(0, 0, width_, height_);
   glDisable(GL_SCISSOR_TEST);
   glClearColor(kBackground.r, kBackground.g, kBackground.b, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
+  glClearStencil(0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 }
 
 // A panel: the tube layer (the density field, the interior, the lines under the robots), the robot layer,
@@ -60,6 +61,7 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
   const OccupiedRegion& region = occupied_now(scene_, state);
   const View view = camera.view(scene_, state, region, view_area(rect), view_margin(rect), 1.0 / r.fps);
   last_view_ = view;
+  placed_labels_.clear();
 
   if (r.layer != DensityLayer::None) splat_density(state, view, rect);
   glEnable(GL_SCISSOR_TEST);

@@ -15,7 +15,7 @@ using namespace frame;
 // The robots: their bodies, discs of body_radius (r_s by default) at their centres, red while touching,
 // orange in breach of the envelope, ringed where the safety filter acted; a unicycle's heading as a tick
 // from its centre to its rim; arrows from the rim along v_i, from the controlled point (the centre but for
-// unicycles).
+// unicycles), clipped to the tube's interior.
 void FrameRenderer::draw_robots(const State& state, const View& view) {
   FrameGpu& g = *gpu_;
   const RenderParams& r = scene_.render;
@@ -27,6 +27,8 @@ void FrameRenderer::draw_robots(const State& state, const View& view) {
   g.instances.resize(state.active.size() * kInstanceStride);
   Batch& over = g.over;
   over.clear();
+  Batch& arrows = g.arrows;
+  arrows.clear();
   const Colour arrow = r.layer == DensityLayer::Density ? kArrowOnField : kArrowOnPlain;
   for (size_t k = 0; k < state.active.size(); ++k) {
     const int i = state.active[k];
@@ -57,8 +59,8 @@ void FrameRenderer::draw_robots(const State& state, const View& view) {
     const Vec2 u = v / speed, side(-u.y(), u.x());
     const Vec2 start = p + u * rs, tip = start + u * length;
     const double head = std::min(0.45 * length, std::max(4.0 * px, 0.35 * rs));
-    over.segment(start, tip - u * head, kArrowWidth * px, arrow);
-    over.triangle(tip, tip - u * head + side * (0.5 * head), tip - u * head - side * (0.5 * head), arrow);
+    arrows.segment(start, tip - u * head, kArrowWidth * px, arrow);
+    arrows.triangle(tip, tip - u * head + side * (0.5 * head), tip - u * head - side * (0.5 * head), arrow);
   }
   glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.instances.size()), g.instances.data(), GL_STREAM_DRAW);
@@ -73,6 +75,13 @@ void FrameRenderer::draw_robots(const State& state, const View& view) {
     glDrawArraysInstanced(GL_TRIANGLES, 0, 6, static_cast<GLsizei>(state.active.size()));
   }
   g.draw_batch(over, world);
+  // Arrows only over the interior (stencil 1, drawn by the tube layer): past a wall a white arrow would
+  // vanish into the page, and a dark one would seem to leave the tube.
+  glEnable(GL_STENCIL_TEST);
+  glStencilFunc(GL_EQUAL, 1, 0xFF);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+  g.draw_batch(arrows, world);
+  glDisable(GL_STENCIL_TEST);
 }
 
 }  // namespace tubeswarm
