@@ -133,6 +133,7 @@ add_library(tubeswarm_render SHARED
   src/render/hud.cpp
   src/render/gl_context.cpp
   src/render/image.cpp
+  src/render/label_placement.cpp
   src/render/preview.cpp
   src/render/recording.cpp
   src/render/robot_layer.cpp

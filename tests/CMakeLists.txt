@@ -30,12 +30,14 @@ add_executable(tubeswarm_tests
   load/preflight_test.cpp
   load/placement_reader_test.cpp
   load/scene_loader_test.cpp
+  load/tube_reader_test.cpp
   load/yaml_reader_test.cpp
   render/camera_test.cpp
   render/colour_map_test.cpp
   render/font_test.cpp
   render/frame_renderer_test.cpp
   render/image_test.cpp
+  render/label_placement_test.cpp
   render/preview_test.cpp
   render/recording_test.cpp
   render/video_encoder_test.cpp

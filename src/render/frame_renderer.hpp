@@ -18,6 +18,7 @@
 #include "render/font.hpp"
 #include "render/gl_context.hpp"
 #include "render/image.hpp"
+#include "render/label_placement.hpp"
 #include "render/shader_program.hpp"
 
 namespace tubeswarm {
@@ -45,6 +46,12 @@ struct Overlay {
   };
   std::vector<Line> lines;
   std::vector<Text> texts;
+};
+
+// A label the HUD placed: its text and its ink's box in frame pixels.
+struct PlacedLabel {
+  std::string text;
+  PixelBox box;
 };
 
 struct FrameTimes {
@@ -97,6 +104,8 @@ class FrameRenderer {
   // The pixel rectangle of a panel in which the tube is framed.
   PixelRect view_area(const PixelRect& panel) const;
   int view_margin(const PixelRect& panel) const;
+  // The entrance and exit labels of the last panel drawn, where they were placed (none left out).
+  const std::vector<PlacedLabel>& placed_labels() const { return placed_labels_; }
 
  private:
   // The tube layer (tube_layer.cpp).
@@ -110,6 +119,9 @@ class FrameRenderer {
   void hud_top_line(const State& state, const std::string& label, const PixelRect& rect, std::vector<frame::Text>& out) const;
   void hud_robot_ids(const State& state, const View& view, const PixelRect& rect, std::vector<frame::Text>& out) const;
   void hud_bands(const View& view, const PixelRect& rect, std::vector<frame::Text>& out);
+  void hud_end_labels(const View& view, const PixelRect& rect, const std::vector<PixelBox>& bars,
+                      std::vector<frame::Text>& out);
+  PixelBox ink_box(const std::string& text, float x, float y) const;  // of the glyphs laid out from baseline (x, y)
   void draw_colour_bar_gradient(float x0, float x1, float y, float height);
   float hud_pad() const;
   void draw_texts(const std::vector<frame::Text>& texts);
@@ -125,6 +137,7 @@ class FrameRenderer {
   FrameTimes times_;
   double density_scale_ = 1.0;
   View last_view_;
+  std::vector<PlacedLabel> placed_labels_;
   Clock::time_point frame_start_;
 };
 

@@ -156,16 +156,93 @@ void FrameRenderer::hud_bands(const View& view, const PixelRect& rect, std::vect
     hud.rect(bar_x0 - 1, bar_y, bar_x0, bar_y + bar_h, kInk);
     hud.rect(bar_x1, bar_y, bar_x1 + 1, bar_y + bar_h, kInk);
   }
-  if (!scene_.tube.closed()) {
-    auto label_end = [&](double l, const char* name, const Colour& ink) {
-      const Vec2 p = view.to_pixel(scene_.tube.upper_wall(l));
-      if (in_area(p, area)) texts.inside(name, static_cast<float>(p.x()), static_cast<float>(p.y()) - 0.4f * line, ink, rect, pad);
-    };
-    label_end(0.0, "entrance", kEntrance);
-    label_end(scene_.tube.length(), "exit", kExit);
-  }
+  std::vector<PixelBox> bars = {{x0, bar_y, x0 + length, bar_y + bar_h}};
+  if (r.layer != DensityLayer::None) bars.push_back({bar_x0 - 1, bar_y - 1, bar_x1 + 1, bar_y + bar_h + 1});
+  if (!scene_.tube.closed()) hud_end_labels(view, rect, bars, out);
   if (r.layer != DensityLayer::None) draw_colour_bar_gradient(bar_x0, bar_x1, bar_y, bar_h);
   g.draw_batch(hud, pixel_to_clip(width_, height_));
+}
+
+PixelBox FrameRenderer::ink_box(const std::string& text, float x, float y) const {
+  std::vector<GlyphQuad> quads;
+  font_.layout(text, x, y, quads);
+  PixelBox box{x, y, x, y};
+  if (quads.empty()) return box;
+  box = {quads[0].x0, quads[0].y0, quads[0].x1, quads[0].y1};
+  for (const GlyphQuad& q : quads)
+    box = {std::min<double>(box.x0, q.x0), std::min<double>(box.y0, q.y0), std::max<double>(box.x1, q.x1),
+           std::max<double>(box.y1, q.y1)};
+  return box;
+}
+
+// The entrance and exit labels, each where its ink box overlaps nothing drawn: not the tube (its interior,
+// walls and end marks), nor the HUD's text and bars, nor the label placed before it. The first candidate is
+// above the upper wall's end; then boxes round the end's cross-section, nearest first. A label with no free
+// place is left out rather than drawn over the tube.
+void FrameRenderer::hud_end_labels(const View& view, const PixelRect& rect, const std::vector<PixelBox>& bars,
+                                   std::vector<Text>& out) {
+  const Tube& tube = scene_.tube;
+  const float line = font_.line_height(), pad = hud_pad();
+  const double gap = kLabelGap, step = kLabelStep * line;
+  std::vector<PixelBox> hud = bars;
+  for (const Text& t : out) hud.push_back(ink_box(t.text, t.x, t.y));
+  std::vector<Vec2> outline;
+  for (const Vec2& p : scene_.walls.upper()) outline.push_back(view.to_pixel(p));
+  for (auto p = scene_.walls.lower().rbegin(); p != scene_.walls.lower().rend(); ++p) outline.push_back(view.to_pixel(*p));
+  placed_labels_.clear();
+  auto label_end = [&](double l, const char* name, const Colour& ink, double outward) {
+    const Tube::SectionEnds ends = tube.section_ends(l);
+    const Vec2 upper = view.to_pixel(ends.upper), lower = view.to_pixel(ends.lower);
+    const Vec2 middle = 0.5 * (upper + lower);
+    if (!in_area(middle, view_area(rect))) return;
+    const Vec2 along = view.to_pixel(ends.upper + outward * tube.frame(l).tangent) - upper;
+    const PixelBox at_origin = ink_box(name, 0.0f, 0.0f);
+    const Vec2 size(at_origin.width(), at_origin.height());
+    // The place labels had before there was a choice: centred above the upper wall's end, inside the panel.
+    const float advance = font_.measure(name);
+    const float x = std::clamp(static_cast<float>(upper.x()) - 0.5f * advance, static_cast<float>(rect.x) + pad,
+                               static_cast<float>(rect.x + rect.width) - pad - advance);
+    std::vector<PixelBox> candidates = {at_origin.moved({x, upper.y() - 0.4 * line})};
+    const double reach = 0.5 * std::hypot(size.x(), size.y()) + 0.5 * std::hypot(upper.x() - lower.x(), upper.y() - lower.y());
+    const std::vector<PixelBox> round = label_candidates(middle, along.normalized(), size, gap, step,
+                                                         static_cast<int>(std::ceil(kLabelSearch * reach / step)));
+    candidates.insert(candidates.end(), round.begin(), round.end());
+    // The mask covers the candidates only: a window round the end, clipped to the frame.
+    PixelBox span = candidates.front();
+    for (const PixelBox& c : candidates)
+      span = {std::min(span.x0, c.x0), std::min(span.y0, c.y0), std::max(span.x1, c.x1), std::max(span.y1, c.y1)};
+    const int wx0 = std::max(0, static_cast<int>(std::floor(span.x0)) - 1);
+    const int wy0 = std::max(0, static_cast<int>(std::floor(span.y0)) - 1);
+    const int wx1 = std::min(width_, static_cast<int>(std::ceil(span.x1)) + 1);
+    const int wy1 = std::min(height_, static_cast<int>(std::ceil(span.y1)) + 1);
+    TakenPixels taken({wx0, wy0, std::max(0, wx1 - wx0), std::max(0, wy1 - wy0)}, rect);
+    taken.take_polygon(outline);
+    const double wall_reach = 0.5 * kMarkWidth + gap;  // the widest line of the tube, with room to spare
+    std::vector<Vec2> wall;
+    for (const std::vector<Vec2>* side : {&scene_.walls.upper(), &scene_.walls.lower()}) {
+      wall.clear();
+      for (const Vec2& p : *side) wall.push_back(view.to_pixel(p));
+      taken.take_polyline(wall, wall_reach);
+    }
+    for (double end : {0.0, tube.length()}) {
+      const Tube::SectionEnds e = tube.section_ends(end);
+      taken.take_polyline({view.to_pixel(e.lower), view.to_pixel(e.upper)}, wall_reach);
+    }
+    if (scene_.arena.present) {
+      const Vec2 lo = scene_.arena.lo, hi = scene_.arena.hi;
+      taken.take_polyline({view.to_pixel(lo), view.to_pixel({hi.x(), lo.y()}), view.to_pixel(hi),
+                           view.to_pixel({lo.x(), hi.y()}), view.to_pixel(lo)}, wall_reach);
+    }
+    for (const PixelBox& b : hud) taken.take_box(b.grown(gap));
+    for (const PlacedLabel& p : placed_labels_) taken.take_box(p.box.grown(gap));
+    if (const auto box = place_label(taken, candidates, gap)) {
+      const Vec2 baseline(box->x0 - at_origin.x0, box->y0 - at_origin.y0);
+      out.push_back({name, static_cast<float>(baseline.x()), static_cast<float>(baseline.y()), ink});
+      placed_labels_.push_back({name, *box});
+    }
+  };
+  label_end(0.0, "entrance", kEntrance, -1.0);
+  label_end(tube.length(), "exit", kExit, 1.0);
 }
 
 // The colour bar's gradient: a quad in pixels through the field shader's layer 2.

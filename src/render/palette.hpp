@@ -47,6 +47,9 @@ inline constexpr float kCurveWidth = 1.5f;
 inline constexpr float kDash = 10.0f, kGap = 7.0f;  // [px] of the generating curve's dashes
 inline constexpr float kMarkWidth = 3.0f;     // [px] entrance and exit cross-sections
 inline constexpr float kArrowWidth = 1.6f;    // [px]
+inline constexpr double kLabelGap = 3.0;      // [px] kept clear between a label's ink and anything drawn
+inline constexpr double kLabelStep = 0.5;     // [lines] between the rings of places a label tries
+inline constexpr double kLabelSearch = 1.5;   // rings reach this many times the end's half-size plus the label's
 
 inline Rgba to_rgba8(const Colour& c) {
   auto q = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
