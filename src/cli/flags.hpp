@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -76,6 +77,7 @@ struct RenderOptions {
   bool frames = false, no_video = false, no_plots = false;
   std::array<std::optional<std::string>, std::size(kRenderFlags)> values;  // by kRenderFlags' order
   int progress_fd = -1;  // batch's renders report "t duration" lines here
+  double from = 0.0, to = INFINITY;  // [s] render's --from and --to, checked: the frames' window of time
 
   void add_overrides(std::vector<Override>& o) const;  // --set render.FIELD=VALUE, for the scene loader
   void add_args(std::vector<std::string>& a) const;    // the flags again, for a batch's renders

@@ -75,6 +75,8 @@ std::optional<RecordingReport> record_into(const RendererModule& module, const T
                                            const RenderOptions& r, bool video, const std::string& out_dir, bool quiet) {
   namespace fs = std::filesystem;
   RecordingOptions options;
+  options.from = r.from;
+  options.to = r.to;
   if (video) options.video_path = (fs::path(out_dir) / "video.mp4").string();
   if (r.frames) {
     options.frames_dir = (fs::path(out_dir) / "frames").string();
@@ -126,7 +128,9 @@ void print_recording(const RecordingReport& report, const std::string& out_dir, 
               report.wall_seconds, 1e3 * report.frame_times.render / n, 1e3 * report.frame_times.readback / n,
               1e3 * report.png_seconds / n, 1e3 * report.video_seconds / n);
   if (video) std::printf("wrote %s/video.mp4\n", out_dir.c_str());
-  if (frames) std::printf("wrote %s/frames/frame_00000.png .. frame_%05ld.png\n", out_dir.c_str(), report.frames - 1);
+  if (frames)
+    std::printf("wrote %s/frames/frame_%05ld.png .. frame_%05ld.png\n", out_dir.c_str(), report.first_frame,
+                report.first_frame + report.frames - 1);
 }
 
 }  // namespace tubeswarm::cli

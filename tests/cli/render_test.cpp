@@ -1,4 +1,5 @@
 // render, compare and batch as a user runs them: the files they write, their errors, Ctrl-C.
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <thread>
@@ -117,6 +118,61 @@ TEST(RenderCommand, BadRenderFieldsNameTheFieldAndWriteNothing) {
   EXPECT_EQ(nothing.status, 2);
   EXPECT_NE(nothing.output.find("--no-video without --frames"), std::string::npos) << nothing.output;
   EXPECT_FALSE(fs::exists(dir / "o"));
+  fs::remove_all(dir);
+}
+
+// --from 0.3 --to 0.7 at 10 fps: frames 3 to 7 (t = 0.3 .. 0.7 s), each the same bytes as in the whole
+// render, a video of those 5, and the run's metrics those of the whole run.
+TEST(RenderCommand, FromAndToWriteOnlyTheFramesOfThatWindowOfTheWholeRun) {
+  const fs::path dir = test::temp_dir("render_window");
+  const std::string scene = short_scene(dir);
+  const fs::path whole = dir / "whole", part = dir / "part";
+  ASSERT_EQ(test::run_tubeswarm("render '" + scene + "' --out '" + whole.string() + "' --frames --no-plots -q").status, 0);
+  const auto r = test::run_tubeswarm("render '" + scene + "' --out '" + part.string() + "' --frames --no-plots --from 0.3 --to 0.7");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(part / "frames")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(names.size(), 5u);
+  EXPECT_EQ(names.front(), test::frame_name(3)) << "the first frame is t = 0.3 s";
+  EXPECT_EQ(names.back(), test::frame_name(7));
+  for (const std::string& name : names)
+    EXPECT_EQ(test::read_file(part / "frames" / name), test::read_file(whole / "frames" / name)) << name;
+  EXPECT_EQ(test::probe_video(part / "video.mp4").at("nb_read_frames"), "5");
+  EXPECT_EQ(read_json(part / "summary.json").at("render").at("frames"), 5);
+  EXPECT_EQ(test::read_file(part / "metrics.csv"), test::read_file(whole / "metrics.csv"));
+  EXPECT_NE(r.output.find("frame_00003.png .. frame_00007.png"), std::string::npos) << r.output;
+  // --from alone runs to the end; --to alone starts at 0.
+  const auto from = test::run_tubeswarm("render '" + scene + "' --out '" + (dir / "from").string() + "' --frames --no-video --no-plots -q --from 0.85");
+  ASSERT_EQ(from.status, 0) << from.output;
+  EXPECT_TRUE(fs::exists(dir / "from" / "frames" / test::frame_name(9)));
+  EXPECT_TRUE(fs::exists(dir / "from" / "frames" / test::frame_name(10)));
+  EXPECT_FALSE(fs::exists(dir / "from" / "frames" / test::frame_name(8)));
+  fs::remove_all(dir);
+}
+
+TEST(RenderCommand, BadFromAndToNameTheOptionAndWriteNothing) {
+  const fs::path dir = test::temp_dir("render_window_bad");
+  const std::string scene = short_scene(dir);
+  const std::pair<std::string, std::string> cases[] = {
+      {"--from -1", "command line (--from -1): expected a time in seconds from 0 to the run's duration, 1 s, got -1"},
+      {"--from soon", "command line (--from soon): expected a time in seconds from 0 to the run's duration, 1 s, got 'soon', not a number"},
+      {"--to nan", "command line (--to nan): expected a time in seconds"},
+      {"--to 2", "command line (--to 2): expected a time in seconds from 0 to the run's duration, 1 s, got 2"},
+      {"--from 0.5 --to 0.5", "command line (--from 0.5 --to 0.5): expected --to after --from (0.5 s), got 0.5"},
+      {"--from 0.6 --to 0.2", "command line (--from 0.6 --to 0.2): expected --to after --from"},
+      {"--from 1", "command line (--from 1): expected --from before the run's end, 1 s, got 1"},
+      {"--from 0.31 --to 0.39", "command line (--from 0.31 --to 0.39): the window holds no frame: at 10 fps frames fall every 0.1 s"},
+  };
+  for (const auto& [flags, says] : cases) {
+    const auto r = test::run_tubeswarm("render '" + scene + "' --out '" + (dir / "o").string() + "' " + flags);
+    EXPECT_EQ(r.status, 2) << flags;
+    EXPECT_NE(r.output.find(says), std::string::npos) << flags << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir / "o")) << flags;
+  }
+  const auto help = test::run_tubeswarm("render --help");
+  EXPECT_NE(help.output.find("--from"), std::string::npos);
+  EXPECT_NE(help.output.find("--to"), std::string::npos);
   fs::remove_all(dir);
 }
 
