@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <string>
 
 #include "load/expression.hpp"
 #include "load/scene_values.hpp"
@@ -166,12 +168,30 @@ std::vector<CurvePiece> TubeReader::read_polyline(YamlMap& m) {
   const YamlValue points_v = m.require("points", "a list of at least two points [x, y]");
   std::vector<Vec2> p;
   for (const YamlValue& item : bounded_items(points_v, 2)) p.push_back(bounded_point(item));
-  const double r = m.get("corner_radius") ? m.get("corner_radius")->at_least(0.0) : 0.0;
-  if (r > kMaxCoordinate) m.get("corner_radius")->fail("expected at most " + fmt(kMaxCoordinate) + " m");
   for (size_t k = 0; k + 1 < p.size(); ++k)
     if ((p[k + 1] - p[k]).norm() <= kJoinTolerance)
       points_v.items()[k + 1].fail("repeats the previous point " + fmt(p[k]) + ": degenerate polyline");
-  // Round each corner with an arc of radius r tangent to both segments.
+  // corner_radius: one radius for every corner, or a list of one per interior point (points 1 .. n-2).
+  const std::optional<YamlValue> radius_v = m.get("corner_radius");
+  const bool per_corner = radius_v && radius_v->is_sequence();
+  std::vector<YamlValue> radius_items;
+  std::vector<double> r(p.size(), 0.0);  // [m] r[k]: the radius at point k
+  if (per_corner) {
+    radius_items = radius_v->items();
+    if (radius_items.size() != p.size() - 2)
+      radius_v->fail("expected " + std::to_string(p.size() - 2) + " radii [m], one for each interior point of the " +
+                     std::to_string(p.size()) + " points (or one number for every corner), got " +
+                     std::to_string(radius_items.size()));
+    for (size_t k = 1; k + 1 < p.size(); ++k) {
+      r[k] = radius_items[k - 1].at_least(0.0);
+      if (r[k] > kMaxCoordinate) radius_items[k - 1].fail("expected at most " + fmt(kMaxCoordinate) + " m");
+    }
+  } else if (radius_v) {
+    const double all = radius_v->at_least(0.0);
+    if (all > kMaxCoordinate) radius_v->fail("expected at most " + fmt(kMaxCoordinate) + " m");
+    std::fill(r.begin(), r.end(), all);
+  }
+  // Round each corner with an arc of its radius tangent to both segments.
   std::vector<CurvePiece> out;
   Vec2 cursor = p[0];
   std::vector<double> cut(p.size(), 0.0);  // length taken off each side of corner k
@@ -179,15 +199,27 @@ std::vector<CurvePiece> TubeReader::read_polyline(YamlMap& m) {
     const Vec2 a = (p[k] - p[k - 1]).normalized(), b = (p[k + 1] - p[k]).normalized();
     const double turn = std::atan2(cross(a, b), a.dot(b));
     if (std::abs(turn) <= kJoinAngleTolerance) continue;
-    if (r == 0.0)
+    if (r[k] == 0.0) {
+      if (per_corner)
+        radius_items[k - 1].fail("the polyline turns by " + fmt(degrees(turn)) + " degrees at point " + fmt(p[k]) +
+                                 ": expected a radius above 0 there, so the curve is C^1");
       points_v.items()[k].fail("the polyline turns by " + fmt(degrees(turn)) +
                                " degrees here: give corner_radius so the curve is C^1");
-    cut[k] = r * std::tan(std::abs(turn) / 2.0);
+    }
+    cut[k] = r[k] * std::tan(std::abs(turn) / 2.0);
   }
-  for (size_t k = 0; k + 1 < p.size(); ++k)
-    if (cut[k] + cut[k + 1] > (p[k + 1] - p[k]).norm() + kJoinTolerance)
-      points_v.items()[k + 1].fail("corner_radius " + fmt(r) + " m is too large for the segment from " +
-                                   fmt(p[k]) + " to " + fmt(p[k + 1]));
+  for (size_t k = 0; k + 1 < p.size(); ++k) {
+    const double length = (p[k + 1] - p[k]).norm();
+    if (cut[k] + cut[k + 1] <= length + kJoinTolerance) continue;
+    if (!per_corner)
+      points_v.items()[k + 1].fail("corner_radius " + fmt(r[k + 1] > 0.0 ? r[k + 1] : r[k]) +
+                                   " m is too large for the segment from " + fmt(p[k]) + " to " + fmt(p[k + 1]));
+    // Blame the corner whose arc takes more of the segment.
+    const size_t blamed = cut[k + 1] >= cut[k] ? k + 1 : k;
+    radius_items[blamed - 1].fail("radius " + fmt(r[blamed]) + " m is too large for the segment from " + fmt(p[k]) +
+                                  " to " + fmt(p[k + 1]) + " (" + fmt(length) + " m long): the arcs at its ends take " +
+                                  fmt(cut[k]) + " m and " + fmt(cut[k + 1]) + " m of it");
+  }
   for (size_t k = 1; k < p.size(); ++k) {
     const Vec2 a = (p[k] - p[k - 1]).normalized();
     const Vec2 before = p[k] - cut[k] * a;
@@ -197,9 +229,9 @@ std::vector<CurvePiece> TubeReader::read_polyline(YamlMap& m) {
     const Vec2 b = (p[k + 1] - p[k]).normalized();
     const double turn = std::atan2(cross(a, b), a.dot(b));
     const Vec2 n = rotate_ccw(a);
-    const Vec2 center = turn > 0.0 ? Vec2(before + r * n) : Vec2(before - r * n);
-    const Vec2 radial = (before - center) / r;
-    out.push_back(CurvePiece::arc(center, r, std::atan2(radial.y(), radial.x()), turn));
+    const Vec2 center = turn > 0.0 ? Vec2(before + r[k] * n) : Vec2(before - r[k] * n);
+    const Vec2 radial = (before - center) / r[k];
+    out.push_back(CurvePiece::arc(center, r[k], std::atan2(radial.y(), radial.x()), turn));
     cursor = p[k] + cut[k] * b;
   }
   return out;
