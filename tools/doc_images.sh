@@ -24,4 +24,9 @@ cp "$work/compare/plots/amd_comparison.png" docs/images/amd_comparison.png
   --set controller.tube_keeping=section --set 'robots.placement.0.grid.origin=[1.5, -2.7]' --duration 8 \
   --layer none --labels ids --camera follow --frames --no-video --no-plots -q
 cp "$work/breach/frames/frame_00237.png" docs/images/safety_breach.png
+# and of docs/gallery.md: a frame of each of the two scenes whose frames the renderer's tests check
+"$exe" render scenes/gallery/hairpin.yaml --out "$work/hairpin" --duration 12 --frames --no-video --no-plots -q
+cp "$work/hairpin/frames/frame_00300.png" docs/images/gallery_hairpin_frame.png
+"$exe" render scenes/gallery/corridor.yaml --out "$work/corridor" --duration 24 --frames --no-video --no-plots -q
+cp "$work/corridor/frames/frame_00720.png" docs/images/gallery_corridor_frame.png
 ls -l docs/images

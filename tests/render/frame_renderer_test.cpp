@@ -1,6 +1,9 @@
 // Frames decoded as pictures: robots, background, heat map, HUD text, and a golden image.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -171,6 +174,137 @@ TEST(FrameRenderer, ARobotTouchingAnotherIsDrawnInTheWarningColour) {
   EXPECT_LE(test::channel_distance(f.at(state.pos.col(0)), touching), 2);
   EXPECT_LE(test::channel_distance(f.at(state.pos.col(1)), touching), 2);
   EXPECT_LE(test::channel_distance(f.at(state.pos.col(2)), kRobotColour), 2) << "the third robot touches nothing";
+}
+
+// A robot 1 m below the upper wall (y = 2) heading straight at it at v_max: its arrow (2 r_s = 1 m long at
+// v_max, from the rim at y = 1.5) would reach 0.5 m past the wall. Dark on the plain fill, light on the
+// density field: past the wall either would colour the white page.
+TEST(FrameRenderer, AVelocityArrowStopsAtTheWall) {
+  for (const std::string layer : {"none", "density"}) {
+    const Scene scene = test::scene_from(test::straight_tube_yaml(
+        20, 2, "    - positions: [[10, 1.0], [5, -1.0]]\n", "render: {width: 640, height: 360, layer: " + layer + "}\n"));
+    State state = initial_state(scene);
+    state.vel.col(0) = Vec2(0.0, scene.controller.v_max);
+    state.vel.col(1) = Vec2(scene.controller.v_max, 0.0);  // along the tube: its arrow is whole
+    const Frame f = test::draw_frame(scene, state);
+    ASSERT_GT(f.view.pixels_per_metre, 25.0);  // the wall's 2 px line ends within 0.04 m of y = 2
+    for (double y = 2.1; y <= 2.6; y += 0.02) EXPECT_EQ(f.at({10.0, y}), kWhite) << layer << ": y = " << y;
+    // Inside the tube the arrows are drawn: the extreme luminance across each arrow's line.
+    auto across = [&](const Vec2& world, const Vec2& step) {
+      double darkest = 1.0, brightest = 0.0;
+      for (int k = -2; k <= 2; ++k) {
+        const double lum = luminance(f.at(world + k * step / f.view.pixels_per_metre));
+        darkest = std::min(darkest, lum);
+        brightest = std::max(brightest, lum);
+      }
+      return layer == "none" ? darkest : brightest;
+    };
+    const double arrow_at_wall = across({10.0, 1.75}, {1, 0}), arrow_along = across({6.0, -1.0}, {0, 1});
+    const double no_arrow = across({10.0 + 1.0, 1.75}, {1, 0});
+    if (layer == "none") {
+      EXPECT_LT(arrow_at_wall, 0.3);
+      EXPECT_LT(arrow_along, 0.3);
+      EXPECT_GT(no_arrow, 0.8);
+    } else {
+      EXPECT_GT(arrow_at_wall, 0.6);  // a 1.6 px line over the field, anti-aliased
+      EXPECT_GT(arrow_along, 0.6);
+      EXPECT_LT(no_arrow, 0.3);
+    }
+  }
+}
+
+// Is the world point p within `margin` metres of where the tube is drawn: inside its walls, on them, or on
+// its end cross-sections? Worked from the tube's own projection and distances, not from the renderer.
+bool near_tube(const Scene& scene, const Vec2& p, double margin) {
+  const Tube& tube = scene.tube;
+  const Curvilinear q = tube.project(p);
+  if (q.l >= 0.0 && q.l <= tube.length() && q.lambda <= tube.r_u(q.l).value && q.lambda >= -tube.r_d(q.l).value)
+    return true;
+  if (scene.walls.distance(p, margin) < margin) return true;
+  for (double l : {0.0, tube.length()}) {
+    const Tube::SectionEnds e = tube.section_ends(l);
+    const Vec2 d = e.upper - e.lower;
+    const double t = std::clamp((p - e.lower).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    if ((p - (e.lower + t * d)).norm() < margin) return true;
+  }
+  return false;
+}
+
+bool in_box(const PixelBox& b, int x, int y) { return x + 0.5 >= b.x0 && x + 0.5 < b.x1 && y + 0.5 >= b.y0 && y + 0.5 < b.y1; }
+
+// Pixels of a label's box that are neither the page nor its ink over the page: the distance of each from
+// the line between white and the ink, in 8-bit levels.
+int pixels_off_the_ink(const Frame& f, const PixelBox& box, const Rgba& ink) {
+  const Eigen::Vector3d white(255, 255, 255), dark(ink[0], ink[1], ink[2]);
+  const Eigen::Vector3d d = (dark - white).normalized();
+  int off = 0;
+  for (int y = static_cast<int>(std::floor(box.y0)); y <= static_cast<int>(box.y1); ++y)
+    for (int x = static_cast<int>(std::floor(box.x0)); x <= static_cast<int>(box.x1); ++x) {
+      if (!in_box(box, x, y)) continue;
+      const auto px = f.image.pixel(x, y);
+      const Eigen::Vector3d c(px[0], px[1], px[2]);
+      const Eigen::Vector3d from = c - white;
+      off += (from - from.dot(d) * d).norm() > 40.0 ? 1 : 0;
+    }
+  return off;
+}
+
+// What a frame of a gallery scene must show: both end labels placed, each box holding only its ink on the
+// page (no tube, wall, HUD or other label under it); nothing but the page farther than 4 px from the tube
+// (no arrow past a wall); and the tube filling the frame: its drawn pixels span `long_side` of the view
+// area's longer axis and `short_side` of the other.
+void expect_a_frame_that_explains(const Scene& scene, const State& state, double long_side, double short_side) {
+  const Frame f = test::draw_frame(scene, state);
+  ASSERT_EQ(f.labels.size(), 2u) << "a label found no free place";
+  const Rgba entrance = {31, 153, 71, 255}, exit = {204, 41, 66, 255};  // kEntrance, kExit
+  for (const PlacedLabel& label : f.labels) {
+    EXPECT_EQ(pixels_off_the_ink(f, label.box, label.text == "exit" ? exit : entrance), 0) << label.text;
+    EXPECT_GT(label.box.width() * label.box.height(), 50.0) << label.text;
+  }
+  const PixelBox a = f.labels[0].box, b = f.labels[1].box;
+  EXPECT_TRUE(a.x1 <= b.x0 || b.x1 <= a.x0 || a.y1 <= b.y0 || b.y1 <= a.y0) << "the labels overlap";
+  const double margin = 4.0 / f.view.pixels_per_metre;
+  int stray = 0, outside = 0;
+  int x_lo = f.image.width, x_hi = -1, y_lo = f.image.height, y_hi = -1;
+  const PixelRect& area = f.view_area;
+  for (int y = area.y; y < area.y + area.height; ++y)
+    for (int x = area.x; x < area.x + area.width; ++x) {
+      if (in_box(a.grown(1), x, y) || in_box(b.grown(1), x, y)) continue;
+      const auto px = f.image.pixel(x, y);
+      const bool page = px[0] == 255 && px[1] == 255 && px[2] == 255;
+      if (!page) {
+        x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x), y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+      }
+      if ((x + y) % 2 != 0) continue;  // the tube's geometry on every other pixel: enough, and half the time
+      if (near_tube(scene, f.view.to_world({x + 0.5, y + 0.5}), margin)) continue;
+      ++outside;
+      stray += page ? 0 : 1;
+    }
+  EXPECT_GT(outside, 1000);
+  EXPECT_EQ(stray, 0) << "pixels drawn away from the tube";
+  const double across = (x_hi - x_lo + 1.0) / area.width, down = (y_hi - y_lo + 1.0) / area.height;
+  std::printf("the tube spans %.2f of the view's width and %.2f of its height\n", across, down);
+  const bool wide = area.width >= area.height;
+  EXPECT_GE(wide ? across : down, long_side) << "across " << across << ", down " << down;
+  EXPECT_GE(wide ? down : across, short_side) << "across " << across << ", down " << down;
+}
+
+// The hairpin's exit runs back beside its entrance: above the exit's upper wall (its inner side) lies the
+// exit leg itself, where the label used to be drawn.
+TEST(FrameRenderer, AHairpinFrameHasItsLabelsOffTheTubeNoArrowPastAWallAndFillsTheFrame) {
+  const Scene scene = load_scene(test::source_path("scenes/gallery/hairpin.yaml"), {"render.width=640", "render.height=360"});
+  State state = initial_state(scene);
+  for (int k = 0; k < 1000; ++k) step(scene, state);  // 10 s: the swarm in the turn
+  expect_a_frame_that_explains(scene, state, 0.85, 0.5);
+}
+
+// A tall scene in a wide frame (the corridor is 35 m tall and 23 m wide): upright it spans a third of the
+// frame's width; the fit turns it to span most of the width and nearly all of the height.
+TEST(FrameRenderer, ATallCorridorIsTurnedToFillAWideFrameWithItsLabelsOffTheTube) {
+  const Scene scene = load_scene(test::source_path("scenes/gallery/corridor.yaml"), {"render.width=640", "render.height=360"});
+  State state = initial_state(scene);
+  for (int k = 0; k < 800; ++k) step(scene, state);
+  expect_a_frame_that_explains(scene, state, 0.6, 0.85);
 }
 
 // Dark pixels (the HUD's ink) in a rectangle of the frame.

@@ -34,7 +34,7 @@ TEST_P(Gallery, ValidatesAndRunsUnderBothControllersWithoutAContactUnderFlowAdap
   fs::remove_all(dir);
 }
 
-TEST(GalleryFolder, HoldsTheSixScenesTheDocShows) {
+TEST(GalleryFolder, HoldsTheEightScenesTheDocShows) {
   size_t n = 0;
   const std::string doc = test::read_file(test::source_path("docs/gallery.md"));
   for (const auto& e : fs::directory_iterator(test::source_path("scenes/gallery"))) {
@@ -43,7 +43,7 @@ TEST(GalleryFolder, HoldsTheSixScenesTheDocShows) {
     EXPECT_NE(doc.find("## " + name + ":"), std::string::npos) << name << " has no section in docs/gallery.md";
     EXPECT_TRUE(fs::exists(test::source_path("docs/images/gallery_" + name + ".png"))) << name;
   }
-  EXPECT_EQ(n, 6u);
+  EXPECT_EQ(n, 8u);
 }
 
 // What an author needs and the format's doc must say (the authoring round's edge 9): the spline's default form
@@ -58,7 +58,8 @@ TEST(SceneFormatDoc, StatesTheDefaultsAuthorsAskedAbout) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Gallery,
-                         ::testing::Values("funnel", "ring", "s_bend", "v_bend", "asymmetric", "three_necks"));
+                         ::testing::Values("funnel", "ring", "s_bend", "v_bend", "asymmetric", "three_necks", "hairpin",
+                                           "corridor"));
 
 }  // namespace
 }  // namespace tubeswarm

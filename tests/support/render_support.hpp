@@ -30,6 +30,8 @@ struct Frame {
   View view;
   PixelRect panel;
   PixelRect hud_text;
+  PixelRect view_area;
+  std::vector<PlacedLabel> labels;  // the entrance and exit labels where the HUD placed them
   Rgba at(const Vec2& world) const {
     const Vec2 p = view.to_pixel(world);
     const auto px = image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y()));
@@ -51,6 +53,8 @@ inline Frame draw_frame(const Scene& scene, const State& state, double density_s
   Camera again(scene.render.camera);
   f.view = again.view(scene, state, state.occupied, renderer.view_area(f.panel), renderer.view_margin(f.panel), 0.0);
   f.hud_text = renderer.hud_text_area(f.panel);
+  f.view_area = renderer.view_area(f.panel);
+  f.labels = renderer.placed_labels();
   return f;
 }
 
