@@ -8,8 +8,9 @@ points.csv and each swept parameter, SWEEP_DIR/plots/<metric>_vs_<parameter>.png
 the parameter with its 95 % interval as a band, one line per combination of the other parameters' values
 (grid sweeps), or points with interval bars (random points, where the other fields keep the scene's values).
 The probability of any contact is plotted the same way, with its Wilson interval. Each PNG carries the numbers
-it draws as JSON in its "Description" text chunk ({"x": parameter, "metric": ..., "lines": [{"name", "x",
-"mean", "lo", "hi"}]}, NaN as null), so that a script, or a test, reads what the picture shows.
+it draws as JSON in its "Description" text chunk ({"x": parameter, "metric": ..., "xlabel", "ylabel": the axes'
+labels, each with its unit, "lines": [{"name", "x", "mean", "lo", "hi"}]}, NaN as null), so that a script, or a
+test, reads what the picture shows.
 Exit status 2 with a message if the files are missing or malformed, 3 if matplotlib is not installed.
 """
 import csv
@@ -30,17 +31,32 @@ except ImportError:
 COLOURS = ["#d1495b", "#00798c", "#edae49", "#30638e", "#66a182", "#8d96a3", "#2e4057", "#c97b84"]
 MAX_LINES = len(COLOURS)  # more combinations than this are drawn as the first MAX_LINES
 METRICS = [
-    ("exits", "robots exited"),
+    ("exits", "robots exited [robots]"),
     ("first_exit_time", "first exit time [s]"),
-    ("amd_mean", "AMD mean"),
+    ("amd_mean", "AMD mean [m]"),
     ("min_robot_distance", "minimum robot distance [m]"),
     ("min_wall_distance", "minimum wall distance [m]"),
-    ("density_error", "final density L2 error"),
-    ("time_to_50", "time to 50 % exited [s], runs that reached it"),
-    ("makespan", "makespan [s], runs that emptied the tube"),
+    ("density_error", "final density L2 error [1/m]"),
+    ("time_to_50", "time to 50 % exited, runs that reached it [s]"),
+    ("makespan", "makespan, runs that emptied the tube [s]"),
     ("exit_rate", "exit rate over the run [robots/s]"),
-    ("p_contact", "P(any contact)"),
+    ("p_contact", "P(any contact) [fraction of runs]"),
 ]
+# The unit of a swept scene field (docs/scene-format.md), by its last name: the x axis carries it. k2 and k3
+# multiply a barrier's slope [1/m^2] into a velocity, k4 the density's relative gradient [1/m]; [1]: no unit.
+FIELD_UNITS = {
+    "k1": "m/s", "k2": "m^3/s", "k3": "m^3/s", "k4": "m^2/s", "h": "m", "v_max": "m/s", "eps_m": "1",
+    "eps_s": "1", "eps_t": "1", "u4_cap": "1", "kde_cutoff": "bandwidths h", "sensing_radius": "m",
+    "comm_radius": "m", "hop_steps": "steps", "message_loss": "1", "report_lifetime": "s",
+    "safety_radius": "m", "avoidance_radius": "m", "body_radius": "m", "limit": "robots", "jitter": "m",
+    "spacing": "m", "rows": "robots", "columns": "robots", "count": "robots", "radius": "m", "dt": "s",
+    "duration": "s", "seed": "1", "threads": "threads", "barrier_rate": "1/s", "margin": "m",
+    "stall_speed": "m/s", "stall_seconds": "s", "every": "steps", "amd_window_start": "s",
+    "exit_rate_window": "s", "velocity": "m/s", "position": "m", "latency_steps": "steps", "dropout": "1",
+    "lookahead": "m", "wheel_radius": "m", "axle_length": "m", "max_wheel_speed": "rad/s", "max_speed": "m/s",
+    "max_turn_rate": "rad/s", "max_acceleration": "m/s^2", "length": "m", "angle": "deg", "heading": "deg",
+    "corner_radius": "m", "r": "m",
+}
 
 
 def fail(message):
@@ -53,6 +69,13 @@ def number(text):
         return float(text)
     except ValueError:
         return math.nan
+
+
+def field_label(field):
+    """The swept field with its unit: `controller.k4 [m^2/s]`."""
+    name = [part for part in field.split(".") if not part.isdigit()][-1]
+    unit = FIELD_UNITS.get(name, "m" if name.endswith("_radius") else None)
+    return f"{field} [{unit}]" if unit else f"{field} [unit: docs/scene-format.md]"
 
 
 def columns(metric):
@@ -111,7 +134,7 @@ def main():
                     if band:
                         ax.fill_between([b[0] for b in band], [b[1] for b in band], [b[2] for b in band],
                                         color=colour, alpha=0.2, linewidth=0)
-            ax.set_xlabel(x)
+            ax.set_xlabel(field_label(x))
             ax.set_ylabel(label)
             ax.set_title(f"{label} against {x} (95 % interval)", fontsize=10)
             ax.grid(alpha=0.3)
@@ -120,7 +143,8 @@ def main():
             fig.tight_layout()
             finite = [{k: ([v if math.isfinite(v) else None for v in vs] if isinstance(vs, list) else vs)
                        for k, vs in line.items()} for line in drawn]
-            numbers = json.dumps({"x": x, "metric": metric, "lines": finite}, allow_nan=False)
+            numbers = json.dumps({"x": x, "metric": metric, "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(),
+                                  "lines": finite}, allow_nan=False)
             fig.savefig(os.path.join(plots, f"{metric}_vs_{x.replace('.', '_')}.png"), metadata={"Description": numbers})
             plt.close(fig)
 

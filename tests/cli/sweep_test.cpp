@@ -182,6 +182,9 @@ TEST(SweepCommand, ThePointsTableIsTheRunsOwnSummariesWithTheirIntervals) {
     EXPECT_GT(std::stol(read.output.substr(0, newline)), 50) << metric << ": no line drawn";
     const nlohmann::json drawn = nlohmann::json::parse(read.output.substr(newline + 1));
     ASSERT_EQ(drawn["lines"].size(), 1u) << drawn;
+    // Both axes carry their units: k2 scales a barrier's slope [1/m^2] into a velocity.
+    EXPECT_EQ(drawn["xlabel"], "controller.k2 [m^3/s]");
+    EXPECT_EQ(drawn["ylabel"], std::string(metric) == "p_contact" ? "P(any contact) [fraction of runs]" : "minimum robot distance [m]");
     const nlohmann::json& line = drawn["lines"][0];
     for (size_t p = 1; p < rows.size(); ++p) {
       EXPECT_DOUBLE_EQ(line["x"][p - 1].get<double>(), std::stod(rows[p][1])) << metric;
