@@ -10,6 +10,7 @@ add_executable(tubeswarm_tests
   base/neighbors_test.cpp
   base/process_test.cpp
   cli/main_test.cpp
+  cli/plots_test.cpp
   cli/render_test.cpp
   cli/sweep_test.cpp
   engine/box2d_timer_test.cpp

@@ -70,10 +70,15 @@ bool run_python_script(const std::string& script, const std::vector<std::string>
 
 bool make_plots(const std::string& plot_dir, const std::vector<std::string>& runs, bool quiet) {
   std::vector<std::string> args = {"--out", plot_dir};
+  if (quiet) args.push_back("--quiet");  // nor its note of a run without trajectories.h5
   args.insert(args.end(), runs.begin(), runs.end());
   if (!run_python_script("plots.py", args, quiet)) return false;
-  if (!quiet) std::printf("wrote %s/amd%s.png, distances.png, density_error.png\n", plot_dir.c_str(),
-                          runs.size() > 1 ? "_comparison" : "");
+  // The space-time and lateral plots need trajectories.h5 (tools/plots.py says when a run has none).
+  bool trajectories = false;
+  for (const std::string& run : runs) trajectories = trajectories || fs::exists(run.substr(0, run.find('=')) + "/trajectories.h5");
+  const char* from_trajectories = !trajectories ? "" : runs.size() > 1 ? ", spacetime_LABEL.png, lateral.png" : ", spacetime.png, lateral.png";
+  if (!quiet) std::printf("wrote %s/amd%s.png, distances.png, density_error.png, exits.png%s\n", plot_dir.c_str(),
+                          runs.size() > 1 ? "_comparison" : "", from_trajectories);
   return true;
 }
 
