@@ -174,7 +174,7 @@ add_executable(tubeswarm
   src/cli/main.cpp src/cli/command.cpp src/cli/flags.cpp src/cli/recording.cpp src/cli/load_module.cpp
   src/cli/plots.cpp src/cli/sanitizer_options.cpp
   src/cli/batch.cpp src/cli/bench.cpp src/cli/compare.cpp src/cli/preview.cpp src/cli/render.cpp src/cli/run.cpp
-  src/cli/sweep.cpp src/cli/validate.cpp)
+  src/cli/sweep.cpp src/cli/validate.cpp src/cli/export_geometry.cpp)
 target_link_libraries(tubeswarm PRIVATE tubeswarm_core tubeswarm_sweep CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 add_dependencies(tubeswarm tubeswarm_render tubeswarm_trajectories)  # not linked: loaded from beside the executable
 target_compile_definitions(tubeswarm PRIVATE TUBESWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

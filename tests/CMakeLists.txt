@@ -9,6 +9,7 @@ add_executable(tubeswarm_tests
   base/interrupt_test.cpp
   base/neighbors_test.cpp
   base/process_test.cpp
+  cli/export_geometry_test.cpp
   cli/main_test.cpp
   cli/plots_test.cpp
   cli/render_test.cpp
