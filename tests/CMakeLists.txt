@@ -9,7 +9,9 @@ add_executable(tubeswarm_tests
   base/interrupt_test.cpp
   base/neighbors_test.cpp
   base/process_test.cpp
+  cli/export_geometry_test.cpp
   cli/main_test.cpp
+  cli/plots_test.cpp
   cli/render_test.cpp
   cli/sweep_test.cpp
   engine/box2d_timer_test.cpp
