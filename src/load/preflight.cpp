@@ -134,6 +134,23 @@ std::string describe_scene(const Scene& s) {
   out << "  robots: " << s.robot_count() << ", r_s = " << s.robots.safety_radius
       << " m, r_a = " << s.robots.avoidance_radius << " m, " << to_string(s.robots.model) << ", bodies of radius "
       << s.robots.body_radius << " m\n";
+  if (s.inflow.on()) {  // robots.inflow, robots.recycle (docs/traffic.md)
+    const InflowParams& in = s.inflow;
+    out << "  arrivals: " << s.placed_count() << " placed, " << in.capacity << " ids reserved for arrivals";
+    if (in.arrivals_on) {
+      out << " (" << (in.arrivals == Arrivals::Regular ? "regular" : "poisson") << ", rate";
+      for (const auto& [from, rate] : in.schedule) out << " " << rate << "/s from " << from << " s";
+      out << ", until " << in.until << " s, " << (in.when_blocked == WhenBlocked::Defer ? "deferred" : "refused")
+          << " when blocked)";
+    }
+    out << (in.recycle ? ", recycled at the exit" : "") << "; spawn line at l = " << in.at << " m, "
+        << in.slots.size() << " slots " << in.clearance << " m apart\n";
+  }
+  if (!s.output.sections.empty()) {
+    out << "  sections (flux, density, speed over " << s.output.section_length << " m):";
+    for (double l : s.output.sections) out << " l = " << l << " m";
+    out << "; flow measured from t = " << s.output.measure_from << " s\n";
+  }
   out << "  controller: " << to_string(s.controller.type) << ", k1..k4 = " << s.controller.k1 << ", "
       << s.controller.k2 << ", " << s.controller.k3 << ", " << s.controller.k4 << ", h = " << s.controller.h
       << " m, v_max = " << s.controller.v_max << " m/s\n";

@@ -103,7 +103,15 @@ const Image& FrameRenderer::end_frame() {
 }
 
 double initial_density_scale(const Scene& scene, const State& state) {
-  if (state.active.empty()) return 1.0;
+  if (state.active.empty()) {
+    // A tube that starts empty (robots.inflow): the desired density of the whole tube filled, rho_d =
+    // r_c / A with A over [0, L] (model.md section 3), at its widest, with the same headroom.
+    const Tube& tube = scene.tube;
+    const double A = tube.flow_integral(0.0, tube.length());
+    double widest = 0.0;
+    for (double l : tube.samples(tube.length() / 1000.0)) widest = std::max(widest, tube.r_c(l).value);
+    return A > 0.0 ? 1.25 * widest / A : 1.0;
+  }
   const double h = scene.controller.h;
   NeighborGrid grid;
   KernelNeighbours neighbours{&grid, 8.0 * h};

@@ -142,7 +142,8 @@ class FrameRenderer {
 };
 
 // 1.25 x the largest rho_hat at a robot of `state`: a colour-bar top that the swarm's starting block,
-// usually its densest moment, does not saturate.
+// usually its densest moment, does not saturate; for a tube that starts empty (arrivals), 1.25 x the
+// largest desired density of the whole tube filled.
 double initial_density_scale(const Scene& scene, const State& state);
 
 }  // namespace tubeswarm

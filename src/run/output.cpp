@@ -221,7 +221,9 @@ void prepare_output_dir(const std::string& dir) {
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create the output folder " + dir + ": " + ec.message());
   // Probe by writing, before any work: access() says yes to root even where nothing can be written.
-  const std::string probe = (fs::path(dir) / ".tubeswarm-write-probe").string();
+  // The probe's name is this process's own: two runs started at once into one folder reach the output lock,
+  // which refuses one of them by name, rather than one failing on the other's probe (EEXIST).
+  const std::string probe = (fs::path(dir) / (".tubeswarm-write-probe." + std::to_string(::getpid()))).string();
   const int fd = create_new_file(probe);
   if (fd < 0) throw std::runtime_error("cannot write into the output folder " + dir + ": " + std::strerror(errno));
   ::close(fd);

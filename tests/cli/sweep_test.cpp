@@ -196,6 +196,65 @@ TEST(SweepCommand, ThePointsTableIsTheRunsOwnSummariesWithTheirIntervals) {
   fs::remove_all(dir);
 }
 
+// tools/traffic_plots.py draws the runs' own flow figures (docs/traffic.md): each point of the exit's flux is
+// the mean of its runs' summary.json flow.exit.flux with Student's t half-width, and each point of flux against
+// density is the runs' section means.
+TEST(SweepCommand, TheFundamentalDiagramIsTheRunsOwnFlowFigures) {
+  const auto dir = test::temp_dir("sweep_traffic");
+  const std::string spec = test::write_file(dir / "spec.yaml",
+      "scene: " + test::source_path("scenes/traffic/paper_inflow.yaml") +
+      "\nset: {simulation.duration: 40, output.measure_from: 10, robots.inflow.arrivals: poisson}\n"
+      "grid: {controller.k4: [0, 4], robots.inflow.rate: [0.5, 3]}\nrepetitions: 3\n");
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "out", "-q")).status, 0);
+  const auto drawn = test::run_shell("/usr/bin/python3 " + test::source_path("tools/traffic_plots.py") + " '" +
+                                     (dir / "out").string() + "' 2>&1");
+  ASSERT_EQ(drawn.status, 0) << drawn.output;
+  EXPECT_TRUE(fs::exists(dir / "out/traffic/traffic.md"));
+  auto description = [&](const std::string& png) {
+    const auto r = test::run_shell("/usr/bin/python3 -c \"import sys; from PIL import Image; "
+                                   "print(Image.open(sys.argv[1]).text['Description'])\" '" +
+                                   (dir / "out/traffic" / png).string() + "' 2>&1");
+    EXPECT_EQ(r.status, 0) << r.output;
+    return nlohmann::json::parse(r.output);
+  };
+  const nlohmann::json exit = description("exit_flux.png"), neck = description("flux_density_1.png");
+  EXPECT_EQ(exit["x"], "inflow rate [robots/s]");
+  EXPECT_EQ(neck["x"], "density [robots/m]");
+  EXPECT_EQ(neck["y"], "flux [robots/s]");
+  // The runs of each point, by the run ids' point number: k4 is the grid's first field.
+  const auto rows = test::csv_rows(read_file(dir / "out/runs.csv"));
+  const auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
+  };
+  const size_t k4 = column("controller.k4"), rate = column("robots.inflow.rate");
+  ASSERT_LT(rate, rows[0].size());
+  const double t2 = 4.302652729911275;  // t(0.975, 2)
+  long checked = 0;
+  for (const nlohmann::json* plot : {&exit, &neck})
+    for (const nlohmann::json& line : (*plot)["lines"])
+      for (size_t j = 0; j < line["rate"].size(); ++j) {
+        std::vector<double> flux, density;
+        for (size_t r = 1; r < rows.size(); ++r) {
+          if (std::stod(rows[r][k4]) != std::stod(line["name"].get<std::string>()) ||
+              std::stod(rows[r][rate]) != line["rate"][j].get<double>())
+            continue;
+          const nlohmann::json f = nlohmann::json::parse(read_file(dir / "out/runs" / rows[r][0] / "summary.json"))["flow"];
+          flux.push_back(plot == &exit ? f["exit"]["flux"].get<double>() : f["sections"][0]["flux"].get<double>());
+          density.push_back(f["sections"][0]["density_mean"].get<double>());
+        }
+        ASSERT_EQ(flux.size(), 3u);
+        const double mean = (flux[0] + flux[1] + flux[2]) / 3.0;
+        double squares = 0;
+        for (double q : flux) squares += (q - mean) * (q - mean);
+        EXPECT_NEAR(line["y"][j].get<double>(), mean, 1e-12);
+        EXPECT_NEAR(line["y_half_width"][j].get<double>(), t2 * std::sqrt(squares / 2.0) / std::sqrt(3.0), 1e-9);
+        if (plot == &neck) EXPECT_NEAR(line["x"][j].get<double>(), (density[0] + density[1] + density[2]) / 3.0, 1e-12);
+        ++checked;
+      }
+  EXPECT_EQ(checked, 8) << "two lines of two rates on each plot";
+  fs::remove_all(dir);
+}
+
 TEST(SweepCommand, AFailedRunIsShownRetriedAndLosesNoOther) {
   const auto dir = test::temp_dir("sweep_fail");
   // Each value is valid with the other axis's first value; one combination (r_a below r_s) is not.

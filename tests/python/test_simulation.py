@@ -173,3 +173,25 @@ def test_another_thread_may_not_read_a_simulation_while_it_steps():
     reader.join()
     assert len(refused) == 4 and all("while this simulation is inside its own step" in r for r in refused)
     assert len(sim.metrics(frame=False)) == 20_001  # and afterwards, everything
+
+
+def test_a_changing_population_keeps_one_column_per_id_and_never_reuses_one(tmp_path):
+    # 3 robots/s into a 20 m tube for 12 s, regular arrivals: floor(36) + 1 = 37 ids, robots leaving at its end.
+    scene_file = tmp_path / "fed.yaml"
+    scene_file.write_text("tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n  radius: 3\n"
+                          "robots:\n  inflow: {rate: 3}\nsimulation: {duration: 12}\n")
+    sim = tubeswarm.Simulation(tubeswarm.load_scene(str(scene_file)))
+    assert len(sim.positions) == 37 and sim.waiting.all() and not sim.in_tube.any()
+    assert np.isnan(sim.positions).all() and np.isnan(sim.l).all()
+    entries = np.zeros(37, dtype=int)
+    was_in = sim.in_tube.copy()
+    while not sim.done:
+        sim.step(1)
+        entries += sim.in_tube & ~was_in  # an id that enters now
+        assert np.array_equal(sim.waiting, ~sim.in_tube & ~sim.exited)  # each id in exactly one of three states
+        was_in = sim.in_tube.copy()
+    assert entries.max() == 1, "no id entered twice"
+    assert entries.sum() == 36 and not entries[36], "36 arrivals took ids 0..35 in order"
+    assert np.array_equal(sim.laps, sim.exited.astype(int))
+    assert sim.exited_count == int(sim.exited.sum()) >= 5  # the first arrivals crossed 20 m in time
+    assert np.isnan(sim.positions[36]).all(), "the id no arrival took is nowhere"
