@@ -46,6 +46,7 @@ add_executable(tubeswarm_tests
   render/preview_test.cpp
   render/recording_test.cpp
   render/video_encoder_test.cpp
+  run/bench_test.cpp
   run/output_test.cpp
   scenarios/determinism_test.cpp
   scenarios/gallery_test.cpp

@@ -39,8 +39,9 @@ without a seed takes the scene's own seed the first time and the last seed + 1 a
 scene file again (a Scene given keeps its file and overrides: scene.source, scene.overrides), with
 reset(options={"set": {...}}) adding overrides for that episode.
 
-Episodes: terminated when every robot has left through C(L) (never in a closed tube); truncated when the
-scene's duration or `max_steps` is reached. A new Simulation each reset (`env.sim`, with all its views).
+Episodes: terminated when every robot has left through C(L) (never in a closed tube, nor while ids wait to
+arrive or to be recycled: robots.inflow, docs/traffic.md); truncated when the scene's duration or `max_steps`
+is reached. A new Simulation each reset (`env.sim`, with all its views).
 
 Rewards: `reward=None` is the default reward, per step
     exit_reward * exits - contact_penalty * (new Box2D contacts) - breach_penalty * (robots breaching)
@@ -364,6 +365,7 @@ class _Core:
         if a.shape != (self.n, 2):
             raise ValueError(f"an action of shape {a.shape}: expected ({self.n}, 2), a command per robot")
         before = self.sim.in_tube.copy()
+        laps = self.sim.laps.copy()  # exits counted by laps: a recycled robot may leave and re-enter in one step
         if not np.all(np.isfinite(a[before])):
             raise ValueError("the action is not finite for a robot in the tube")
         self._action[:] = a
@@ -373,7 +375,7 @@ class _Core:
         self.steps += 1
         self._refresh()
         in_tube = self.sim.in_tube.copy()
-        exited = np.flatnonzero(before & ~in_tube)
+        exited = np.flatnonzero(self.sim.laps > laps)
         events = self.sim.contacts
         begins = events[events["event"] == b"begin"]
         rr = int(np.count_nonzero(begins["kind"] == b"robot_robot"))
@@ -382,7 +384,8 @@ class _Core:
         per_robot = per_robot + np.bincount(other, minlength=self.n)[:self.n]
         breaching = self.sim.breaching & before
         info = self._info(exited, per_robot.astype(np.int64), rr, len(begins) - rr, begins, breaching, in_tube)
-        terminated = (not self.scene.tube_closed) and not in_tube.any()
+        # With arrivals (robots.inflow, recycle) ids still waiting keep the episode going: to the duration.
+        terminated = (not self.scene.tube_closed) and not in_tube.any() and not self.sim.waiting.any()
         truncated = not terminated and (self.sim.done or (self.max_steps is not None and self.steps >= self.max_steps))
         self.over = terminated or truncated
         return self.observe(in_tube), info, terminated, truncated
@@ -511,8 +514,9 @@ class SwarmEnv(_EnvBase):
 class ParallelSwarmEnv(_ParallelBase):
     """ParallelSwarmEnv(scene, reward=None, max_steps=None, neighbours=6, radius=None, action="velocity",
     *, set=None, jitter=None, frame="world", exit_reward=1, contact_penalty=1, breach_penalty=0.01, ...):
-    the PettingZoo parallel API, an agent "robot_I" per robot. `agents` are those in the tube: a robot
-    that exits is terminated at that step and is gone from `agents` after it; at the duration or
+    the PettingZoo parallel API, an agent "robot_I" per robot id. `agents` are those in the tube: a robot
+    that exits is terminated at that step and is gone from `agents` after it, a robot that enters (an arrival,
+    or a recycled robot's next lap: robots.inflow, docs/traffic.md) joins `agents`; at the duration or
     max_steps every agent left is truncated. Observations are SwarmEnv's rows (D,), actions (2,); an agent
     missing from step()'s dict gets a zero action (u_safe under action="residual"), and names of robots
     no longer in the tube are ignored. The step's info is `env.info` (SwarmEnv's); infos[agent] has
@@ -592,7 +596,7 @@ class ParallelSwarmEnv(_ParallelBase):
                 rewards = {name: float(got.get(name, 0.0)) for name in agents}
             else:
                 rewards = dict(zip(agents, np.asarray(got, dtype=np.float64).reshape(c.n)[live].tolist()))
-        exited = ~info["in_tube"][live]
+        exited = np.isin(live, info["exited"])  # through C(L) this step (and perhaps back in, recycled)
         terminations = dict(zip(agents, exited.tolist()))
         truncations = dict(zip(agents, (~exited & truncated).tolist()))
         contacts = info["contacts_per_robot"][live].tolist()
@@ -600,7 +604,9 @@ class ParallelSwarmEnv(_ParallelBase):
         infos = {name: {"exited": e, "contacts": k, "breaching": b}
                  for name, e, k, b in zip(agents, exited.tolist(), contacts, breaching)}
         observations = dict(zip(agents, obs[live]))
-        self._set_live(np.zeros(0, dtype=np.int64) if truncated else live[~exited])
+        # Those in the tube now: arrivals join; an agent terminated this step is back only from the next.
+        now = np.flatnonzero(info["in_tube"])
+        self._set_live(np.zeros(0, dtype=np.int64) if truncated else now[~np.isin(now, live[exited])])
         return observations, rewards, terminations, truncations, infos
 
     def state(self):

@@ -1,15 +1,34 @@
 #include "engine/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace tubeswarm {
 
 double InflowParams::rate_at(double t) const {
-  if (!arrivals_on || t < 0.0 || t > until) return 0.0;
-  double rate = 0.0;
-  for (const auto& [from, r] : schedule)
-    if (t >= from) rate = r;
-  return rate;
+  if (!arrivals_on || t < 0.0 || t > until || schedule.empty()) return 0.0;
+  // The last row starting at or before t (the rows' `from` increase).
+  const auto row = std::upper_bound(schedule.begin(), schedule.end(), t,
+                                    [](double time, const std::pair<double, double>& r) { return time < r.first; });
+  return row == schedule.begin() ? 0.0 : std::prev(row)->second;
+}
+
+double InflowParams::rate_integral(double a, double b) const {
+  if (!arrivals_on) return 0.0;
+  a = std::max(a, 0.0);
+  b = std::min(b, until);
+  double sum = 0.0;
+  for (auto row = std::upper_bound(schedule.begin(), schedule.end(), a,
+                                   [](double time, const std::pair<double, double>& r) { return time < r.first; });
+       a < b;) {
+    const double rate = row == schedule.begin() ? 0.0 : std::prev(row)->second;
+    const double end = row == schedule.end() ? b : std::min(b, row->first);
+    sum += rate * (end - a);
+    a = end;
+    if (row != schedule.end()) ++row;
+  }
+  return sum;
 }
 
 long Scene::total_steps() const { return std::lround(simulation.duration / simulation.dt); }

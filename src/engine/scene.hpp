@@ -195,8 +195,10 @@ struct InflowParams {
   std::vector<double> slots;          // [m] lambda of each slot on C(at), apart by `clearance`
   double clearance = 0.0;             // [m] a slot is free with every robot in the tube's centre at least this far
   int capacity = 0;                   // ids reserved for arrivals
+  double peak_rate = 0.0;             // [robots/s] the schedule's largest (Poisson thinning)
   bool on() const { return arrivals_on || recycle; }
   double rate_at(double t) const;     // [robots/s] 0 outside [0, until]
+  double rate_integral(double a, double b) const;  // [robots] the rate's integral over [a, b], within [0, until]
 };
 
 // What a rendered frame shows under the robots (the `render:` block, docs/scene-format.md).

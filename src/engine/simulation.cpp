@@ -77,6 +77,7 @@ State initial_state(const Scene& scene, std::unique_ptr<api::Controller> control
   s.scratch_l.reserve(n);
   s.scratch_nearest.assign(n, 0.0);
   s.scratch_wall.assign(n, 0.0);
+  std::fill(s.scratch_wall.begin() + placed, s.scratch_wall.end(), NAN);  // an id not yet entered has no wall
   s.scratch_density.reserve(12 * static_cast<size_t>(n));  // kDensityChunks x (rho, grad) per robot
   std::vector<TubeLocation> scratch;
   const std::vector<TubeLocation>& located = located_swarm(scene, scratch);

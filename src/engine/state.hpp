@@ -35,6 +35,7 @@ struct InflowState {  // robots.inflow, robots.recycle (inflow.hpp: the stages)
   };
   bool on = false;             // the scene has arrivals or recycling
   std::deque<Waiting> queue;   // in arrival order
+  std::vector<int> entered;    // the ids that entered at the last step's end (bench replays them)
   int next_id = 0;             // the next id reserved for arrivals
   int queued_new = 0;          // new arrivals in the queue, ids not yet taken
   double owed = 0.0;           // regular arrivals: the rate's integral not yet turned into robots

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/robot_model.hpp"
 #include "load/scene_values.hpp"
 #include "load/tube_reader.hpp"
 
@@ -34,12 +35,15 @@ void read_rate(YamlMap& m, InflowParams& in) {
     }
   }
   in.arrivals_on = rate || schedule;
+  for (const auto& row : in.schedule) in.peak_rate = std::max(in.peak_rate, row.second);
 }
 
 // The slots of the spawn line C(at): lambda from the lower wall to the upper, `clearance` apart, each body
 // at least the safety margin from both walls (Assumption 3 for every robot that enters).
 std::vector<double> spawn_slots(const Scene& s, double at, double clearance) {
-  const double rb = std::max(s.robots.safety_radius, s.robots.body_radius), margin = s.safety.margin;
+  // At least a hundredth of the body off each wall: with safety.margin 0 a body on the wall would touch it.
+  const double rb = std::max(s.robots.safety_radius, s.robots.body_radius),
+               margin = std::max(s.safety.margin, 0.01 * rb);
   const double lo = -s.tube.r_d(at).value + rb + margin, hi = s.tube.r_u(at).value - rb - margin;
   std::vector<double> slots;
   if (hi < lo) return slots;
@@ -81,7 +85,7 @@ void read_inflow(const std::optional<YamlValue>& inflow, const std::optional<Yam
               "(the default) rather than all_exited");
   const double rb = std::max(s.robots.safety_radius, s.robots.body_radius);
   in.at = rb + s.safety.margin;
-  in.clearance = 2.0 * s.robots.safety_radius + 2.0 * s.safety.margin;
+  in.clearance = 2.0 * rb + 2.0 * s.safety.margin;  // the larger of the safety disc and the body
   in.until = s.simulation.duration;
   std::optional<YamlValue> at_given, clearance_given;
   if (inflow) {
@@ -102,8 +106,13 @@ void read_inflow(const std::optional<YamlValue>& inflow, const std::optional<Yam
     if (!in.arrivals_on && !in.recycle)
       inflow->fail("expected rate (robots/s) or schedule ([[from, rate], ...]) here, or robots.recycle: true");
   }
-  if (in.at >= s.tube.length())
-    (at_given ? *at_given : at_v).fail("the spawn line must lie inside the tube (L = " + fmt(s.tube.length()) + " m), got l = " + fmt(in.at) + " m");
+  // The whole body and the controlled point (a unicycle's lies ahead) before C(L), or it would enter exited.
+  const double ahead = rb + (model_spec(s.robots.model).turns ? s.robots.lookahead : 0.0);
+  if (in.at + ahead >= s.tube.length())
+    (at_given ? *at_given : at_v)
+        .fail("the spawn line at l = " + fmt(in.at) + " m leaves no room before the exit C(L) at " + fmt(s.tube.length()) +
+              " m: a robot entering there reaches " + fmt(in.at + ahead) + " m: expected at below " +
+              fmt(s.tube.length() - ahead) + " m");
   in.slots = spawn_slots(s, in.at, in.clearance);
   if (in.slots.empty())
     (at_given ? *at_given : at_v)

@@ -62,8 +62,8 @@ class SceneReader {
   std::optional<YamlValue> latency_;     // robots.latency_steps, checked once the robots are placed
   std::optional<YamlValue> until_;       // simulation.until: all_exited, refused on a loop (no robot leaves one)
   std::optional<YamlValue> plugin_, params_;  // loaded and checked once everything else is valid
-  // output.sections, section_length and measure_from, checked once the tube and duration are known
-  std::optional<YamlValue> sections_, section_length_, measure_from_given_;
+  // output.sections and section_length, read once the tube and the robots are known
+  std::optional<YamlValue> sections_, section_length_;
   void check_sections(Scene& s) const;
 };
 
@@ -133,20 +133,22 @@ Scene SceneReader::read(const YAML::Node& root) {
     placement_.keep_first(n);
   }
   robots.finish();
+  if (latency_) s.robots.latency_steps = static_cast<int>(latency_->integer(0, kMaxLatencySteps));
+  check_physics(s, given_);
+  placement_.check_initial_swarm(s);
+  read_inflow(inflow_v, recycle_v, s, limits_);
+  check_sections(s);
+  // Every id counts from here on: those reserved for arrivals too.
   if (latency_) {
-    s.robots.latency_steps = static_cast<int>(latency_->integer(0, kMaxLatencySteps));
     const double bytes = 16.0 * s.robot_count() * (s.robots.latency_steps + 1);
     if (bytes > kMaxLatencyBytes)
       latency_->fail("keeping " + std::to_string(s.robots.latency_steps) + " steps of " + std::to_string(s.robot_count()) +
                      " positions takes " + fmt(bytes / 1e9) + " GB, more than the 1 GB allowed: expected fewer steps");
   }
   if (s.arena.robotarium_checks && s.robot_count() > kRobotariumRobots)
-    arena_v->fail("the Robotarium holds at most " + std::to_string(kRobotariumRobots) + " robots; this scene places " +
+    arena_v->fail("the Robotarium holds at most " + std::to_string(kRobotariumRobots) + " robots; this scene places or reserves " +
                   std::to_string(s.robot_count()) + ": expected robotarium_checks: false or fewer robots");
-  check_physics(s, given_);
-  placement_.check_initial_swarm(s);
-  read_inflow(inflow_v, recycle_v, s, limits_);
-  check_sections(s);
+
   check_controller(s, given_);
   // The robots in the tube at once: no more than the tube's area packs, however many ids arrivals reserve.
   const double at_once =
@@ -347,7 +349,9 @@ void SceneReader::read_output(YamlMap& m, Scene& s) {
   if (auto v = m.get("amd_window_start")) s.output.amd_window_start = v->at_least(0.0);
   if (auto v = m.get("trajectories")) s.output.trajectories = v->boolean();
   if (auto v = m.get("exit_rate_window")) s.output.exit_rate_window = v->positive();
-  if ((measure_from_given_ = m.get("measure_from"))) s.output.measure_from = measure_from_given_->at_least(0.0);
+  // At or past the duration (a short --duration of a traffic scene) the window is empty: summary.json's flow
+  // figures are null then, never made of the warm-up.
+  if (auto v = m.get("measure_from")) s.output.measure_from = v->at_least(0.0);
   sections_ = m.get("sections");  // positions on the curve: read once the tube is (check_sections)
   if ((section_length_ = m.get("section_length"))) s.output.section_length = section_length_->positive();
   m.finish();
@@ -355,15 +359,14 @@ void SceneReader::read_output(YamlMap& m, Scene& s) {
 
 void SceneReader::check_sections(Scene& s) const {
   if (!section_length_) s.output.section_length = 4.0 * s.robots.safety_radius;  // two robots' diameters
-  if (s.output.measure_from >= s.simulation.duration && measure_from_given_)
-    measure_from_given_->fail("expected a time before the run's end (duration " + fmt(s.simulation.duration) + " s)");
   if (!sections_) return;
   const std::vector<YamlValue> items = sections_->items(1);
   if (items.size() > kMaxSections) sections_->fail("expected at most " + std::to_string(kMaxSections) + " sections");
   std::vector<double>& l = s.output.sections;
   for (const YamlValue& item : items) {
     l.push_back(read_position(item, s.tube.curve()));  // l in metres, or {x: ...} / {y: ...}
-    if (s.tube.closed() && l.back() >= s.tube.length()) l.back() = 0.0;  // C(L) is C(0) on a loop
+    if (s.tube.closed() && l.back() >= s.tube.length())
+      item.fail("on a closed tube C(L) is C(0): expected l below " + fmt(s.tube.length()) + " m (0 for that section)");
     if (l.size() > 1 && !(l.back() > l[l.size() - 2]))
       item.fail("expected sections in increasing l, each after the one before (l = " + fmt(l[l.size() - 2]) +
                 " m), got l = " + fmt(l.back()) + " m");

@@ -30,14 +30,21 @@ void CommandLog::start(const State& state) { headings_ = state.heading; }
 void CommandLog::record(const Scene& scene, const State& state) {
   Step step;
   step.motions.reserve(state.active.size());
-  for (int i = 0; i < scene.robot_count(); ++i) {
-    // In the tube during this step: still there, or left at its end.
-    const bool left_now = state.exit_time[i] == state.time;
-    if (!std::isnan(state.exit_time[i]) && !left_now) continue;
+  entered_now_.assign(static_cast<size_t>(scene.robot_count()), 0);
+  for (int i : state.inflow.entered) entered_now_[static_cast<size_t>(i)] = 1;
+  auto motion = [&](int i) {
     step.motions.push_back({i, static_cast<float>(state.body_velocity(0, i)), static_cast<float>(state.body_velocity(1, i)),
                             static_cast<float>(state.turn_rate[i])});
+  };
+  // In the world during this step: in the tube now but for those that entered at its end, and those that left
+  // at its end (a recycled robot may do both, in that order, as the step did).
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    const bool left_now = state.exit_time[i] == state.time;
+    const bool in_tube = state.in_tube[static_cast<size_t>(i)] && !entered_now_[static_cast<size_t>(i)];
+    if (left_now || in_tube) motion(i);
     if (left_now) step.leaving.push_back(i);
   }
+  for (int i : state.inflow.entered) step.entering.push_back({i, state.centre.col(i), state.heading[i]});
   steps_.push_back(std::move(step));
 }
 
@@ -50,6 +57,7 @@ double CommandLog::replay(const Scene& scene) const {
     world.step(sim.dt, sim.velocity_iterations, sim.position_iterations);
     world.clear_contacts();
     for (int i : step.leaving) world.remove(i);
+    for (const Entry& e : step.entering) world.add(e.robot, e.centre, e.heading);
   }
   return seconds_since(start);
 }

@@ -42,12 +42,19 @@ class CommandLog {
   double replay(const Scene& scene) const;
 
  private:
+  struct Entry {  // a robot entering the world at the step's end (robots.inflow, robots.recycle)
+    int robot;
+    Vec2 centre;
+    double heading;
+  };
   struct Step {
     std::vector<Motion> motions;
     std::vector<int> leaving;
+    std::vector<Entry> entering;
   };
   std::vector<Step> steps_;
   std::vector<double> headings_;
+  std::vector<unsigned char> entered_now_;  // record()'s scratch: the ids that entered at the step's end
 };
 
 // Runs `steps` steps of the scene (its whole duration if steps <= 0) through the run loop, with the

@@ -87,6 +87,56 @@ TEST(Arrivals, ABlockedEntranceDefersArrivalsInOrderOrRefusesThem) {
   }
 }
 
+TEST(Arrivals, RefusingSeatsEveryArrivalThatFindsASlotFreeEvenSeveralInAStep) {
+  // 200 robots/s for 0.05 s into a 20 m wide entrance (18 slots): two a step, none blocked.
+  for (const std::string policy : {"defer", "refuse"}) {
+    const Scene s = test::scene_from(fed_tube(40, 10, "{rate: 200, when_blocked: " + policy + "}", "simulation: {duration: 0.05}\n"));
+    State st = initial_state(s);
+    for (long k = 0; k < s.total_steps(); ++k) step(s, st);
+    EXPECT_EQ(st.inflow.totals.entered, 10) << policy;
+    EXPECT_EQ(st.inflow.totals.refused, 0) << policy;
+  }
+}
+
+TEST(Arrivals, TheRateIsIntegratedExactlyAcrossUntilAndScheduleRowsWithinAStep) {
+  // 1000 robots/s until 5 ms, half a step of 10 ms: exactly 5 arrivals, none made up nor refused.
+  const Scene s = test::scene_from(fed_tube(40, 10, "{rate: 1000, until: 0.005}", "simulation: {duration: 0.1}\n"));
+  EXPECT_EQ(s.inflow.capacity, 6);
+  EXPECT_DOUBLE_EQ(s.inflow.rate_integral(0.0, 0.01), 5.0);
+  EXPECT_DOUBLE_EQ(s.inflow.rate_integral(0.004, 0.1), 1.0);
+  State st = initial_state(s);
+  for (long k = 0; k < s.total_steps(); ++k) step(s, st);
+  EXPECT_EQ(st.inflow.totals.arrivals, 5);
+  EXPECT_EQ(st.inflow.totals.refused, 0);
+  const Scene rows = test::scene_from(fed_tube(40, 10, "{schedule: [[0, 100], [0.015, 300], [0.035, 0]]}"));
+  EXPECT_NEAR(rows.inflow.rate_integral(0.01, 0.02), 100 * 0.005 + 300 * 0.005, 1e-12);
+  EXPECT_NEAR(rows.inflow.rate_integral(0.0, 1.0), 100 * 0.015 + 300 * 0.02, 1e-12);
+  EXPECT_DOUBLE_EQ(rows.inflow.rate_at(0.02), 300.0);
+  EXPECT_DOUBLE_EQ(rows.inflow.rate_at(0.5), 0.0);
+}
+
+// Every robot that enters is a whole body's clearance from every body already in the tube, bodies larger
+// than their safety discs included, whatever the model.
+TEST(Arrivals, AnEnteringBodyNeverOverlapsOneInTheTube) {
+  for (const std::string model : {"single_integrator", "double_integrator", "unicycle"}) {
+    const Scene s = test::scene_from(fed_tube(
+        20, 1.6, "{rate: 30}\n  safety_radius: 0.4\n  avoidance_radius: 0.6\n  body_radius: 0.5\n  model: " + model,
+        "simulation: {duration: 12}\n"));
+    State st = initial_state(s);
+    long entries = 0;
+    for (long k = 0; k < s.total_steps(); ++k) {
+      step(s, st);
+      for (int i : st.inflow.entered) {
+        ++entries;
+        for (int j : st.active)
+          if (j != i) ASSERT_GE((st.centre.col(i) - st.centre.col(j)).norm(), 2 * 0.5) << model << ": " << i << " onto " << j;
+      }
+    }
+    EXPECT_GT(entries, 3) << model;
+    EXPECT_GT(st.inflow.queue.size(), 100u) << model << ": the entrance was the bottleneck";
+  }
+}
+
 TEST(Recycling, AnExitedRobotReentersWithItsIdAndCountsALap) {
   // Four robots in a 12 m tube, recycled for 40 s: each covers the tube in about 6 s at k1 = 2, so several laps.
   const Scene s = test::scene_from(test::straight_tube_yaml(

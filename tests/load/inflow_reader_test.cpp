@@ -28,6 +28,12 @@ TEST(InflowReader, SlotsSpanTheEntranceClearOfTheWallsAndAtTheirSpacing) {
   EXPECT_EQ(s.inflow.capacity, 31) << "1/s over the default 30 s, and one";
 }
 
+TEST(InflowReader, BodiesLargerThanTheirSafetyDiscsSetTheSlotsClearance) {
+  const Scene s = test::scene_from(fed("{rate: 1}\n  safety_radius: 0.4\n  avoidance_radius: 0.6\n  body_radius: 0.6"));
+  EXPECT_DOUBLE_EQ(s.inflow.clearance, 2 * 0.6 + 2 * 0.04) << "2 r_b + 2 margin, r_b the body";
+  EXPECT_DOUBLE_EQ(s.inflow.at, 0.6 + 0.04);
+}
+
 TEST(InflowReader, ASpawnLineGivenByXAndASpacing) {
   const Scene s = test::scene_from(fed("{rate: 2, at: {x: 3}, spacing: 2, until: 10}"));
   EXPECT_NEAR(s.inflow.at, 3.0, 1e-9);
@@ -53,6 +59,10 @@ TEST(InflowReader, RefusesWhatCannotWorkAtItsField) {
       {fed("{rate: 1}", 3.0, "simulation: {until: all_exited}\n"), "robots.inflow", "all_exited"},
       {fed("{rate: 1e6}"), "robots.inflow.rate", "at most"},
       {fed("{rate: 1, colour: red}"), "robots.inflow.colour", ""},
+      {fed("{rate: 1, at: 39.6}"), "robots.inflow.at", "no room before the exit"},
+      {fed("{rate: 1, at: 39.46}", 3.0, "  model: unicycle\n"), "robots.inflow.at", "expected at below 39.45 m"},
+      {fed("{rate: 1000}", 1.0, "  latency_steps: 5000\nsimulation: {duration: 200}\n"), "robots.latency_steps", "GB"},
+      {fed("{rate: 5}", 3.0, "arena: {from: [-1, -4], to: [41, 4], robotarium_checks: true}\n"), "arena", "places or reserves"},
   };
   for (const Case& c : cases) {
     const std::string why = test::scene_refusal(c.yaml);
@@ -78,7 +88,9 @@ TEST(OutputSections, AreReadAsPositionsOnTheCurveInIncreasingL) {
   EXPECT_DOUBLE_EQ(s.output.measure_from, 3.0);
   EXPECT_NE(test::scene_refusal(base + "output: {sections: [10, 5]}\n").find("output.sections[1]"), std::string::npos);
   EXPECT_NE(test::scene_refusal(base + "output: {sections: [41]}\n").find("not on the tube"), std::string::npos);
-  EXPECT_NE(test::scene_refusal(base + "output: {measure_from: 30}\n").find("output.measure_from"), std::string::npos);
+  EXPECT_EQ(test::scene_refusal(base + "output: {measure_from: 30}\n"), "")
+      << "a window past the run's end is empty (its figures null), not an error: a short --duration of a traffic scene";
+  EXPECT_NE(test::scene_refusal(base + "output: {measure_from: -1}\n").find("output.measure_from"), std::string::npos);
 }
 
 }  // namespace

@@ -451,3 +451,31 @@ def test_the_step_rates_are_measured_and_printed(capsys):
         print("\n" + text)
     assert len(rates) == 6 and all(r > 0 for r in rates.values())
     assert text.count("steps/s") == 6
+
+
+def test_arrivals_and_laps_keep_an_episode_going_count_every_exit_and_join_the_agents(tmp_path):
+    # 2 robots/s into a 10 m tube, recycled: nobody in the tube at first, then arrivals, then laps.
+    scene = tmp_path / "fed.yaml"
+    scene.write_text("tube:\n  curve:\n    - line: {from: [0, 0], to: [10, 0]}\n  radius: 3\n"
+                     "robots:\n  inflow: {rate: 2}\n  recycle: true\nsimulation: {duration: 30}\n")
+    env = learning.SwarmEnv(str(scene), action="residual")
+    env.reset(seed=1)
+    exits = 0
+    for k in range(1500):
+        _, _, terminated, truncated, info = env.step(np.zeros((env.n, 2)))
+        assert not terminated, f"step {k}: an empty tube waiting for arrivals is not the episode's end"
+        exits += info["exits"]
+        if truncated:
+            break
+    assert exits == env.sim.exited_count > 10, "every exit counted, laps included"
+    assert env.sim.laps.max() >= 2
+
+    par = learning.ParallelSwarmEnv(str(scene), action="residual")
+    observations, _ = par.reset(seed=1)
+    assert par.agents == [] and observations == {}
+    seen = set()
+    for _ in range(1000):  # 10 s: 20 arrivals, the first back for a second lap
+        observations, rewards, terminations, truncations, infos = par.step({})
+        seen.update(par.agents)
+        assert set(observations) <= set(par.possible_agents)
+    assert len(seen) >= 15, "arrivals become agents"

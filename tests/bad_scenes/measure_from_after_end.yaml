@@ -1,9 +1,0 @@
-tube:
-  curve:
-    - line: {from: [0, 0], to: [40, 0]}
-  radius: 3
-robots:
-  placement:
-    - positions: [[2, 0]]
-simulation: {duration: 20}
-output: {measure_from: 25}
