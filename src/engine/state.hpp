@@ -47,7 +47,7 @@ struct InflowState {  // robots.inflow, robots.recycle (inflow.hpp: the stages)
   struct Totals {
     long arrivals = 0;         // arrivals that joined the queue (or entered at once)
     long entered = 0;          // robots that entered the tube at C(at), recycled ones included
-    long deferred = 0;         // of those, entered later than they arrived: every slot was taken
+    long deferred = 0;         // arrivals that entered later than they arrived: every slot was taken
     long refused = 0;          // arrivals that never entered (when_blocked: refuse, or beyond the reserved ids)
     long recycled = 0;         // exits that went back to the entrance
     double wait_sum = 0.0;     // [s] over the robots that entered, time from arrival to entry
