@@ -3,8 +3,8 @@
 
 Usage: /usr/bin/python3 tools/traffic_plots.py SWEEP_DIR [--by FIELD]
 
-Reads SWEEP_DIR/runs.csv (each run's swept fields) and each run's runs/<id>/summary.json ("flow": the flux,
-density and speed of every output.sections entry and of the exit over the measurement window) and writes to
+Reads SWEEP_DIR/sweep.json (the swept parameters), SWEEP_DIR/runs.csv (each run's swept fields) and each
+run's runs/<id>/summary.json ("flow": the flux, density and speed of every output.sections entry and of the exit over the measurement window) and writes to
 SWEEP_DIR/traffic/:
 - flux_density_<k>.png: flux [robots/s] against density [robots/m] at section k, one line per value of FIELD
   (default: controller.k4, else the first swept field that is not the inflow rate), each point one rate, with
@@ -102,8 +102,13 @@ def main(argv):
     elif len(argv) != 2:
         fail("usage: traffic_plots.py SWEEP_DIR [--by FIELD]")
     runs = read_runs(sweep)
-    fields = [k for k in runs[0][0].keys() if k not in ("run", "point", "repetition", "seed", "status", "exit", "error")]
-    swept = [k for k in fields if "." in k and not k.startswith("summary.")][:8]
+    # The swept fields are the manifest's parameters: runs.csv's other dotted columns are summary fields.
+    manifest_path = os.path.join(sweep, "sweep.json")
+    try:
+        with open(manifest_path) as f:
+            swept = list(json.load(f)["parameters"])
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        fail(f"cannot read the swept parameters from {manifest_path}: {e}")
     if RATE not in runs[0][0]:
         fail(f"the sweep does not sweep {RATE}: expected a sweep of the inflow rate (scenes/sweeps/fundamental_diagram.yaml)")
     if by is None:

@@ -18,6 +18,7 @@ long crossings_between(double a, double b, double section, double period) {
 void count_crossings(const Scene& scene, State& state) {
   SectionCounts& c = state.section_counts;
   const std::vector<double>& sections = scene.output.sections;
+  if (sections.empty()) return;  // nothing to count: last_l is read only here
   const bool loop = scene.tube.closed();
   const double L = scene.tube.length(), period = loop ? L : INFINITY;
   const double window = scene.output.exit_rate_window;
