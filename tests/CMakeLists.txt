@@ -74,6 +74,10 @@ add_executable(slurm_test sweep/slurm_executor_test.cpp)
 # fixture below as a user would build it, and the test plugins of tests/plugins.
 add_executable(plugin_test engine/controllers/plugin_test.cpp)
 target_link_libraries(tubeswarm_tests PRIVATE tubeswarm_sweep)
+# What nearly every test file includes, parsed once per build folder instead of once per file: GoogleTest's
+# macros, Eigen and the JSON library are most of each file's compile time.
+target_precompile_headers(tubeswarm_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp> <filesystem>
+                          <string> <vector>)
 
 # box2d: for Box2dTimer, which steps a bare b2World.
 target_link_libraries(tubeswarm_tests PRIVATE tubeswarm_render box2d::box2d)

@@ -39,9 +39,18 @@ class NeighborGrid {
   // Distance from robot i to its nearest indexed neighbour (infinity when it is alone).
   double nearest_distance(int i) const;
 
- private:
-  int cell_x(double x) const;
+  // The cells as compressed rows, for loops that walk them directly: the robots of cell (x, y) are
+  // items()[cell_begin(x, y) .. cell_begin(x, y) + count), by index, and the cells of a row follow each other,
+  // so cells x0..x1 of row y are the one run items()[cell_begin(x0, y) .. cell_begin(x1 + 1, y)).
+  const std::vector<int>& items() const { return items_; }
+  int cell_begin(int x, int y) const { return cell_start_[static_cast<size_t>(y) * nx_ + x]; }
+  int columns() const { return nx_; }
+  int rows() const { return ny_; }
+  double cell_size() const { return cell_; }  // [m], at least build's `cell`
+  int cell_x(double x) const;  // the cell column of x, clamped to the grid
   int cell_y(double y) const;
+
+ private:
 
   const Eigen::Matrix2Xd* pos_ = nullptr;
   Vec2 origin_ = Vec2::Zero();

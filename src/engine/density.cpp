@@ -120,6 +120,129 @@ void kernel_density_pairs(const Eigen::Matrix2Xd& pos, const std::vector<int>& r
   });
 }
 
+// Two doubles at a time (SSE2, the baseline our binaries target) through GCC's vector extensions.
+typedef double Pair __attribute__((vector_size(16)));
+typedef long long PairBits __attribute__((vector_size(16)));
+typedef double UnalignedPair __attribute__((vector_size(16), aligned(8)));
+
+Pair load_pair(const double* p) { return *reinterpret_cast<const UnalignedPair*>(p); }
+void store_pair(double* p, Pair v) { *reinterpret_cast<UnalignedPair*>(p) = v; }
+
+// exp(x) for x <= 0, two at a time: x = k ln 2 + r with |r| <= ln 2 / 2 (Cody and Waite's two-part ln 2,
+// whose high part times k is exact), exp(r) by its Taylor polynomial of degree 10, whose remainder is at most
+// |r|^11 / 11! e^|r| = 3.1e-13 of exp(r), and 2^k put into the exponent's bits. Below -700 (kernels past any
+// cutoff of interest) x is clamped there.
+Pair exp_pair(Pair x) {
+  const Pair lowest = {-700.0, -700.0};
+  x = x < lowest ? lowest : x;
+  const Pair magic = {0x1.8p52, 0x1.8p52};  // adding it rounds to an integer held in the low bits of the sum
+  const Pair shifted = x * 1.4426950408889634 + magic;
+  const Pair k = shifted - magic;
+  const Pair r = (x - k * 0.6931471803691238) - k * 1.9082149292705877e-10;
+  Pair p = r * (1.0 / 3628800.0) + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  const PairBits two_to_k = ((reinterpret_cast<const PairBits&>(shifted) - reinterpret_cast<const PairBits&>(magic)) + 1023) << 52;
+  return p * reinterpret_cast<const Pair&>(two_to_k);
+}
+
+// rho_hat with a cutoff, two kernels at a time: the pairs of kernel_density_pairs, each once from the end
+// the grid's row order meets first. For the robot at position k of the grid's order, the later robots within
+// its reach are runs of that order: the rest of its own cell and the cells to its right in its row, then the
+// cells under its reach in each later row. Each kernel is within exp_pair's error of std::exp's; sums are
+// kept per chunk of the grid's order and added in chunk order, so the bits do not depend on the threads.
+void kernel_density_runs(const Eigen::Matrix2Xd& pos, double inv_2h2, const KernelNeighbours& neighbours,
+                         int threads, std::vector<double>& rho, Eigen::Matrix2Xd& grad,
+                         std::vector<double>& scratch) {
+  const NeighborGrid& grid = *neighbours.grid;
+  const std::vector<int>& order = grid.items();
+  const size_t n = order.size();
+  // scratch: x and y in the grid's order (and one far robot after them, padding a run of odd length), then
+  // per chunk the sums of rho, grad x and grad y in that order (one padding slot each).
+  const size_t m = n + 1;
+  if (scratch.size() < (2 + 3 * kDensityChunks) * m) scratch.resize((2 + 3 * kDensityChunks) * m);
+  double* xs = scratch.data();
+  double* ys = xs + m;
+  for (size_t k = 0; k < n; ++k) {
+    xs[k] = pos(0, order[k]);
+    ys[k] = pos(1, order[k]);
+  }
+  const double radius = neighbours.radius, r2 = radius * radius;
+  const size_t per_chunk = (n + kDensityChunks - 1) / kDensityChunks;
+  auto chunk = [&](size_t c) {
+    double* sum = xs + (2 + 3 * c) * m;
+    double* gx = sum + m;
+    double* gy = gx + m;
+    std::fill(sum, sum + 3 * m, 0.0);
+    const size_t end = std::min(n, (c + 1) * per_chunk);
+    for (size_t k = c * per_chunk; k < end; ++k) {
+      const double px = xs[k], py = ys[k];
+      const Pair pxv = {px, px}, pyv = {py, py}, r2v = {r2, r2};
+      Pair s = {0.0, 0.0}, sx = s, sy = s;
+      // Kernels of the robots in [b, e) of the order, added to robot k and to each of them.
+      auto run = [&](int b, int e) {
+        int j = b;
+        for (; j + 1 < e; j += 2) {
+          const Pair dx = pxv - load_pair(xs + j), dy = pyv - load_pair(ys + j);
+          const Pair d2 = dx * dx + dy * dy;
+          const PairBits within = d2 <= r2v;
+          const Pair w0 = exp_pair(-inv_2h2 * d2);
+          const PairBits wbits = reinterpret_cast<const PairBits&>(w0) & within;
+          const Pair w = reinterpret_cast<const Pair&>(wbits);
+          s += w;
+          sx -= w * dx;
+          sy -= w * dy;
+          store_pair(sum + j, load_pair(sum + j) + w);
+          store_pair(gx + j, load_pair(gx + j) + w * dx);
+          store_pair(gy + j, load_pair(gy + j) + w * dy);
+        }
+        if (j < e) {  // the last of an odd run, beside a lane that is masked out
+          const Pair dx = {px - xs[j], 0.0}, dy = {py - ys[j], 0.0};
+          const Pair d2 = dx * dx + dy * dy;
+          const Pair one_lane = {d2[0], r2 + 1.0};
+          const PairBits within = one_lane <= r2v;
+          const Pair w0 = exp_pair(-inv_2h2 * d2);
+          const PairBits wbits = reinterpret_cast<const PairBits&>(w0) & within;
+          const Pair w = reinterpret_cast<const Pair&>(wbits);
+          s += w;
+          sx -= w * dx;
+          sy -= w * dy;
+          sum[j] += w[0];
+          gx[j] += w[0] * dx[0];
+          gy[j] += w[0] * dy[0];
+        }
+      };
+      const int cx = grid.cell_x(px), cy = grid.cell_y(py);
+      const int x0 = grid.cell_x(px - radius), x1 = grid.cell_x(px + radius), y1 = grid.cell_y(py + radius);
+      run(static_cast<int>(k) + 1, grid.cell_begin(x1 + 1, cy));  // cell x1 + 1 of a row's last: the next row's first
+      for (int y = cy + 1; y <= y1; ++y) run(grid.cell_begin(x0, y), grid.cell_begin(x1 + 1, y));
+      sum[k] += s[0] + s[1];
+      gx[k] += sx[0] + sx[1];
+      gy[k] += sy[0] + sy[1];
+    }
+  };
+  parallel_for(threads, kDensityChunks, chunk, n);
+  parallel_for(threads, n, [&](size_t k) {
+    double s = 1.0, sx = 0.0, sy = 0.0;  // the robot's own kernel first, then the chunks in order
+    for (int c = 0; c < kDensityChunks; ++c) {
+      const double* part = xs + (2 + 3 * c) * m;
+      s += part[k];
+      sx += part[m + k];
+      sy += part[2 * m + k];
+    }
+    const int i = order[k];
+    rho[i] = s;
+    grad.col(i) = Vec2(sx, sy);
+  });
+}
+
 }  // namespace
 
 void kernel_density_at_robots(const Eigen::Matrix2Xd& pos, const std::vector<int>& robots, double h,
@@ -147,6 +270,8 @@ void kernel_density_at_robots(const Eigen::Matrix2Xd& pos, const std::vector<int
         grad.col(j) += w * d;
       }
     }
+  } else if (neighbours.grid && neighbours.vectorised) {
+    kernel_density_runs(pos, inv_2h2, neighbours, threads, rho, grad, scratch);
   } else if (neighbours.grid) {
     kernel_density_pairs(pos, robots, inv_2h2, neighbours, threads, rho, grad, scratch);
   } else {

@@ -59,6 +59,15 @@ const char* to_string(SafetyFilter filter) {
   return filter == SafetyFilter::BarrierCertificate ? "barrier_certificate" : "none";
 }
 
+const char* to_string(KdeMethod method) {
+  switch (method) {
+    case KdeMethod::Exact: return "exact";
+    case KdeMethod::Cutoff: return "cutoff";
+    case KdeMethod::Fast: return "fast";
+  }
+  return "?";
+}
+
 const char* to_string(U4Scaling scaling) {
   switch (scaling) {
     case U4Scaling::Capped: return "capped";

@@ -46,6 +46,14 @@ enum class U4Scaling {
   Steps,   // the reference's scan c = 1, 0.95, ..., 0, first c with |c u4| <= |u123|
 };
 
+// How rho_hat and its gradient at the robots are summed (model.md section 4; docs/performance.md gives the
+// bounds against the exact sum and the ensembles that compare them).
+enum class KdeMethod {
+  Exact,   // every pair's kernel, in double precision
+  Cutoff,  // the pairs within kde_cutoff bandwidths, in double precision
+  Fast,    // the same pairs two at a time, exp by a polynomial: each kernel within 4e-13 of exp's
+};
+
 // Which distance to the wall the tube keeping barrier V_t bounds (docs/safety.md).
 enum class TubeKeeping {
   Section,    // d_t along the cross-section C(l_i), the paper's u3
@@ -103,9 +111,10 @@ struct ControllerParams {
   // c_max of the capped scaling: |u4| <= c_max |u123|, so v_i keeps at least (1 - c_max) / (1 + c_max) of
   // its speed along u123, the barriers' direction (docs/safety.md).
   double u4_cap = 0.7;
-  // rho_hat sums the kernels of robots within kde_cutoff bandwidths (0: all robots, the exact sum). What is
-  // left out is at most exp(-kde_cutoff^2 / 2) of the kernel mass: 1.3e-14 at the default, below the
-  // rounding of the sums, so runs match the exact sum's (docs/performance.md).
+  // rho_hat sums the kernels of robots within kde_cutoff bandwidths (0: all robots, the exact sum, and then
+  // kde_method is Exact). What is left out is at most exp(-kde_cutoff^2 / 2) of the kernel mass: 1.3e-14
+  // at the default, below the rounding of the sums (docs/performance.md).
+  KdeMethod kde_method = KdeMethod::Cutoff;
   double kde_cutoff = 8.0;
   // decentralized (docs/decentralized.md): what each robot senses and hears.
   double sensing_radius = 0.0;   // [m] neighbours' positions within this (the loader resolves 0 to 4 h)
@@ -265,6 +274,7 @@ const char* to_string(ControllerType type);
 const char* to_string(WheelSaturation saturation);
 const char* to_string(TubeKeeping keeping);
 const char* to_string(U4Scaling scaling);
+const char* to_string(KdeMethod method);
 const char* to_string(SafetyFilter filter);
 const char* to_string(DensityLayer layer);
 const char* to_string(CameraMode mode);

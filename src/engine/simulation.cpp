@@ -78,7 +78,7 @@ State initial_state(const Scene& scene, std::unique_ptr<api::Controller> control
   s.scratch_nearest.assign(n, 0.0);
   s.scratch_wall.assign(n, 0.0);
   std::fill(s.scratch_wall.begin() + placed, s.scratch_wall.end(), NAN);  // an id not yet entered has no wall
-  s.scratch_density.reserve(12 * static_cast<size_t>(n));  // kDensityChunks x (rho, grad) per robot
+  s.scratch_density.reserve(14 * static_cast<size_t>(n));  // kDensityChunks x (rho, grad) per robot, and x, y
   std::vector<TubeLocation> scratch;
   const std::vector<TubeLocation>& located = located_swarm(scene, scratch);
   for (int i = 0; i < placed; ++i) {
@@ -155,6 +155,7 @@ void estimate_density(const Scene& scene, State& state) {
     neighbours.radius = c.kde_cutoff * c.h;
     state.density_grid.build(state.pos, state.active, 0.5 * neighbours.radius);
     neighbours.grid = &state.density_grid;
+    neighbours.vectorised = c.kde_method == KdeMethod::Fast;
   }
   kernel_density_at_robots(state.pos, state.active, c.h, neighbours, state.threads, state.rho_hat,
                            state.grad_rho_hat, state.scratch_density);

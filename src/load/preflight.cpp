@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "engine/controllers/plugin.hpp"
+#include "engine/density.hpp"
 #include "engine/robot_model.hpp"
 #include "engine/swarm.hpp"
 
@@ -109,6 +110,19 @@ std::string describe(const Preflight& p, const Scene& scene) {
         << " a step: d_ij > 2 r_s and the Euclidean wall distance > r_s kept whatever the controller commands)";
   else
     out << "; no safety filter: only the controller's own barriers keep the clearances";
+  out << "\n  density: rho_hat ";
+  switch (scene.controller.kde_method) {
+    case KdeMethod::Exact: out << "summed over every pair (kde_method exact)"; break;
+    case KdeMethod::Cutoff:
+      out << "over the pairs within " << scene.controller.kde_cutoff << " h (kde_method cutoff; at most exp(-c^2/2) = "
+          << std::exp(-0.5 * scene.controller.kde_cutoff * scene.controller.kde_cutoff) << " of the kernel mass left out)";
+      break;
+    case KdeMethod::Fast:
+      out << "over the pairs within " << scene.controller.kde_cutoff << " h, two at a time (kde_method fast; each kernel "
+          << "within " << kFastKernelError << " of exp's, at most exp(-c^2/2) = "
+          << std::exp(-0.5 * scene.controller.kde_cutoff * scene.controller.kde_cutoff) << " of the mass left out)";
+      break;
+  }
   out << "\n  clearance at d_t = r_s: worst Euclidean / d_t = " << p.clearance_ratio << " at l = " << p.clearance_l
       << " m (x = " << p.clearance_at.x() << ", y = " << p.clearance_at.y() << ", " << (p.clearance_upper ? "upper" : "lower")
       << " side)\n";

@@ -256,6 +256,21 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
       v->fail("expected exact, or a cutoff of at least 2 bandwidths (what is left out then weighs at most "
               "exp(-c^2/2) of the kernel mass), got " + v->shown());
   }
+  if (auto v = m.get("kde_method")) {
+    const std::string method = v->choice({"exact", "cutoff", "fast"});
+    const bool exact_cutoff = c.kde_cutoff == 0.0;
+    if (method == "exact") {  // every pair: a cutoff is not read, so a sweep can switch methods on one scene
+      c.kde_method = KdeMethod::Exact;
+      c.kde_cutoff = 0.0;
+    } else if (exact_cutoff) {
+      v->fail(method + " sums the pairs within kde_cutoff bandwidths, but kde_cutoff is exact; give kde_cutoff a "
+              "number (8 by default) or kde_method: exact");
+    } else {
+      c.kde_method = method == "fast" ? KdeMethod::Fast : KdeMethod::Cutoff;
+    }
+  } else if (c.kde_cutoff == 0.0) {
+    c.kde_method = KdeMethod::Exact;
+  }
   // u4_scaling and u4_cap are read by the flow-adaptive law only (controller.cpp), not by the baseline or a
   // plugin. They are not refused there, since compare and sweeps switch controller.type on one scene;
   // summary.json and validate leave them out or say so.

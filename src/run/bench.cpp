@@ -165,6 +165,7 @@ std::string to_json(const Scene& scene, const std::vector<BenchResult>& runs) {
   nlohmann::ordered_json j;
   j["scene"] = scene.name;
   j["controller"] = to_string(scene.controller.type);
+  j["kde_method"] = to_string(scene.controller.kde_method);
   j["kde_cutoff"] = scene.controller.kde_cutoff;
   j["robots"] = r.robots;
   j["steps"] = r.steps;

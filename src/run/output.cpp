@@ -237,6 +237,9 @@ std::string summary_json(const Scene& scene, const State& state, double wall_sec
   j["source"] = scene.source;
   j["controller"] = to_string(scene.controller.type);
   j["tube_keeping"] = to_string(scene.controller.tube_keeping);
+  // How rho_hat was summed: the runs of two methods differ within their bounds (docs/performance.md).
+  j["kde"] = {{"method", to_string(scene.controller.kde_method)}, {"cutoff", nullptr}};
+  if (scene.controller.kde_method != KdeMethod::Exact) j["kde"]["cutoff"] = scene.controller.kde_cutoff;  // [h]
   if (scene.controller.type == ControllerType::Plugin)
     j["plugin"] = {{"path", scene.controller.plugin_path},
                    {"name", scene.controller.plugin ? std::string(scene.controller.plugin->entry().name) : ""}};

@@ -129,6 +129,93 @@ TEST(KernelDensity, CutoffStaysWithinItsTruncationBound) {
   }
 }
 
+// kde_method fast: the cutoff's pairs, two at a time, each kernel within kFastKernelError of std::exp's.
+// rho_hat is then within that fraction (and the sums' rounding) of the cutoff's double sum, and each
+// gradient component within it of sum_j K_j |x_i - x_j| (the norm's factors aside).
+TEST(KernelDensity, FastStaysWithinItsKernelBoundOfTheCutoffSum) {
+  const double h = 1.0;
+  for (int n : {301, 2101}) {  // below and above the parallel threshold; odd, so runs end unpaired
+    // Random swarms: uniform in a square of side 1.3 sqrt(n) (wide_10k's spacing), and a dense clump.
+    for (double side : {1.3 * std::sqrt(n), 6.0}) {
+      Eigen::Matrix2Xd pos(2, n);
+      std::uint64_t state = 0x9e3779b97f4a7c15ull * n + static_cast<std::uint64_t>(side);
+      auto uniform = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<double>(state >> 11) * 0x1.0p-53;
+      };
+      for (int i = 0; i < n; ++i) pos.col(i) = Vec2(200.0 + side * uniform(), -50.0 + side * uniform());
+      const std::vector<int> robots = first_robots(n);
+      for (double c : {2.0, 5.0, 8.0, 20.0}) {
+        NeighborGrid grid;
+        grid.build(pos, robots, 0.5 * c * h);
+        KernelNeighbours cutoff{&grid, c * h}, fast = cutoff;
+        fast.vectorised = true;
+        std::vector<double> rho_d(n), rho_f(n), scratch;
+        Eigen::Matrix2Xd g_d(2, n), g_f(2, n);
+        kernel_density_at_robots(pos, robots, h, cutoff, 1, rho_d, g_d, scratch);
+        kernel_density_at_robots(pos, robots, h, fast, 1, rho_f, g_f, scratch);
+        const double norm = 1.0 / (2.0 * M_PI * n * h * h);
+        const double bound = kFastKernelError + 4.0 * n * 0x1.0p-53;  // and the sums' rounding over <= n terms
+        bool moved = false;
+        for (int i = 0; i < n; ++i) {
+          Vec2 scale = Vec2::Zero();
+          grid.for_each_near_squared(pos.col(i), c * h, i, [&](int j, double d2) {
+            scale += std::exp(-d2 / (2 * h * h)) * (pos.col(i) - pos.col(j)).cwiseAbs();
+          });
+          scale *= norm / (h * h);
+          EXPECT_LE(std::abs(rho_f[i] - rho_d[i]), bound * rho_d[i]) << "n " << n << " c " << c << " robot " << i;
+          EXPECT_LE(std::abs(g_f(0, i) - g_d(0, i)), bound * scale.x() + 1e-300);
+          EXPECT_LE(std::abs(g_f(1, i) - g_d(1, i)), bound * scale.y() + 1e-300);
+          moved = moved || rho_f[i] != rho_d[i];
+        }
+        EXPECT_TRUE(moved) << "the polynomial should move some sum's last bits: is the fast path taken?";
+        // Bits do not depend on the threads.
+        std::vector<double> rho_2(n);
+        Eigen::Matrix2Xd g_2(2, n);
+        kernel_density_at_robots(pos, robots, h, fast, 2, rho_2, g_2, scratch);
+        EXPECT_EQ(rho_f, rho_2);
+        EXPECT_TRUE((g_f.array() == g_2.array()).all());
+      }
+    }
+  }
+}
+
+// The kernel bound itself, measured: two robots at every distance from 0 to 37 bandwidths (the exponent from
+// 0 to -700) give the kernel pair sum 1 + K; its relative error against std::exp stays within the bound.
+TEST(KernelDensity, FastKernelsAreWithinTheirBoundOfExpAtEveryDistance) {
+  const double h = 1.0;
+  double worst = 0.0;
+  for (int k = 0; k <= 20000; ++k) {
+    const double d = 37.4 * k / 20000.0;
+    Eigen::Matrix2Xd pos(2, 2);
+    pos << 0.0, d, 0.0, 0.0;
+    NeighborGrid grid;
+    grid.build(pos, {0, 1}, 20.0);
+    KernelNeighbours fast{&grid, 40.0 * h};
+    fast.vectorised = true;
+    std::vector<double> rho(2), scratch;
+    Eigen::Matrix2Xd g(2, 2);
+    kernel_density_at_robots(pos, {0, 1}, h, fast, 1, rho, g, scratch);
+    const double kernel = rho[0] * (2.0 * M_PI * 2.0 * h * h) - 1.0;  // rho_hat = (1 + K) / (2 pi N h^2)
+    const double exact = std::exp(-d * d / 2.0);
+    // rho's own rounding, relative to 1 + K, bounds what can be seen of a kernel below 1.
+    const double seen = std::abs(kernel - exact) - 8.0 * 0x1.0p-53 * (1.0 + exact);
+    if (exact > 0.0) worst = std::max(worst, seen / exact);
+    // The gradient carries the kernel alone: -K d / h^2 / (2 pi N h^2) at robot 0, towards robot 1.
+    const double g_kernel = g(0, 0) * (2.0 * M_PI * 2.0 * h * h) * h * h;
+    if (d > 0.0) EXPECT_LE(std::abs(g_kernel / d - exact), (kFastKernelError + 8.0 * 0x1.0p-53) * exact + 1e-300) << d;
+  }
+  EXPECT_LE(worst, kFastKernelError);
+}
+
+TEST(KernelDensity, FastKernelErrorIsThePolynomialsRemainderAndItsRounding) {
+  const double r = std::log(2.0) / 2.0;  // |r| <= ln 2 / 2 after the reduction
+  double remainder = std::pow(r, 11) * std::exp(r);
+  for (int k = 2; k <= 11; ++k) remainder /= k;
+  EXPECT_LT(remainder, 3.2e-13);
+  EXPECT_LT(remainder + 64 * 0x1.0p-53, kFastKernelError);
+}
+
 Tube narrowing_bend(double upper_scale = 1.0) {
   return Tube(Curve({CurvePiece::arc({0, 0}, 12.0, -M_PI / 2, M_PI / 2)}, false),
               WidthProfile::piecewise({2.0, 16.0}, {3.0 * upper_scale, 1.2 * upper_scale}),

@@ -32,6 +32,25 @@ TEST(SceneLoader, ThePaperScenarioLoadsAsModelMdSectionSixDescribesIt) {
   EXPECT_NEAR(s.initial_positions[24].y(), gy - 2.025 + 4 * 1.35, 1e-9);
 }
 
+TEST(SceneLoader, TheDensityMethodAndItsCutoff) {
+  const std::string paper = test::source_path("scenes/paper_narrow.yaml");
+  const std::string neck = test::source_path("scenes/cosine_neck.yaml");
+  EXPECT_EQ(load_scene(paper).controller.kde_method, KdeMethod::Exact);  // kde_cutoff: exact, the paper's sum
+  EXPECT_EQ(load_scene(paper).controller.kde_cutoff, 0.0);
+  EXPECT_EQ(load_scene(neck).controller.kde_cutoff, 8.0);
+  EXPECT_EQ(load_scene(neck, {"controller.kde_method=cutoff"}).controller.kde_method, KdeMethod::Cutoff);
+  const Scene fast = load_scene(paper, {"controller.kde_cutoff=6", "controller.kde_method=fast"});
+  EXPECT_EQ(fast.controller.kde_method, KdeMethod::Fast);
+  EXPECT_EQ(fast.controller.kde_cutoff, 6.0);
+  // exact reads no cutoff, so that a sweep may switch methods on a scene that gives one
+  const Scene exact = load_scene(neck, {"controller.kde_cutoff=5", "controller.kde_method=exact"});
+  EXPECT_EQ(exact.controller.kde_method, KdeMethod::Exact);
+  EXPECT_EQ(exact.controller.kde_cutoff, 0.0);
+  EXPECT_EQ(load_scene(neck, {"controller.kde_cutoff=exact"}).controller.kde_method, KdeMethod::Exact);
+  EXPECT_THROW(load_scene(paper, {"controller.kde_method=fast"}), SceneError);  // a cutoff it cannot have
+  EXPECT_THROW(load_scene(neck, {"controller.kde_method=grid"}), SceneError);
+}
+
 TEST(SceneLoader, SafeDefaultsAndSafetyFieldsScaleWithTheRobots) {
   const Scene d = test::scene_from(test::straight_tube_yaml(20, 2, "    - positions: [[2, 0]]\n"));
   EXPECT_EQ(d.controller.tube_keeping, TubeKeeping::Section);  // the paper's u3 ...
