@@ -66,6 +66,14 @@ struct SweepOptions {
 // the exit status (0 every run done, kBatchFailed if any failed or did not finish, 128 + signal if stopped).
 int run_sweep(SweepOptions options);
 
+// Parses a command line (argv[0] the program) and runs its command as `main` does, each error turned into its
+// exit status: what a sweep's worker calls for each of its runs, one after another in one process.
+int run_command_line(int argc, const char* const* argv);
+
+// A sweep's worker (the hidden `tubeswarm sweep-worker DIR`): the runs listed on stdin (job.hpp), one after
+// another in this process, each with its log and status file, a line on `report_fd` as each begins and ends.
+int run_sweep_worker(const std::string& dir, int threads, int report_fd);
+
 // One array task of a sweep submitted to Slurm (the hidden `tubeswarm sweep-task DIR SUBMISSION TASK`).
 int run_sweep_task(const std::string& dir, int submission, int task);
 

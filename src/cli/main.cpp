@@ -86,9 +86,9 @@ std::string parse_error_text(const CLI::App& app, const CLI::ParseError& e) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  install_stop_handlers();
-  if (::isatty(STDERR_FILENO)) show_load_progress();
+namespace tubeswarm::cli {
+
+int run_command_line(int argc, const char* const* argv) {
   CLI::App app{
       "tubeswarm: robot swarms through virtual tubes under the flow-adaptive distribution controller\n"
       "(Zhang et al. 2025), on Box2D disc robots whose contacts check the controller's safety.",
@@ -144,4 +144,12 @@ int main(int argc, char** argv) {
     return kBadInput;
   }
   return 0;
+}
+
+}  // namespace tubeswarm::cli
+
+int main(int argc, char** argv) {
+  install_stop_handlers();
+  if (::isatty(STDERR_FILENO)) show_load_progress();
+  return run_command_line(argc, argv);
 }

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +18,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -336,6 +338,7 @@ std::vector<Job> render_runs(const SweepSpec& spec, const SweepPlan& plan, const
   if (!o.quiet) std::fprintf(stderr, "rendering %zu runs (--render %s)\n", pending.size(), o.render.c_str());
   SweepProgress render_progress(renders.size(), renders.size() - pending.size(), o.quiet);
   ExecutorOptions render_options = e;
+  render_options.runs_per_worker = 0;  // a render takes minutes and loads the renderer: a process each
   if (o.runs_per_task == 0) render_options.runs_per_task = 1;  // a render takes minutes: one a task
   const ExecutionReport r = o.executor == "slurm" ? run_slurm(pending, render_options, render_progress)
                                                   : run_local(pending, render_options, render_progress);
@@ -397,6 +400,7 @@ int run_sweep(SweepOptions o) {
   e.squeue_patience_seconds = static_cast<double>(o.slurm_patience);
   e.dry_run = o.dry_run;
   e.owns_job_folders = true;  // the sweep's lock holds runs/ and renders/
+  e.runs_per_worker = kRunsPerWorker;  // a process's start spread over many runs
 
   if (o.dry_run) return dry_run(spec, plan, jobs, o, e);
 
@@ -465,6 +469,51 @@ int run_sweep(SweepOptions o) {
   return failed + open > 0 || report.failed > 0 ? kBatchFailed : 0;
 }
 
+namespace {
+
+// Writes all of `line` on `fd` (the executor's pipe): a line cut short would be read as another.
+void report_line(int fd, const std::string& line) {
+  for (size_t written = 0; written < line.size();) {
+    const ssize_t n = ::write(fd, line.data() + written, line.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;  // the executor is gone: the status files still tell
+    written += static_cast<size_t>(n);
+  }
+}
+
+}  // namespace
+
+int run_sweep_worker(const std::string& dir, int threads, int report_fd) {
+  const nlohmann::json list = nlohmann::json::parse(std::string(std::istreambuf_iterator<char>(std::cin), {}));
+  for (const nlohmann::json& j : list) {
+    if (stop_signal != 0) break;  // the runs not begun stay not run, as in a pool that stops
+    const Job job = job_from(j);
+    report_line(report_fd, "begin " + job.id + "\n");
+    std::fflush(stdout);
+    std::cout.flush();
+    // Its output in its own log, as a process of its own would have it.
+    const std::string log = log_path(dir, job.id);
+    const int fd = create_new_file(log);
+    if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::close(fd);
+    std::vector<std::string> args = {self_path()};
+    args.insert(args.end(), job.args.begin(), job.args.end());
+    args.insert(args.end(), {"--threads", std::to_string(threads)});
+    std::vector<const char*> argv;
+    for (const std::string& a : args) argv.push_back(a.c_str());
+    const Clock::time_point start = Clock::now();
+    const int code = run_command_line(static_cast<int>(argv.size()), argv.data());
+    std::fflush(stdout);
+    std::cout.flush();
+    std::cerr.flush();
+    const JobStatus s = finish_job(dir, job, W_EXITCODE(code & 0xff, 0), seconds_since(start));
+    report_line(report_fd, "end " + status_line(s) + "\n");
+  }
+  return stop_signal != 0 ? 128 + stop_signal : 0;
+}
+
 int run_sweep_task(const std::string& dir, int submission, int task) {
   return run_slurm_task(self_path(), dir, submission, task);
 }
@@ -495,6 +544,21 @@ const bool registered_sweep = register_command({6, true, [](CLI::App& app) {
   cmd->add_flag("--dry-run", s->dry_run, "Print the manifest (and, for slurm, the sbatch script); run nothing");
   cmd->add_flag("--quiet,-q", s->quiet, "Print only errors");
   return std::pair{cmd, CommandAction([s] { return run_sweep(*s); })};
+}});
+
+struct WorkerFlags {
+  std::string dir;
+  int threads = 1, report_fd = kWorkerReportFd;
+};
+
+const bool registered_worker = register_command({8, false, [](CLI::App& app) {
+  auto f = std::make_shared<WorkerFlags>();
+  CLI::App* cmd = app.add_subcommand("sweep-worker", "Several runs of a sweep in one process (its executor starts it)");
+  cmd->group("");
+  cmd->add_option("dir", f->dir)->required();
+  cmd->add_option("--threads", f->threads)->check(whole_number_in(1, 1024));
+  cmd->add_option("--report-fd", f->report_fd)->check(whole_number_in(3, 1 << 20));
+  return std::pair{cmd, CommandAction([f] { return run_sweep_worker(f->dir, f->threads, f->report_fd); })};
 }});
 
 struct TaskFlags {

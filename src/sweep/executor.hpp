@@ -25,6 +25,9 @@ struct ExecutorOptions {
   bool job_progress = false;    // local: each job also gets --progress-fd and reports "t duration" lines (renders)
   bool owns_job_folders = false;  // local: the caller's lock covers the jobs' folders (a sweep's does), so a
                                   // tubeswarm still writing one was left by an earlier, killed call and is stopped
+  long runs_per_worker = 0;     // local: up to this many run jobs in one worker process (sweep-worker); 0 or 1:
+                                // a process per job (renders, a batch's scenes)
+  int threads = 0;              // local: each job's --threads; 0: the cores shared among the pool
   std::vector<std::string> thread_variables;  // local: set to each job's share of the cores unless already set
                                               // (LP_NUM_THREADS, for llvmpipe's rasteriser threads)
   long runs_per_task = 0;       // slurm: jobs per array task; 0: about kTaskSeconds' worth
@@ -36,6 +39,10 @@ struct ExecutorOptions {
 };
 
 inline constexpr double kTaskSeconds = 60.0;  // [s] how long a Slurm array task should last
+// A sweep's runs per worker process, at most: enough to spread a process's start over many runs, and few enough
+// that a pool's last workers end together (a worker takes at most 1/kWorkersPerSlot of what is left per slot).
+inline constexpr long kRunsPerWorker = 25;
+inline constexpr long kWorkersPerSlot = 4;
 
 // What an executor tells as it goes (the sweep's progress bar and lines).
 class JobProgress {

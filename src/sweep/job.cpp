@@ -40,6 +40,33 @@ std::string job_folder(const std::string& dir, const char* name, const char* wha
 
 }  // namespace
 
+nlohmann::json job_json(const Job& j) {
+  return {{"id", j.id}, {"args", j.args}, {"out_dir", j.out_dir}, {"inputs", j.inputs}};
+}
+
+Job job_from(const nlohmann::json& j) {
+  return {j.at("id").get<std::string>(), j.at("args").get<std::vector<std::string>>(),
+          j.at("out_dir").get<std::string>(), j.at("inputs").get<std::string>()};
+}
+
+std::string status_line(const JobStatus& s) {
+  const nlohmann::json j = {{"exit", s.exit}, {"wall_seconds", s.wall_seconds}, {"inputs", s.inputs},
+                            {"host", s.host}, {"error", s.error}, {"unrecorded", s.unrecorded}};
+  return j.dump();  // one line: a newline in the error is escaped
+}
+
+JobStatus status_from(const std::string& line) {
+  const nlohmann::json j = nlohmann::json::parse(line);
+  JobStatus s;
+  s.exit = j.at("exit").get<int>();
+  s.wall_seconds = j.at("wall_seconds").get<double>();
+  s.inputs = j.at("inputs").get<std::string>();
+  s.host = j.at("host").get<std::string>();
+  s.error = j.at("error").get<std::string>();
+  s.unrecorded = j.at("unrecorded").get<std::string>();
+  return s;
+}
+
 void check_job_folders(const std::string& dir) {
   check_folder_target(dir + "/status", "the status folder");
   check_folder_target(dir + "/logs", "the log folder");
@@ -104,6 +131,45 @@ pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, 
   }
 }
 
+pid_t spawn_worker(const std::string& exe, const std::vector<Job>& jobs, const std::string& dir, int threads,
+                   int report, ChildSetup setup) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Job& j : jobs) list.push_back(job_json(j));
+  const std::string text = list.dump() + "\n";
+  job_folder(dir, "logs", "the log folder");
+  const std::string log = log_path(dir, jobs.front().id);
+  const int fd = create_new_file(log);  // what the worker says before its first job begins (it then starts again)
+  if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
+  int in[2] = {-1, -1};
+  if (::pipe2(in, O_CLOEXEC) != 0) {
+    ::close(fd);
+    throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
+  }
+  setup.in = in[0];
+  setup.out = setup.err = fd;
+  setup.extra.push_back({report, kWorkerReportFd});
+  const std::vector<std::string> args = {exe, "sweep-worker", dir, "--threads", std::to_string(threads),
+                                         "--report-fd", std::to_string(kWorkerReportFd)};
+  pid_t pid = -1;
+  try {
+    pid = start_child(args, setup);  // SIGTERM if the sweep dies: its run stops, marked incomplete
+  } catch (...) {
+    for (int d : {fd, in[0], in[1]}) ::close(d);
+    throw;
+  }
+  ::close(fd);
+  ::close(in[0]);
+  // The worker reads its list before anything else; if it died first, the write fails and so does its first job.
+  for (size_t written = 0; written < text.size();) {
+    const ssize_t n = ::write(in[1], text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    written += static_cast<size_t>(n);
+  }
+  ::close(in[1]);
+  return pid;
+}
+
 JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, double wall_seconds) {
   JobStatus s;
   s.exit = exit_code(wait_status);
@@ -126,14 +192,6 @@ JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, do
     s.unrecorded = e.what();
   }
   return s;
-}
-
-JobStatus run_job(const std::string& exe, const Job& job, const std::string& dir, int threads) {
-  clear_status(dir, job.id);
-  const Clock::time_point start = Clock::now();
-  const pid_t pid = spawn_job(exe, job, dir, threads);
-  const int status = *wait_child(pid, {.pass_on_stop = true});  // the run stops as it would alone
-  return finish_job(dir, job, status, seconds_since(start));
 }
 
 }  // namespace tubeswarm

@@ -9,6 +9,8 @@
 
 #include <sys/types.h>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "base/process.hpp"
 
 namespace tubeswarm {
@@ -28,6 +30,13 @@ struct JobStatus {
   std::string error;         // the last line it wrote on stderr, if it failed
   std::string unrecorded;    // why DIR/status/ID.json could not be written (a full disk), if it could not
 };
+
+// A job as JSON and back: a Slurm submission's task list, a worker's runs on its stdin.
+nlohmann::json job_json(const Job& job);
+Job job_from(const nlohmann::json& j);
+// A status as one line of JSON and back: how a worker tells its executor that a run ended.
+std::string status_line(const JobStatus& status);
+JobStatus status_from(const std::string& line);
 
 // DIR/status/ID.json and DIR/logs/ID.log.
 std::string status_path(const std::string& dir, const std::string& id);
@@ -56,8 +65,12 @@ pid_t spawn_job(const std::string& exe, const Job& job, const std::string& dir, 
 // (a full disk) is returned with `unrecorded` saying why, never thrown: the other jobs go on.
 JobStatus finish_job(const std::string& dir, const Job& job, int wait_status, double wall_seconds);
 
-// Runs the job to its end in this process's foreground (a Slurm task's runs, one after another); a stop
-// signal is passed on to it.
-JobStatus run_job(const std::string& exe, const Job& job, const std::string& dir, int threads);
+// Starts a worker (`exe sweep-worker DIR`) that runs `jobs` in one process, one after another: the jobs as
+// JSON on its stdin, its own output in the first job's log (each job's goes to its own log as it begins),
+// "begin ID" and "end STATUS-LINE" lines on `report` (a pipe's write end, its descriptor kWorkerReportFd
+// in the worker). Throws std::runtime_error if it cannot be started.
+inline constexpr int kWorkerReportFd = 3;
+pid_t spawn_worker(const std::string& exe, const std::vector<Job>& jobs, const std::string& dir, int threads,
+                   int report, ChildSetup setup = {});
 
 }  // namespace tubeswarm

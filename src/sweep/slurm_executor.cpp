@@ -47,15 +47,6 @@ std::string trimmed(std::string s) {
   return s;
 }
 
-nlohmann::json job_json(const Job& j) {
-  return {{"id", j.id}, {"args", j.args}, {"out_dir", j.out_dir}, {"inputs", j.inputs}};
-}
-
-Job job_from(const nlohmann::json& j) {
-  return {j.at("id").get<std::string>(), j.at("args").get<std::vector<std::string>>(),
-          j.at("out_dir").get<std::string>(), j.at("inputs").get<std::string>()};
-}
-
 std::string submission_file(const std::string& dir, int n) { return dir + "/slurm/submission-" + std::to_string(n) + ".json"; }
 
 // The next free submission number in DIR/slurm.
@@ -397,6 +388,22 @@ ExecutionReport run_slurm(const std::vector<Job>& all, const ExecutorOptions& o,
   return report;
 }
 
+namespace {
+
+// A line per ended run in the task's output (slurm/task-JOB_TASK.out).
+class TaskLines : public JobProgress {
+ public:
+  void ended(const Job& job, const JobStatus& s, bool) override {
+    std::printf("%s: exit %d in %.2f s%s%s\n", job.id.c_str(), s.exit, s.wall_seconds, s.error.empty() ? "" : ": ",
+                s.error.c_str());
+    if (!s.unrecorded.empty())  // the sweep then sees it as not run, and says which task's output tells why
+      std::printf("%s: its status could not be written: %s\n", job.id.c_str(), s.unrecorded.c_str());
+    std::fflush(stdout);
+  }
+};
+
+}  // namespace
+
 int run_slurm_task(const std::string& exe, const std::string& dir, int submission, int task) {
   // The folder must be writable from this node: say so plainly if it is not.
   try {
@@ -426,20 +433,21 @@ int run_slurm_task(const std::string& exe, const std::string& dir, int submissio
   }
   int threads = 1;
   if (const char* cpus = std::getenv("SLURM_CPUS_PER_TASK")) threads = std::max(1, std::atoi(cpus));
-  int worst = 0;
-  for (const nlohmann::json& j : tasks[static_cast<size_t>(task)]) {
-    if (stop_signal != 0) break;
-    const Job job = job_from(j);
-    const JobStatus s = run_job(exe, job, dir, threads);
-    std::printf("%s: exit %d in %.2f s%s%s\n", job.id.c_str(), s.exit, s.wall_seconds, s.error.empty() ? "" : ": ",
-                s.error.c_str());
-    if (!s.unrecorded.empty())  // the sweep then sees it as not run, and says which task's output tells why
-      std::printf("%s: its status could not be written: %s\n", job.id.c_str(), s.unrecorded.c_str());
-    std::fflush(stdout);
-    worst = std::max(worst, s.unrecorded.empty() ? s.exit : 1);
-  }
-  if (stop_signal != 0) return 128 + stop_signal;
-  return worst == 0 ? 0 : 1;
+  std::vector<Job> jobs;
+  for (const nlohmann::json& j : tasks[static_cast<size_t>(task)]) jobs.push_back(job_from(j));
+  // The task's runs through a pool of one: a sweep's runs in workers of several runs each (a run that
+  // crashes one loses none of the others), a batch's renders a process each.
+  ExecutorOptions o;
+  o.exe = exe;
+  o.dir = dir;
+  o.jobs = 1;
+  o.threads = threads;
+  const bool runs = std::all_of(jobs.begin(), jobs.end(), [](const Job& j) { return !j.args.empty() && j.args[0] == "run"; });
+  o.runs_per_worker = runs ? kRunsPerWorker : 0;
+  TaskLines lines;
+  const ExecutionReport r = run_local(jobs, o, lines);
+  if (r.stopped) return 128 + stop_signal;
+  return r.failed == 0 && r.unrecorded.empty() ? 0 : 1;
 }
 
 }  // namespace tubeswarm

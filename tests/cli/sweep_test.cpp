@@ -278,6 +278,72 @@ TEST(SweepCommand, AFailedRunIsShownRetriedAndLosesNoOther) {
   fs::remove_all(dir);
 }
 
+// The pids that wrote the sweep's run folders (each folder's marker keeps its writer's): one per worker.
+std::set<std::string> run_writers(const fs::path& out) {
+  std::set<std::string> pids;
+  for (const auto& e : fs::directory_iterator(out / "runs")) pids.insert(read_file(e.path() / ".tubeswarm"));
+  return pids;
+}
+
+// Several runs in one worker process write, byte for byte, what each run writes alone (`tubeswarm run` with
+// its overrides), but for summary.json's wall time: nothing of one run leaks into the next.
+TEST(SweepCommand, ARunInAWorkerOfSeveralWritesWhatTheRunAloneWrites) {
+  const auto dir = test::temp_dir("sweep_worker");
+  ASSERT_EQ(run_tubeswarm(sweep(test::small_spec(dir, 1.0), dir / "out", "--jobs 1 -q")).status, 0);
+  EXPECT_EQ(run_writers(dir / "out").size(), 1u);  // the 12 runs in one worker
+  const nlohmann::json m = nlohmann::json::parse(read_file(dir / "out/sweep.json"));
+  ASSERT_EQ(m["runs"].size(), 12u);
+  for (const auto& run : m["runs"]) {
+    const std::string id = run["id"];
+    std::vector<std::string> args = {"run", test::source_path("scenes/paper_narrow.yaml"), "--out",
+                                     (dir / "alone" / id).string(), "--quiet"};
+    for (const auto& o : run["overrides"]) args.insert(args.end(), {"--set", o.get<std::string>()});
+    ASSERT_EQ(test::run_tubeswarm_args(args, {"", (dir / "alone.log").string(), {}}).status, 0) << read_file(dir / "alone.log");
+    for (const char* file : {"metrics.csv", "contacts.csv", "violations.csv", "stalls.csv"})
+      EXPECT_EQ(read_file(dir / "out/runs" / id / file), read_file(dir / "alone" / id / file)) << id << " " << file;
+    nlohmann::json batched = nlohmann::json::parse(read_file(dir / "out/runs" / id / "summary.json"));
+    nlohmann::json alone = nlohmann::json::parse(read_file(dir / "alone" / id / "summary.json"));
+    batched.erase("wall_seconds");
+    alone.erase("wall_seconds");
+    EXPECT_EQ(batched, alone) << id;
+  }
+  fs::remove_all(dir);
+}
+
+// A worker that dies in a run (kill -9, as a crash or an abort would end it): that run fails, with how it
+// ended; the runs the worker had finished are kept, and those it had not begun run in another worker.
+TEST(SweepCommand, ARunWhoseWorkerDiesFailsAloneAndTheWorkersOtherRunsAreKeptOrRun) {
+  const auto dir = test::temp_dir("sweep_worker_dies");
+  const std::string spec = test::write_file(dir / "spec.yaml",
+      "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+      "\ngrid: {controller.k4: [2, 4]}\nrepetitions: 10\n");
+  const pid_t pid = test::spawn_tubeswarm({"sweep", spec, "--out", (dir / "out").string(), "--jobs", "1", "-q"});
+  ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
+  ASSERT_TRUE(test::await([&] { return fs::exists(dir / "out/status/p000-r01.json"); }, "the second run's status", 60, pid));
+  // The third run under way (its folder held), in the worker that ran the first two.
+  const auto holder = [&] { return output_folder_holder((dir / "out/runs/p000-r02").string()); };
+  ASSERT_TRUE(test::await([&] { return holder().has_value(); }, "the third run holding its folder", 30, pid));
+  const pid_t worker = *holder();
+  ASSERT_EQ(std::to_string(worker), read_file(dir / "out/runs/p000-r00/.tubeswarm"));
+  ::kill(worker, SIGKILL);
+  EXPECT_EQ(test::wait_exit(pid, 60), 1);
+  const auto runs = test::csv_rows(read_file(dir / "out/runs.csv"));
+  ASSERT_EQ(runs.size(), 21u);
+  std::vector<std::string> failed;
+  for (size_t k = 1; k < runs.size(); ++k)
+    if (runs[k][5] != "done") failed.push_back(runs[k][0] + " " + runs[k][5] + " " + runs[k][6] + " " + runs[k][7]);
+  ASSERT_EQ(failed.size(), 1u) << read_file(dir / "out/runs.csv");
+  EXPECT_EQ(failed[0].rfind("p000-r02 failed 137 killed by signal", 0), 0u) << failed[0];
+  EXPECT_GE(run_writers(dir / "out").size(), 2u);  // the runs not begun went to another worker
+  // Run again, the failed run alone runs: the tables are those of a sweep that nothing interrupted.
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "out", "-q")).status, 0);
+  ASSERT_EQ(run_tubeswarm(sweep(spec, dir / "whole", "-q")).status, 0);
+  EXPECT_EQ(test::runs_without_wall_times(dir / "out"), test::runs_without_wall_times(dir / "whole"));
+  EXPECT_EQ(read_file(dir / "out/points.csv"), read_file(dir / "whole/points.csv"));
+  fs::remove_all(dir);
+}
+
 TEST(SweepCommand, CtrlCStopsCleanlyAndTheSameCommandFinishesTheSweep) {
   const auto dir = test::temp_dir("sweep_stop");
   const std::string spec = test::write_file(dir / "spec.yaml",

@@ -111,6 +111,10 @@ TEST_F(Slurm, ASweepThroughSlurmGivesTheLocalExecutorsTables) {
   EXPECT_EQ(test::runs_without_wall_times(dir / "slurm"), test::runs_without_wall_times(dir / "local"));
   EXPECT_EQ(read_file(dir / "slurm/points.csv"), read_file(dir / "local/points.csv"));
   EXPECT_TRUE(fs::exists(dir / "slurm/slurm/submission-0.sbatch"));
+  // Each task ran its four runs in one worker process: each run folder's marker keeps its writer's pid.
+  std::set<std::string> writers;
+  for (const auto& e : fs::directory_iterator(dir / "slurm/runs")) writers.insert(read_file(e.path() / ".tubeswarm"));
+  EXPECT_EQ(writers.size(), 3u);
   fs::remove_all(dir);
 }
 
@@ -144,6 +148,27 @@ TEST_F(Slurm, ATaskKilledWithScancelIsReportedAndAResumedSweepCompletesIt) {
   const auto again = run_tubeswarm(sweep(slow, out, "--executor slurm --runs-per-task 6"));
   EXPECT_EQ(again.status, 0) << again.output;
   EXPECT_NE(again.output.find("12 of 12 runs done"), std::string::npos) << again.output;
+  fs::remove_all(dir);
+}
+
+// An array task runs its runs in a worker process; a worker that dies in a run (kill -9, as a crash would
+// end it) fails that run alone, and the task runs the rest in another worker and ends.
+TEST_F(Slurm, ARunWhoseWorkerDiesInATaskFailsAloneAndTheTaskRunsTheRest) {
+  const auto dir = test::temp_dir("slurm_worker_dies");
+  const std::string slow = slow_spec(dir, 3);  // 6 runs of about a second, all in one task
+  const fs::path out = dir / "out";
+  const pid_t pid = test::spawn_tubeswarm({"sweep", slow, "--out", out.string(), "--executor", "slurm", "--runs-per-task", "6"},
+                                          {"", (dir / "log.txt").string(), {}});
+  ASSERT_GT(pid, 0);
+  test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
+  ASSERT_TRUE(test::await([&] { return fs::exists(out / "status/p000-r00.json"); }, "the task's first run ending", 120, pid));
+  const pid_t worker = static_cast<pid_t>(std::stol(read_file(out / "runs/p000-r00/.tubeswarm")));
+  ASSERT_EQ(::kill(worker, SIGKILL), 0);
+  EXPECT_EQ(test::wait_exit(pid, 120), 1) << read_file(dir / "log.txt");
+  EXPECT_EQ(runs_done(out), 5u) << read_file(out / "runs.csv");
+  EXPECT_EQ(runs_cell(out, "p000-r00", "status"), "done");
+  EXPECT_EQ(runs_cell(out, "p000-r01", "status"), "failed") << read_file(out / "runs.csv");
+  EXPECT_EQ(runs_cell(out, "p000-r01", "exit"), "137");
   fs::remove_all(dir);
 }
 
