@@ -2,10 +2,12 @@
 # Throughput of `tubeswarm sweep` (docs/sweeps.md): a 1,000-run sweep of the paper's scenario through the
 # local executor on every core, the fixed cost per run (a run of one step: process start, scene load,
 # outputs), and, if SLURM_CONF names a running cluster (tools/slurm_cluster.sh start DIR), the same
-# 100-run sweep through Slurm and locally.
-#   tools/sweep_throughput.sh [EXE]
+# 100-run sweep through Slurm and locally. With a second executable (an earlier build), only the 1,000-run
+# sweep on every core, timed for each executable in turn, twice, after a check that the cores are free.
+#   tools/sweep_throughput.sh [EXE [OTHER_EXE]]
 set -euo pipefail
 exe=$(realpath "${1:-build/tubeswarm}")
+other=${2:+$(realpath "$2")}
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -26,8 +28,26 @@ timed() {  # timed LABEL RUNS COMMAND...: wall time and runs per second
   echo "$label: $runs runs in $(echo "$end - $start" | bc -l | xargs printf '%.1f') s, $(echo "$runs / ($end - $start)" | bc -l | xargs printf '%.1f') runs/s"
 }
 
+spin() {  # the brief's check that both cores are free: two loops at once take as long as one alone
+  local one two
+  one=$( { /usr/bin/time -f %e bash -c 'for((i=0;i<3000000;i++));do :;done'; } 2>&1 )
+  two=$( { for i in 1 2; do /usr/bin/time -f %e bash -c 'for((i=0;i<3000000;i++));do :;done' & done; wait; } 2>&1 | tr '\n' ' ')
+  echo "spin loop: $one s alone, $two s two at once"
+}
+
 echo "cores: $(nproc)"
 spec paper 1000 30
+if [ -n "$other" ]; then
+  spin
+  for round in 1 2; do
+    for e in "$exe" "$other"; do
+      rm -rf "$work/a"
+      timed "round $round, $e, paper scenario (30 s), --jobs $(nproc)" 1000 "$e" sweep "$work/paper.yaml" --out "$work/a" -q
+    done
+  done
+  spin
+  exit 0
+fi
 timed "local, paper scenario (30 s), --jobs $(nproc)" 1000 "$exe" sweep "$work/paper.yaml" --out "$work/a" -q
 timed "local, paper scenario (30 s), --jobs 1" 1000 "$exe" sweep "$work/paper.yaml" --out "$work/b" -q --jobs 1
 spec fixed 1000 0.01

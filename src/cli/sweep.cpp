@@ -47,7 +47,7 @@ namespace fs = std::filesystem;
 
 constexpr int kBarWidth = 30;
 constexpr long kCalibrationSteps = 20;      // steps timed to size Slurm tasks
-constexpr double kFixedRunSeconds = 0.05;   // [s] a run's process start, load and outputs (docs/sweeps.md)
+constexpr double kFixedRunSeconds = 0.04;   // [s] a run's load and outputs in a worker (docs/sweeps.md)
 constexpr const char* kLockName = ".tubeswarm-sweep";
 // What a sweep writes in its folder; anything else there is not ours and the folder is refused.
 const std::set<std::string> kSweepNames = {"sweep.json", "runs", "status", "logs", "slurm", "plots", "renders",
