@@ -11,7 +11,7 @@
 # machine's drift falls on all of them alike. First a check that both cores are free: two spin loops at once
 # should each take about as long as one alone. Pure bash and awk (bash's EPOCHREALTIME clock): no python.
 # Usage: tools/run_floor.sh [-n N] [EXECUTABLE ...] [SCENE.yaml]
-#        (default: N = 10, build/tubeswarm, scenes/paper_narrow.yaml)
+#        (default: N = 10, build/tubeswarm, scenes/paper_narrow.yaml; SPIN_ITERATIONS=3000000 the spin loop)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=10
@@ -29,7 +29,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 now_us() { local t=$EPOCHREALTIME; echo $((10#${t/./})); }  # [us] wall clock, no process started
-spin() { local i; for ((i = 0; i < 3000000; i++)); do :; done; }
+spin() { local i; for ((i = 0; i < ${SPIN_ITERATIONS:-3000000}; i++)); do :; done; }
 spin_seconds() { local t0; t0=$(now_us); spin; echo $(( $(now_us) - t0 )) > "$1"; }
 spin_seconds "$work/alone"
 spin_seconds "$work/a" & spin_seconds "$work/b" & wait

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace tubeswarm {
 
@@ -13,6 +14,16 @@ constexpr double kMaxEdge = 1.0;              // [m] longest polyline edge
 constexpr double kMinVertexSpacing = 0.01;    // [m] closer vertices are merged (Box2D needs > 0.005)
 constexpr double kMinCell = 0.05;             // [m] smallest grid cell
 constexpr double kSegmentsPerCell = 4.0;      // grid density target
+// Skipping slack relative to the walls' largest coordinate: rounding moves a computed distance by a few
+// units in the last place of the coordinates (2.2e-16 each), far below this.
+constexpr double kSkipSlack = 1e-9;
+
+// Squared distance from p to the box [lo, hi]: no point of a segment inside it is nearer.
+double box_distance2(const Vec2& p, const Vec2& lo, const Vec2& hi) {
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  return dx * dx + dy * dy;
+}
 
 Vec2 closest_on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
@@ -121,6 +132,7 @@ void Walls::build_grid() {
     lo = lo.cwiseMin(s.a).cwiseMin(s.b);
     hi = hi.cwiseMax(s.a).cwiseMax(s.b);
   }
+  slack_ = kSkipSlack * (1.0 + lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).maxCoeff());
   const Vec2 size = (hi - lo).cwiseMax(kMinCell);
   cell_ = std::max(kMinCell, std::sqrt(size.x() * size.y() * kSegmentsPerCell / segments_.size()));
   origin_ = lo;
@@ -134,7 +146,12 @@ void Walls::build_grid() {
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) visit(static_cast<size_t>(y) * nx_ + x);
   };
-  for (const Segment& s : segments_) for_cells(s, [&](size_t c) { ++cell_start_[c + 1]; });
+  for (Segment& s : segments_) {
+    s.lo = s.a.cwiseMin(s.b);
+    s.hi = s.a.cwiseMax(s.b);
+    std::tie(s.cell_x, s.cell_y) = cell_of(s.lo);
+    for_cells(s, [&](size_t c) { ++cell_start_[c + 1]; });
+  }
   for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   cell_items_.resize(cell_start_.back());
   std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
@@ -149,7 +166,11 @@ void Walls::for_segments_near(const Vec2& p, double limit, Visit&& visit) const 
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
       const size_t c = static_cast<size_t>(y) * nx_ + x;
-      for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) visit(segments_[cell_items_[k]]);
+      for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        // A segment's cells form a rectangle: visited from the first of them the rows and columns meet.
+        const Segment& s = segments_[cell_items_[k]];
+        if (x == std::max(x0, s.cell_x) && y == std::max(y0, s.cell_y)) visit(s);
+      }
     }
 }
 
@@ -176,8 +197,16 @@ double Walls::distance(const Vec2& p, double limit) const {
   // The least squared distance, one square root at the end: sqrt is monotone and correctly rounded, so
   // sqrt(min d^2) is min sqrt(d^2), bit for bit.
   double best2 = INFINITY;
+  // What a segment could still change: a distance below min(limit, the best so far); one whose box lies
+  // farther, by more than rounding, cannot.
+  double reach = limit + slack_, reach2 = reach * reach;
   auto visit = [&](const Segment& s) {
-    if (s.side >= 0) best2 = std::min(best2, (p - closest_on_segment(p, s.a, s.b)).squaredNorm());
+    if (s.side < 0 || box_distance2(p, s.lo, s.hi) > reach2) return;
+    const double d2 = (p - closest_on_segment(p, s.a, s.b)).squaredNorm();
+    if (!(d2 < best2)) return;
+    best2 = d2;
+    reach = std::min(limit, std::sqrt(best2)) + slack_;
+    reach2 = reach * reach;
   };
   if (std::isfinite(limit)) {
     // Only cells that meet the square of half-side `limit` around p can hold anything nearer.
@@ -201,8 +230,9 @@ double Walls::distance(const Vec2& p, double limit) const {
 
 void Walls::pieces_within(const Vec2& p, double limit, std::vector<Piece>& out) const {
   out.clear();
+  const double reach = limit + slack_, reach2 = reach * reach;  // a box farther holds no edge nearer than limit
   for_segments_near(p, limit, [&](const Segment& s) {
-    if (s.side < 0) return;
+    if (s.side < 0 || box_distance2(p, s.lo, s.hi) > reach2) return;
     const Vec2 q = closest_on_segment(p, s.a, s.b);
     const double d = (p - q).norm();
     if (d < limit) out.push_back({q, d, static_cast<int>(&s - segments_.data())});
