@@ -1,6 +1,7 @@
 #include "base/neighbors.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tubeswarm {
 
@@ -63,28 +64,30 @@ void NeighborGrid::build(const Eigen::Matrix2Xd& pos, const std::vector<int>& ro
 }
 
 double NeighborGrid::nearest_distance(int i) const {
+  // The least squared distance, one square root at the end: sqrt is monotone and correctly rounded, so
+  // sqrt(min d^2) is min |d|, bit for bit, without a square root per pair.
   const Vec2 p = pos_->col(i);
   if (items_.size() <= kBruteForceRobots) {
-    double best = INFINITY;
+    double best2 = INFINITY;
     for (int j : items_)
-      if (j != i) best = std::min(best, (pos_->col(j) - p).norm());
-    return best;
+      if (j != i) best2 = std::min(best2, (pos_->col(j) - p).squaredNorm());
+    return std::sqrt(best2);
   }
   // Ring search: robots outside ring r are at least r cells away.
   const int cx = cell_x(p.x()), cy = cell_y(p.y());
-  double best = INFINITY;
+  double best2 = INFINITY;
   for (int r = 0; r <= std::max(nx_, ny_); ++r) {
     for (int y = std::max(0, cy - r); y <= std::min(ny_ - 1, cy + r); ++y) {
       for (int x = std::max(0, cx - r); x <= std::min(nx_ - 1, cx + r); ++x) {
         if (std::abs(x - cx) != r && std::abs(y - cy) != r) continue;
         const size_t c = static_cast<size_t>(y) * nx_ + x;
         for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k)
-          if (items_[k] != i) best = std::min(best, (pos_->col(items_[k]) - p).norm());
+          if (items_[k] != i) best2 = std::min(best2, (pos_->col(items_[k]) - p).squaredNorm());
       }
     }
-    if (best <= r * cell_) break;
+    if (std::sqrt(best2) <= r * cell_) break;
   }
-  return best;
+  return std::sqrt(best2);
 }
 
 }  // namespace tubeswarm

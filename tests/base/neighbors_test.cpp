@@ -1,5 +1,7 @@
 #include "base/neighbors.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -30,6 +32,27 @@ TEST(NeighborGrid, AgreesWithBruteForceOnPairsAndNearestNeighbours) {
     }
     EXPECT_EQ(found, expected);
     EXPECT_DOUBLE_EQ(grid.nearest_distance(i), nearest);
+  }
+}
+
+// nearest_distance keeps squared distances and takes one square root: the bits of the least |p_i - p_j|,
+// by the scan of a few robots and by the ring search of many.
+TEST(NeighborGrid, NearestDistanceIsTheLeastNormBitForBit) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  for (int n : {2, 25, 64, 65, 400}) {
+    Eigen::Matrix2Xd pos(2, n);
+    for (int i = 0; i < n; ++i) pos.col(i) = Vec2(u(rng), u(rng) / 4.0);
+    std::vector<int> robots(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) robots[static_cast<size_t>(i)] = i;
+    NeighborGrid grid;
+    grid.build(pos, robots, 1.2);
+    for (int i : robots) {
+      double nearest = INFINITY;
+      for (int j : robots)
+        if (j != i) nearest = std::min(nearest, (pos.col(i) - pos.col(j)).norm());
+      EXPECT_EQ(grid.nearest_distance(i), nearest) << n << " robots, robot " << i;
+    }
   }
 }
 
