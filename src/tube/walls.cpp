@@ -197,16 +197,8 @@ double Walls::distance(const Vec2& p, double limit) const {
   // The least squared distance, one square root at the end: sqrt is monotone and correctly rounded, so
   // sqrt(min d^2) is min sqrt(d^2), bit for bit.
   double best2 = INFINITY;
-  // What a segment could still change: a distance below min(limit, the best so far); one whose box lies
-  // farther, by more than rounding, cannot.
-  double reach = limit + slack_, reach2 = reach * reach;
   auto visit = [&](const Segment& s) {
-    if (s.side < 0 || box_distance2(p, s.lo, s.hi) > reach2) return;
-    const double d2 = (p - closest_on_segment(p, s.a, s.b)).squaredNorm();
-    if (!(d2 < best2)) return;
-    best2 = d2;
-    reach = std::min(limit, std::sqrt(best2)) + slack_;
-    reach2 = reach * reach;
+    if (s.side >= 0) best2 = std::min(best2, (p - closest_on_segment(p, s.a, s.b)).squaredNorm());
   };
   if (std::isfinite(limit)) {
     // Only cells that meet the square of half-side `limit` around p can hold anything nearer.
