@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 
 namespace tubeswarm {
 
@@ -14,8 +13,8 @@ constexpr double kMaxEdge = 1.0;              // [m] longest polyline edge
 constexpr double kMinVertexSpacing = 0.01;    // [m] closer vertices are merged (Box2D needs > 0.005)
 constexpr double kMinCell = 0.05;             // [m] smallest grid cell
 constexpr double kSegmentsPerCell = 4.0;      // grid density target
-// Skipping slack relative to the walls' largest coordinate: rounding moves a computed distance by a few
-// units in the last place of the coordinates (2.2e-16 each), far below this.
+// Skipping slack relative to the coordinates at hand: rounding moves a computed distance by a few units in
+// the last place of the coordinates (2.2e-16 of them each), far below this.
 constexpr double kSkipSlack = 1e-9;
 
 // Squared distance from p to the box [lo, hi]: no point of a segment inside it is nearer.
@@ -132,7 +131,6 @@ void Walls::build_grid() {
     lo = lo.cwiseMin(s.a).cwiseMin(s.b);
     hi = hi.cwiseMax(s.a).cwiseMax(s.b);
   }
-  slack_ = kSkipSlack * (1.0 + lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).maxCoeff());
   const Vec2 size = (hi - lo).cwiseMax(kMinCell);
   cell_ = std::max(kMinCell, std::sqrt(size.x() * size.y() * kSegmentsPerCell / segments_.size()));
   origin_ = lo;
@@ -146,12 +144,7 @@ void Walls::build_grid() {
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) visit(static_cast<size_t>(y) * nx_ + x);
   };
-  for (Segment& s : segments_) {
-    s.lo = s.a.cwiseMin(s.b);
-    s.hi = s.a.cwiseMax(s.b);
-    std::tie(s.cell_x, s.cell_y) = cell_of(s.lo);
-    for_cells(s, [&](size_t c) { ++cell_start_[c + 1]; });
-  }
+  for (const Segment& s : segments_) for_cells(s, [&](size_t c) { ++cell_start_[c + 1]; });
   for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   cell_items_.resize(cell_start_.back());
   std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
@@ -166,11 +159,7 @@ void Walls::for_segments_near(const Vec2& p, double limit, Visit&& visit) const 
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
       const size_t c = static_cast<size_t>(y) * nx_ + x;
-      for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-        // A segment's cells form a rectangle: visited from the first of them the rows and columns meet.
-        const Segment& s = segments_[cell_items_[k]];
-        if (x == std::max(x0, s.cell_x) && y == std::max(y0, s.cell_y)) visit(s);
-      }
+      for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) visit(segments_[cell_items_[k]]);
     }
 }
 
@@ -222,9 +211,10 @@ double Walls::distance(const Vec2& p, double limit) const {
 
 void Walls::pieces_within(const Vec2& p, double limit, std::vector<Piece>& out) const {
   out.clear();
-  const double reach = limit + slack_, reach2 = reach * reach;  // a box farther holds no edge nearer than limit
+  // An edge whose box lies farther than limit, by more than rounding, has no point nearer: no square root.
+  const double reach = limit + kSkipSlack * (1.0 + p.cwiseAbs().maxCoeff() + 2.0 * limit), reach2 = reach * reach;
   for_segments_near(p, limit, [&](const Segment& s) {
-    if (s.side < 0 || box_distance2(p, s.lo, s.hi) > reach2) return;
+    if (s.side < 0 || box_distance2(p, s.a.cwiseMin(s.b), s.a.cwiseMax(s.b)) > reach2) return;
     const Vec2 q = closest_on_segment(p, s.a, s.b);
     const double d = (p - q).norm();
     if (d < limit) out.push_back({q, d, static_cast<int>(&s - segments_.data())});

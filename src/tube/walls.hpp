@@ -53,10 +53,8 @@ class Walls {
     int index;   // position along that loop
     int side;    // 0: p_u, 1: p_d, -1: C(0) or C(L), which are not walls
     int edge;    // index of the edge along its wall, from the wall's first vertex (increasing l)
-    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // [m] its bounding box
-    int cell_x = 0, cell_y = 0;  // the first grid cell of the box, whose column and row it is listed from
   };
-  // Visits once each segment listed in a grid cell that meets the square of half-side `limit` around p.
+  // Visits every segment in a grid cell that meets the square of half-side `limit` around p.
   template <class Visit>
   void for_segments_near(const Vec2& p, double limit, Visit&& visit) const;
   void add_loop(const std::vector<Vec2>& points, const std::vector<double>& l, int loop,
@@ -74,9 +72,6 @@ class Walls {
   // cell_items_[cell_start_[c] .. cell_start_[c + 1]).
   Vec2 origin_ = Vec2::Zero();
   double cell_ = 1.0;  // [m]
-  // [m] more than the rounding of any distance computed here: a segment whose box is this much farther
-  // than what it could change is skipped, its computed distance could not have changed it either.
-  double slack_ = 0.0;
   int nx_ = 1, ny_ = 1;
   std::vector<int> cell_start_, cell_items_;
 };

@@ -56,8 +56,8 @@ TEST(Walls, PolylinesRunAlongIncreasingL) {
   EXPECT_NEAR(w.lower().back().y(), -2.0, 1e-12);
 }
 
-// The queries skip grid cells' segments by their boxes and visit each once: the same bits as every wall
-// edge tried in turn, as the open tube's boundary ring orients them (p_u forward, p_d backward).
+// The queries look only at nearby grid cells, and pieces_within skips edges by their boxes: the same bits as
+// every wall edge tried in turn, as the open tube's boundary ring orients them (p_u forward, p_d backward).
 TEST(Walls, QueriesGiveTheBitsOfTryingEveryEdge) {
   std::vector<CurvePiece> pieces = spline_y_of_x({{0, 0}, {10, 1}, {20, -1}, {30, 0}}, 0.0, 0.0);
   pieces.push_back(CurvePiece::arc({30, 6}, 6.0, -M_PI / 2, M_PI / 2));
