@@ -76,7 +76,7 @@ echo
 echo "| executable | run | start (--help) | load (validate - start) | Box2D alone | floor | run / floor |"
 echo "|---|---|---|---|---|---|---|"
 for e in "${!exes[@]}"; do
-  # load is the difference of the medians; its range is validate's minus start's median
+  # load is the difference of two medians, so it has no range of its own
   awk -v exe="${exes[$e]}" -v run="$(median "$work/run.$e")" -v help="$(median "$work/help.$e")" \
       -v validate="$(median "$work/validate.$e")" -v box2d="$(median "$work/box2d.$e")" \
       -v run_range="$(range "$work/run.$e")" -v help_range="$(range "$work/help.$e")" \
