@@ -96,7 +96,9 @@ TEST(Walls, QueriesGiveTheBitsOfTryingEveryEdge) {
     const Vec2 p(x(rng), y(rng));
     double best2 = INFINITY;
     for (const Edge& e : edges) best2 = std::min(best2, (p - closest(p, e.a, e.b)).squaredNorm());
-    if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) EXPECT_EQ(w.distance(p), std::sqrt(best2));
+    if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) {
+      EXPECT_EQ(w.distance(p), std::sqrt(best2));
+    }
     for (double limit : {0.05, 0.4, 1.5, 4.0}) {
       EXPECT_EQ(w.distance(p, limit), std::min(limit, std::sqrt(best2)));
       std::vector<Walls::Piece> got;
