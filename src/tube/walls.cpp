@@ -13,6 +13,16 @@ constexpr double kMaxEdge = 1.0;              // [m] longest polyline edge
 constexpr double kMinVertexSpacing = 0.01;    // [m] closer vertices are merged (Box2D needs > 0.005)
 constexpr double kMinCell = 0.05;             // [m] smallest grid cell
 constexpr double kSegmentsPerCell = 4.0;      // grid density target
+// Skipping slack relative to the coordinates at hand: rounding moves a computed distance by a few units in
+// the last place of the coordinates (2.2e-16 of them each), far below this.
+constexpr double kSkipSlack = 1e-9;
+
+// Squared distance from p to the box [lo, hi]: no point of a segment inside it is nearer.
+double box_distance2(const Vec2& p, const Vec2& lo, const Vec2& hi) {
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  return dx * dx + dy * dy;
+}
 
 Vec2 closest_on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
@@ -201,8 +211,10 @@ double Walls::distance(const Vec2& p, double limit) const {
 
 void Walls::pieces_within(const Vec2& p, double limit, std::vector<Piece>& out) const {
   out.clear();
+  // An edge whose box lies farther than limit, by more than rounding, has no point nearer: no square root.
+  const double reach = limit + kSkipSlack * (1.0 + p.cwiseAbs().maxCoeff() + 2.0 * limit), reach2 = reach * reach;
   for_segments_near(p, limit, [&](const Segment& s) {
-    if (s.side < 0) return;
+    if (s.side < 0 || box_distance2(p, s.a.cwiseMin(s.b), s.a.cwiseMax(s.b)) > reach2) return;
     const Vec2 q = closest_on_segment(p, s.a, s.b);
     const double d = (p - q).norm();
     if (d < limit) out.push_back({q, d, static_cast<int>(&s - segments_.data())});
