@@ -113,8 +113,8 @@ target_compile_options(tubeswarm_core PRIVATE -Wall -Wextra -Wpedantic -fno-sema
 
 # The renderer: OSMesa frames, PNG files, ffmpeg videos. Its shaders are embedded from shaders/ at build time.
 set(TUBESWARM_SHADERS
-  shaders/disc.frag shaders/disc.vert shaders/field.frag shaders/field.vert shaders/kernel.frag
-  shaders/kernel.vert shaders/shape.frag shaders/shape.vert shaders/text.frag shaders/text.vert)
+  shaders/disc.frag shaders/disc.vert shaders/field.frag shaders/field.vert
+  shaders/shape.frag shaders/shape.vert shaders/text.frag shaders/text.vert)
 list(TRANSFORM TUBESWARM_SHADERS PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE shader_paths)
 string(REPLACE ";" "|" shader_list "${shader_paths}")  # one shell word
 set(embedded_shaders ${PROJECT_BINARY_DIR}/generated/embedded_shaders.cpp)
@@ -130,6 +130,7 @@ add_custom_command(
 add_library(tubeswarm_render SHARED
   src/render/camera.cpp
   src/render/colour_map.cpp
+  src/render/density_grid.cpp
   src/render/font.cpp
   src/render/frame_gpu.cpp
   src/render/frame_renderer.cpp

@@ -70,7 +70,7 @@ inline constexpr RenderFlag kRenderFlags[] = {
     {"width", "Frame width [px], even (render.width, default 1280)"},
     {"height", "Frame height [px], even (render.height, default 720)"},
     {"fps", "Frames per simulated second (render.fps, default 30)"},
-    {"samples", "Anti-aliasing samples per pixel: 1, 2, 4 or 8 (render.samples, default 4)"},
+    {"samples", "Anti-aliasing samples per pixel: 1, 2, 4 or 8 (render.samples, default 1: the shaders anti-alias edges)"},
 };
 
 struct RenderOptions {

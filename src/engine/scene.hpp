@@ -218,7 +218,7 @@ enum class RobotLabels { None, Ids };
 struct RenderParams {
   int width = 1280, height = 720;  // [px], even (H.264 in yuv420p)
   int fps = 30;                    // frames per simulated second
-  int samples = 4;                 // MSAA samples per pixel (1: no anti-aliasing)
+  int samples = 1;                 // MSAA samples per pixel (1: the shaders anti-alias edges themselves)
   DensityLayer layer = DensityLayer::Density;
   CameraMode camera = CameraMode::Fit;
   bool velocity_arrows = true;

@@ -41,7 +41,6 @@ void float_attribute(GLuint index, int size, GLsizei stride, size_t offset) {
 FrameGpu::FrameGpu(const Scene& scene, int width, int height, const Font& font, int max_samples) {
   shape = ShaderProgram("shape.vert", "shape.frag");
   disc = ShaderProgram("disc.vert", "disc.frag");
-  kernel = ShaderProgram("kernel.vert", "kernel.frag");
   field = ShaderProgram("field.vert", "field.frag");
   text = ShaderProgram("text.vert", "text.frag");
 
@@ -61,8 +60,8 @@ FrameGpu::~FrameGpu() {
   glDeleteRenderbuffers(2, renderbuffers);
   const GLuint textures[] = {resolve_colour, field_texture, maps[0], maps[1], glyph_texture};
   glDeleteTextures(5, textures);
-  const GLuint arrays[] = {shape_vao, disc_vao, kernel_vao, interior_vao, bar_vao, text_vao};
-  glDeleteVertexArrays(6, arrays);
+  const GLuint arrays[] = {shape_vao, disc_vao, interior_vao, bar_vao, text_vao};
+  glDeleteVertexArrays(5, arrays);
   const GLuint buffers[] = {shape_vbo, corner_vbo, instance_vbo, interior_vbo, bar_vbo, text_vbo};
   glDeleteBuffers(6, buffers);
 }
@@ -74,7 +73,7 @@ void FrameGpu::draw_batch(const Batch& b, const Mat3& to_clip) {
   glBindVertexArray(shape_vao);
   glBindBuffer(GL_ARRAY_BUFFER, shape_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(b.v.size() * sizeof(float)), b.v.data(), GL_STREAM_DRAW);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(b.v.size() / 6));
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(b.v.size() / kShapeFloats));
 }
 
 // The frame: a multisampled colour buffer, resolved into a single-sampled one that is read back.
@@ -103,7 +102,7 @@ void FrameGpu::make_frame_buffers(int width, int height, int wanted_samples, int
 
 }
 
-// The density field: one float per texel, the kernels added by the blend stage.
+// The density field: one float per texel, uploaded from density_grid.cpp.
 void FrameGpu::make_field(int width, int height) {
   field_width = width;
   field_height = height;
@@ -139,10 +138,11 @@ void FrameGpu::make_textures(const Font& font) {
 
 // Shapes, robots (a unit quad's corners, per instance a centre and a fill), the colour bar and text.
 void FrameGpu::make_vertex_arrays() {
-  // Shapes: x, y, r, g, b, a.
+  // Shapes: x, y, r, g, b, a, and three edge distances.
   vertex_array(shape_vao, shape_vbo);
-  float_attribute(0, 2, 6 * sizeof(float), 0);
-  float_attribute(1, 4, 6 * sizeof(float), 2 * sizeof(float));
+  float_attribute(0, 2, kShapeFloats * sizeof(float), 0);
+  float_attribute(1, 4, kShapeFloats * sizeof(float), 2 * sizeof(float));
+  float_attribute(2, 3, kShapeFloats * sizeof(float), 6 * sizeof(float));
 
   // Robots: a unit quad's corners, and per instance a centre and a fill colour.
   const float corners[] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
@@ -150,21 +150,16 @@ void FrameGpu::make_vertex_arrays() {
   glBindBuffer(GL_ARRAY_BUFFER, corner_vbo);
   glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
   glGenBuffers(1, &instance_vbo);
-  for (GLuint* vao : {&disc_vao, &kernel_vao}) {
-    glGenVertexArrays(1, vao);
-    glBindVertexArray(*vao);
-    glBindBuffer(GL_ARRAY_BUFFER, corner_vbo);
-    float_attribute(0, 2, 2 * sizeof(float), 0);
-    glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
-    float_attribute(1, 2, kInstanceStride, 0);
-    glVertexAttribDivisor(1, 1);
-    if (vao == &disc_vao) {
-      glEnableVertexAttribArray(2);
-      glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, kInstanceStride,
-                            reinterpret_cast<const void*>(2 * sizeof(float)));
-      glVertexAttribDivisor(2, 1);
-    }
-  }
+  glGenVertexArrays(1, &disc_vao);
+  glBindVertexArray(disc_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, corner_vbo);
+  float_attribute(0, 2, 2 * sizeof(float), 0);
+  glBindBuffer(GL_ARRAY_BUFFER, instance_vbo);
+  float_attribute(1, 2, kInstanceStride, 0);
+  glVertexAttribDivisor(1, 1);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, kInstanceStride, reinterpret_cast<const void*>(2 * sizeof(float)));
+  glVertexAttribDivisor(2, 1);
 
   // The colour bar: a quad in pixels through the field shader's layer 2 (attributes 1 and 2 unused).
   vertex_array(bar_vao, bar_vbo);
@@ -177,8 +172,7 @@ void FrameGpu::make_vertex_arrays() {
 }
 
 // The tube's interior: a strip of cross-sections, each vertex with its l and r_c(l), at the l of every
-// vertex of either wall polyline (which follow the walls to 1e-4 m): quads as wide as the walls allow,
-// since sliver triangles make every pixel an edge pixel, the slow path of multisampling.
+// vertex of either wall polyline (which follow the walls to 1e-4 m). fit_interior draws a subset of them.
 void FrameGpu::make_interior(const Scene& scene) {
   const Tube& tube = scene.tube;
   std::vector<double> ls(scene.walls.upper_l());
@@ -186,19 +180,61 @@ void FrameGpu::make_interior(const Scene& scene) {
   if (tube.closed()) ls.push_back(tube.length());
   std::sort(ls.begin(), ls.end());
   ls.erase(std::unique(ls.begin(), ls.end(), [](double a, double b) { return b - a < 1e-9; }), ls.end());
-  std::vector<float> strip;
   for (double l : ls) {
-    const float rc = static_cast<float>(tube.r_c(l).value);
     const Tube::SectionEnds ends = tube.section_ends(l);
-    for (const Vec2& p : {ends.lower, ends.upper})
-      strip.insert(strip.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(l), rc});
+    sections.push_back({l, tube.r_c(l).value, ends.lower, ends.upper});
   }
-  interior_vertices = static_cast<GLsizei>(strip.size() / 4);
   vertex_array(interior_vao, interior_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(strip.size() * sizeof(float)), strip.data(), GL_STATIC_DRAW);
   float_attribute(0, 2, 4 * sizeof(float), 0);
   float_attribute(1, 1, 4 * sizeof(float), 2 * sizeof(float));
   float_attribute(2, 1, 4 * sizeof(float), 3 * sizeof(float));
+}
+
+namespace {
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double n = d.squaredNorm();
+  const double t = n > 0.0 ? std::clamp((p - a).dot(d) / n, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).norm();
+}
+
+}  // namespace
+
+// Every pixel of a sliver triangle is an edge pixel, and each triangle costs llvmpipe its set-up and binning:
+// the strip keeps only the cross-sections needed for its edges to stay within kInteriorTolerance pixels of
+// every wall vertex, which the walls, drawn over them kWallWidth wide, hide. Rebuilt when the view zooms in
+// past 0.8 times or out past 2 times the pixel it was built for.
+void FrameGpu::fit_interior(double pixel) {
+  if (interior_pixel > 0.0 && pixel >= 0.8 * interior_pixel && pixel <= 2.0 * interior_pixel) return;
+  interior_pixel = pixel;
+  const double tol = kInteriorTolerance * pixel;
+  const size_t n = sections.size();
+  std::vector<size_t> kept = {0};
+  auto chord_fits = [&](size_t a, size_t c) {
+    for (size_t m = a + 1; m < c; ++m)
+      if (distance_to_segment(sections[m].lower, sections[a].lower, sections[c].lower) > tol ||
+          distance_to_segment(sections[m].upper, sections[a].upper, sections[c].upper) > tol)
+        return false;
+    return true;
+  };
+  for (size_t a = 0; a + 1 < n;) {
+    size_t b = a + 1;
+    while (b + 1 < n && b + 1 - a <= kInteriorRun && chord_fits(a, b + 1)) ++b;
+    kept.push_back(b);
+    a = b;
+  }
+  std::vector<float> strip;
+  strip.reserve(kept.size() * 8);
+  for (size_t k : kept) {
+    const InteriorSection& s = sections[k];
+    for (const Vec2& p : {s.lower, s.upper})
+      strip.insert(strip.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(s.l),
+                                 static_cast<float>(s.r_c)});
+  }
+  interior_vertices = static_cast<GLsizei>(strip.size() / 4);
+  glBindBuffer(GL_ARRAY_BUFFER, interior_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(strip.size() * sizeof(float)), strip.data(), GL_STATIC_DRAW);
 }
 
 }  // namespace tubeswarm::frame

@@ -63,8 +63,9 @@ struct FrameTimes {
 class FrameRenderer {
  public:
   // The density layer is density.cpp's KDE, rho_hat(p) = 1/(2 pi N h^2) sum_j exp(-|p - p_j|^2 / (2 h^2))
-  // over the robots in the tube (model.md section 4; kernel.frag), with the scene's h and N, summed by the
-  // GPU in single precision with each kernel cut at kKernelReach h: exp(-12.5) = 4e-6 of its peak.
+  // over the robots in the tube (model.md section 4), with the scene's h and N, at the texels' centres by
+  // linear binning and a separable convolution in single precision (density_grid.hpp), each kernel cut at
+  // kKernelReach h: exp(-12.5) = 4e-6 of its peak.
   static constexpr double kKernelReach = 5.0;  // [h]
   struct FieldSample {
     Vec2 at;     // [m] a texel's centre

@@ -26,9 +26,9 @@ void FrameRenderer::draw_robots(const State& state, const View& view) {
   const bool headings = model_spec(scene_.robots.model).turns;
   g.instances.resize(state.active.size() * kInstanceStride);
   Batch& over = g.over;
-  over.clear();
+  over.clear(px);
   Batch& arrows = g.arrows;
-  arrows.clear();
+  arrows.clear(px);
   const Colour arrow = r.layer == DensityLayer::Density ? kArrowOnField : kArrowOnPlain;
   for (size_t k = 0; k < state.active.size(); ++k) {
     const int i = state.active[k];
@@ -60,7 +60,7 @@ void FrameRenderer::draw_robots(const State& state, const View& view) {
     const Vec2 start = p + u * rs, tip = start + u * length;
     const double head = std::min(0.45 * length, std::max(4.0 * px, 0.35 * rs));
     arrows.segment(start, tip - u * head, kArrowWidth * px, arrow);
-    arrows.triangle(tip, tip - u * head + side * (0.5 * head), tip - u * head - side * (0.5 * head), arrow);
+    arrows.soft_triangle(tip, tip - u * head + side * (0.5 * head), tip - u * head - side * (0.5 * head), arrow);
   }
   glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.instances.size()), g.instances.data(), GL_STREAM_DRAW);

@@ -10,18 +10,11 @@ namespace tubeswarm {
 
 using namespace frame;
 
-// The density layer's field: each robot's kernel added into a float texture over the view, by the GPU.
+// The density layer's field: rho_hat at the texels' centres, computed on the CPU by linear binning and a
+// separable convolution (density_grid.hpp), uploaded into the float texture the interior samples: at 10,000
+// robots far faster on llvmpipe than adding each robot's kernel as a quad by the blend stage (docs/rendering.md).
 void FrameRenderer::splat_density(const State& state, const View& view, const PixelRect& rect) {
   FrameGpu& g = *gpu_;
-  // The instances first: the kernels and, later, the discs read the same buffer.
-  g.instances.resize(state.active.size() * kInstanceStride);
-  for (size_t k = 0; k < state.active.size(); ++k) {
-    const int i = state.active[k];
-    const float xy[2] = {static_cast<float>(state.pos(0, i)), static_cast<float>(state.pos(1, i))};
-    std::memcpy(&g.instances[k * kInstanceStride], xy, sizeof xy);
-  }
-  glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.instances.size()), g.instances.data(), GL_STREAM_DRAW);
   const double h = scene_.controller.h;
   const Bounds seen = view.visible();
   const double texel = std::max(kFieldTexel * h, 1.0 / view.pixels_per_metre);
@@ -31,10 +24,8 @@ void FrameRenderer::splat_density(const State& state, const View& view, const Pi
                             std::min(x_pixels, g.field_width));
   const int ny = std::clamp(static_cast<int>(std::ceil((seen.hi.y() - seen.lo.y()) / texel)), kFieldMinTexels,
                             std::min(y_pixels, g.field_height));
-  // World -> the field's clip space over its nx x ny corner, and world -> its texture coordinates.
+  // World -> the field's texture coordinates over its nx x ny corner.
   const double sx = 1.0 / (seen.hi.x() - seen.lo.x()), sy = 1.0 / (seen.hi.y() - seen.lo.y());
-  const Mat3 to_field_clip = {static_cast<float>(2 * sx), 0, 0, 0, static_cast<float>(2 * sy), 0,
-                              static_cast<float>(-1 - 2 * sx * seen.lo.x()), static_cast<float>(-1 - 2 * sy * seen.lo.y()), 1};
   const double fx = static_cast<double>(nx) / g.field_width, fy = static_cast<double>(ny) / g.field_height;
   const Mat3 to_field = {static_cast<float>(sx * fx), 0, 0, 0, static_cast<float>(sy * fy), 0,
                          static_cast<float>(-sx * seen.lo.x() * fx), static_cast<float>(-sy * seen.lo.y() * fy), 1};
@@ -44,26 +35,21 @@ void FrameRenderer::splat_density(const State& state, const View& view, const Pi
   g.field_nx = nx;
   g.field_ny = ny;
   g.field_seen = seen;
+  g.density.compute(state.pos, state.active, h, kKernelReach * h, seen, nx, ny);
+  // Zero over the corner, then the texels that hold mass.
   glBindFramebuffer(GL_FRAMEBUFFER, g.field_fbo);
-  glDisable(GL_SCISSOR_TEST);
-  glViewport(0, 0, nx, ny);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(0, 0, nx, ny);
   glClearColor(0, 0, 0, 0);
   glClear(GL_COLOR_BUFFER_BIT);
-  const auto n = static_cast<GLsizei>(state.active.size());
-  if (n > 0) {
-    glEnable(GL_BLEND);
-    glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE, GL_ONE);  // the KDE's sum over j
-    g.kernel.use();
-    g.kernel.set_mat3("to_clip", to_field_clip.data());
-    g.kernel.set("reach", static_cast<float>(kKernelReach * h));
-    g.kernel.set("bandwidth", static_cast<float>(h));
-    g.kernel.set("weight", static_cast<float>(1.0 / (2.0 * M_PI * n * h * h)));  // 1 / (2 pi N h^2)
-    glBindVertexArray(g.kernel_vao);
-    glDrawArraysInstanced(GL_TRIANGLES, 0, 6, n);
+  glDisable(GL_SCISSOR_TEST);
+  if (g.density.width > 0) {
+    glBindTexture(GL_TEXTURE_2D, g.field_texture);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, g.density.x0, g.density.y0, g.density.width, g.density.height, GL_RED, GL_FLOAT,
+                    g.density.field.data());
   }
   glBindFramebuffer(GL_FRAMEBUFFER, g.msaa_fbo);
-  glViewport(0, 0, width_, height_);
 }
 
 std::vector<FrameRenderer::FieldSample> FrameRenderer::density_field() const {
@@ -111,6 +97,7 @@ void FrameRenderer::draw_interior(const OccupiedRegion& region, bool empty, cons
   glEnable(GL_STENCIL_TEST);
   glStencilFunc(GL_ALWAYS, 1, 0xFF);
   glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  g.fit_interior(1.0 / view.pixels_per_metre);
   glBindVertexArray(g.interior_vao);
   glDrawArrays(GL_TRIANGLE_STRIP, 0, g.interior_vertices);
   glDisable(GL_STENCIL_TEST);
@@ -125,7 +112,7 @@ void FrameRenderer::draw_tube_lines(const State& state, const View& view) {
   const double px = 1.0 / view.pixels_per_metre;  // [m] one pixel
   const Mat3 world = view.world_to_clip(width_, height_);
   Batch& under = g.under;
-  under.clear();
+  under.clear(px);
   for (const NarrowSection& n : narrow_) {
     const int steps = std::max(2, static_cast<int>(std::ceil((n.to - n.from) / (4 * px))));
     for (int k = 0; k < steps; ++k) {

@@ -337,6 +337,71 @@ TEST(FrameRenderer, DrawingTheSameStateTwiceGivesTheSameBytes) {
   EXPECT_EQ(test::draw_frame(scene, state).image.rgba, test::draw_frame(scene, state).image.rgba);
 }
 
+// Anti-aliasing is the shaders' (shape.frag, disc.frag) by default: one sample a pixel, and MSAA only
+// when asked for.
+TEST(FrameRenderer, TheDefaultIsOneSampleAndMultisamplingOnlyWhenAsked) {
+  const Scene plain = test::scene_from(test::small_render_yaml("layer: none"));
+  EXPECT_EQ(plain.render.samples, 1);
+  EXPECT_EQ(FrameRenderer(plain, 320, 180).samples(), 1);
+  const Scene msaa = test::scene_from(test::small_render_yaml("layer: none, samples: 4"));
+  EXPECT_EQ(FrameRenderer(msaa, 320, 180).samples(), 4);
+}
+
+// A pixel's colour between two regions, strictly: more than `margin` levels from both in some channel.
+bool between(const Rgba& p, const Rgba& a, const Rgba& b, int margin) {
+  return test::channel_distance(p, a) > margin && test::channel_distance(p, b) > margin;
+}
+
+// With one sample, a disc's rim pixels have partial coverage: the pixels whose centres lie within 0.25 px
+// of the rim are mixed between the outline and the tube's fill, not one or the other.
+TEST(FrameRenderer, ADiscsRimHasIntermediateCoverageWithOneSample) {
+  const Scene scene = test::scene_from(test::small_render_yaml("layer: none, velocity_arrows: false, hud: false, samples: 1"));
+  const State state = initial_state(scene);
+  const Frame f = test::draw_frame(scene, state);
+  const Vec2 c = f.view.to_pixel(state.pos.col(9));  // the lone robot
+  const double r = scene.robots.body_radius * f.view.pixels_per_metre;
+  const Rgba outline = {8, 56, 41, 255};  // kRobotOutline
+  int rim = 0, mixed = 0;
+  for (int y = static_cast<int>(c.y() - r - 2); y <= static_cast<int>(c.y() + r + 2); ++y)
+    for (int x = static_cast<int>(c.x() - r - 2); x <= static_cast<int>(c.x() + r + 2); ++x) {
+      const double d = (Vec2(x + 0.5, y + 0.5) - c).norm();
+      if (std::abs(d - r) > 0.25) continue;
+      const auto px = f.image.pixel(x, y);
+      rim += 1;
+      mixed += between({px[0], px[1], px[2], px[3]}, outline, kTubeFillColour, 40);
+    }
+  ASSERT_GT(rim, 20);
+  EXPECT_GE(mixed, rim * 9 / 10) << rim << " rim pixels, " << mixed << " mixed";
+}
+
+// A wall at 22 degrees, one sample a pixel: in every column the wall's outer edge fades into the page through
+// at least one pixel of neither colour, where a rasterised line would step from wall to white.
+TEST(FrameRenderer, ADiagonalWallHasNoStairStepWithOneSample) {
+  const Scene scene = test::scene_from(
+      "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 8]}\n  radius: 2\n"
+      "robots:\n  placement:\n    - positions: [[10, 4]]\n"
+      "render: {width: 320, height: 180, layer: none, velocity_arrows: false, hud: false, samples: 1}\n");
+  const Frame f = test::draw_frame(scene, initial_state(scene));
+  const Rgba wall = {33, 38, 46, 255};  // kWall
+  const Vec2 along = Vec2(20, 8).normalized(), normal(-along.y(), along.x());
+  int columns = 0, soft = 0;
+  for (double s = 5.0; s <= 16.0; s += 0.25) {
+    const Vec2 on = f.view.to_pixel(s * along + 2.0 * normal);  // on the upper wall
+    const int x = static_cast<int>(on.x());
+    // Up the column from inside the wall (a pixel below its line) to the white page above.
+    bool found_wall = false, mixed = false;
+    for (int y = static_cast<int>(on.y()) + 1; y >= static_cast<int>(on.y()) - 6; --y) {
+      const auto px = f.image.pixel(x, y);
+      const Rgba p = {px[0], px[1], px[2], px[3]};
+      if (test::channel_distance(p, wall) <= 30) found_wall = true;
+      else if (found_wall && between(p, wall, kWhite, 30)) mixed = true;
+    }
+    columns += 1;
+    soft += found_wall && mixed;
+  }
+  EXPECT_GE(soft, columns * 9 / 10) << soft << " of " << columns << " columns fade from the wall to the page";
+}
+
 // The golden frame: tests/golden/small_density.png, made by this test with TUBESWARM_UPDATE_GOLDEN=1.
 // Tolerance: Mesa versions may round anti-aliased edges and the colour map's interpolation differently,
 // so a pixel may differ by up to 24 levels per channel, at most 0.2 % of pixels (115) may differ by more,
