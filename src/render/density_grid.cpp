@@ -11,7 +11,7 @@ void DensityGrid::compute(const Eigen::Matrix2Xd& pos, const std::vector<int>& a
   width = height = 0;
   if (active.empty() || nx <= 0 || ny <= 0) return;
   const double dx = (seen.hi.x() - seen.lo.x()) / nx, dy = (seen.hi.y() - seen.lo.y()) / ny;  // [m] texels
-  const int rx = static_cast<int>(reach / dx), ry = static_cast<int>(reach / dy);  // [texels] the kernel's cut
+  const int rx = static_cast<int>(std::ceil(reach / dx)), ry = static_cast<int>(std::ceil(reach / dy));  // [texels] the cut
   const int px = nx + 2 * rx, py = ny + 2 * ry;  // the padded grid: robots up to the reach outside count
   // exp(-(x^2 + y^2) / (2 h^2)) = exp(-x^2 / (2 h^2)) exp(-y^2 / (2 h^2)), the weight 1 / (2 pi N h^2) in x.
   const double weight = 1.0 / (2.0 * std::numbers::pi * static_cast<double>(active.size()) * h * h);

@@ -86,12 +86,16 @@ void FrameRenderer::draw_panel(const State& state, const std::string& label, Cam
 
 const Image& FrameRenderer::end_frame() {
   FrameGpu& g = *gpu_;
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaa_fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolve_fbo);
-  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  // One sample a pixel needs no resolve: the frame is read from where it was drawn.
+  const GLuint frame = g.samples > 1 ? g.resolve_fbo : g.msaa_fbo;
+  if (g.samples > 1) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolve_fbo);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
   glFinish();
   const Clock::time_point drawn = Clock::now();
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolve_fbo);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, frame);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, image_.rgba.data());
   const Clock::time_point read = Clock::now();

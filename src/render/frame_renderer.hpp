@@ -88,7 +88,7 @@ class FrameRenderer {
   const View& last_view() const { return last_view_; }
   int font_size() const { return font_.pixel_size(); }
   float text_width(const std::string& text) const { return font_.measure(text); }
-  // Resolves the anti-aliasing and reads the frame back, top row first.
+  // Resolves the multisampling, if any, and reads the frame back, top row first.
   const Image& end_frame();
 
   const Image& image() const { return image_; }

@@ -56,8 +56,9 @@ TEST(FrameRenderer, TheHeatMapIsBrighterWhereRobotsAreDenser) {
 }
 
 // One density model: the heat map's field is density.cpp's rho_hat, texel by texel, for the paper's 25
-// robots at t = 0, within what single precision and the kernels' cut at kKernelReach h allow: N kernels
-// cut at exp(-kKernelReach^2 / 2) of their peak 1 / (2 pi N h^2), and float sums of them.
+// robots at t = 0, within what single precision, the kernels' cut at kKernelReach h and linear binning allow:
+// N kernels cut at exp(-kKernelReach^2 / 2) of their peak 1 / (2 pi N h^2), binning's (dx^2 + dy^2) / (8 h^2)
+// of that peak per kernel (docs/rendering.md), and float sums of them.
 TEST(FrameRenderer, TheDensityLayersFieldIsTheKernelDensityEstimateOfDensityCpp) {
   const Scene scene = load_scene(test::source_path("scenes/paper_narrow.yaml"), {"render.width=640", "render.height=360"});
   const State state = initial_state(scene);
@@ -70,11 +71,20 @@ TEST(FrameRenderer, TheDensityLayersFieldIsTheKernelDensityEstimateOfDensityCpp)
   ASSERT_GT(field.size(), 1000u);
   const double h = scene.controller.h;
   const double cut = std::exp(-0.5 * FrameRenderer::kKernelReach * FrameRenderer::kKernelReach) / (2.0 * M_PI * h * h);
+  double dx = field[1].at.x() - field[0].at.x(), dy = 0.0;  // [m] the texels' spacing
+  for (const FrameRenderer::FieldSample& s : field)
+    if (s.at.y() > field[0].at.y()) {
+      dy = s.at.y() - field[0].at.y();
+      break;
+    }
+  ASSERT_GT(dx, 0.0);
+  ASSERT_GT(dy, 0.0);
+  const double binning = (dx * dx + dy * dy) / (8.0 * h * h) / (2.0 * M_PI * h * h);
   double peak = 0.0, worst = 0.0;
   for (const FrameRenderer::FieldSample& s : field) {
     const double exact = kernel_density(state.pos, state.active, s.at, h).rho;
     peak = std::max(peak, exact);
-    worst = std::max(worst, std::abs(s.rho - exact) - (cut + 1e-6 * exact));
+    worst = std::max(worst, std::abs(s.rho - exact) - (cut + binning + 1e-6 * exact));
   }
   EXPECT_GT(peak, 0.01) << "the field covers the swarm";
   EXPECT_LE(worst, 0.0) << "a texel off density.cpp's rho_hat by more than the bound";
@@ -374,21 +384,28 @@ TEST(FrameRenderer, ADiscsRimHasIntermediateCoverageWithOneSample) {
   EXPECT_GE(mixed, rim * 9 / 10) << rim << " rim pixels, " << mixed << " mixed";
 }
 
-// A wall at 22 degrees, one sample a pixel: in every column the wall's outer edge fades into the page through
-// at least one pixel of neither colour, where a rasterised line would step from wall to white.
+// A widening tube's wall, slanted 20 to 40 degrees, one sample a pixel: the wall's outer edge fades into the
+// page through pixels of neither colour, where a rasterised line steps from wall to white in every column.
+// A one-pixel ramp crossed at a slant leaves some columns with their pixel centres near its ends (within
+// 30 levels of wall or page), so most columns, not all, show a mixed pixel; a hard edge shows none.
 TEST(FrameRenderer, ADiagonalWallHasNoStairStepWithOneSample) {
   const Scene scene = test::scene_from(
-      "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 8]}\n  radius: 2\n"
-      "robots:\n  placement:\n    - positions: [[10, 4]]\n"
+      "tube:\n  curve:\n    - line: {from: [0, 0], to: [12, 0]}\n"
+      "  radius:\n    piecewise:\n      - {at: {x: 2}, r: 1}\n      - {at: {x: 10}, r: 4.5}\n"
+      "robots:\n  placement:\n    - positions: [[6, 0]]\n"
       "render: {width: 320, height: 180, layer: none, velocity_arrows: false, hud: false, samples: 1}\n");
   const Frame f = test::draw_frame(scene, initial_state(scene));
+  ASSERT_FALSE(f.view.turned);
   const Rgba wall = {33, 38, 46, 255};  // kWall
-  const Vec2 along = Vec2(20, 8).normalized(), normal(-along.y(), along.x());
+  const std::vector<Vec2>& upper = scene.walls.upper();
   int columns = 0, soft = 0;
-  for (double s = 5.0; s <= 16.0; s += 0.25) {
-    const Vec2 on = f.view.to_pixel(s * along + 2.0 * normal);  // on the upper wall
+  for (size_t k = 0; k + 1 < upper.size(); ++k) {
+    const Vec2 d = upper[k + 1] - upper[k];
+    const double slope = d.y() / d.x();
+    if (!(d.x() > 0.0 && slope > std::tan(20 * M_PI / 180) && slope < std::tan(40 * M_PI / 180))) continue;
+    const Vec2 on = f.view.to_pixel(0.5 * (upper[k] + upper[k + 1]));  // on the upper wall's line
     const int x = static_cast<int>(on.x());
-    // Up the column from inside the wall (a pixel below its line) to the white page above.
+    // Up the column from a pixel below the wall's line, inside it, to the white page above.
     bool found_wall = false, mixed = false;
     for (int y = static_cast<int>(on.y()) + 1; y >= static_cast<int>(on.y()) - 6; --y) {
       const auto px = f.image.pixel(x, y);
@@ -399,7 +416,8 @@ TEST(FrameRenderer, ADiagonalWallHasNoStairStepWithOneSample) {
     columns += 1;
     soft += found_wall && mixed;
   }
-  EXPECT_GE(soft, columns * 9 / 10) << soft << " of " << columns << " columns fade from the wall to the page";
+  ASSERT_GE(columns, 5) << "too few slanted wall edges";
+  EXPECT_GE(soft, columns * 2 / 3) << soft << " of " << columns << " columns fade from the wall to the page";
 }
 
 // The golden frame: tests/golden/small_density.png, made by this test with TUBESWARM_UPDATE_GOLDEN=1.
