@@ -43,8 +43,11 @@ void DensityGrid::compute(const Eigen::Matrix2Xd& pos, const std::vector<int>& a
   x0 = std::max(0, lo_x - 2 * rx);
   const int x1 = std::min(nx, hi_x + 1);
   int lo_y = py, hi_y = -1;
-  for (int b = 0; b < py; ++b)
-    if (row_used_[b]) lo_y = std::min(lo_y, b), hi_y = b;
+  for (int b = 0; b < py; ++b) {
+    if (!row_used_[b]) continue;
+    lo_y = std::min(lo_y, b);
+    hi_y = b;
+  }
   y0 = std::max(0, lo_y - 2 * ry);
   const int y1 = std::min(ny, hi_y + 1);
   width = x1 - x0;
