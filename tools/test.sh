@@ -14,7 +14,7 @@ phase() {
 # The slowest tests of a build folder, from the times CTest keeps (Testing/Temporary/CTestCostData.txt).
 slowest() {
   echo "== the 8 slowest tests of $1/ [s]:"
-  awk 'NF == 3 { printf "  %8.1f  %s\n", $3, $1 }' "$1/Testing/Temporary/CTestCostData.txt" 2>/dev/null | sort -rn | head -8
+  awk 'NF == 3 { printf "  %8.1f  %s\n", $3, $1 }' "$1/Testing/Temporary/CTestCostData.txt" 2>/dev/null | sort -rn | head -8 || true  # head may close the pipe early
 }
 trap 'echo "== tools/test.sh by phase:"; printf "  %s\n" "${phases[@]}"; echo "  total $(took $(( SECONDS - start )))"' EXIT
 tools/install-deps.sh

@@ -68,7 +68,10 @@ pid_t start_child(const std::vector<std::string>& args, const ChildSetup& setup)
     ::dup2(in, STDIN_FILENO);
     ::dup2(out, STDOUT_FILENO);
     ::dup2(err == setup.out && err >= 0 ? STDOUT_FILENO : err, STDERR_FILENO);
-    for (const auto& [from, as] : setup.extra) ::dup2(from, as);
+    for (const auto& [from, as] : setup.extra) {
+      if (from == as) ::fcntl(as, F_SETFD, 0);  // dup2 onto itself keeps close-on-exec: clear it instead
+      else ::dup2(from, as);
+    }
     ::execve(argv[0], argv.data(), environment);
     const int e = errno;
     [[maybe_unused]] const ssize_t n = ::write(report[1], &e, sizeof e);

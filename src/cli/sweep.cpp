@@ -29,6 +29,7 @@
 #include "cli/command.hpp"
 #include "cli/commands.hpp"
 #include "cli/flags.hpp"
+#include "engine/controllers/plugin.hpp"
 #include "engine/simulation.hpp"
 #include "load/scene_error.hpp"
 #include "load/scene_loader.hpp"
@@ -493,6 +494,7 @@ int run_sweep_worker(const std::string& dir, int threads, int report_fd) {
     std::cout.flush();
     // Its output in its own log, as a process of its own would have it.
     const std::string log = log_path(dir, job.id);
+    check_folder_target(dir + "/logs", "the log folder");  // before each run: never a log through a link
     const int fd = create_new_file(log);
     if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
     ::dup2(fd, STDOUT_FILENO);
@@ -510,6 +512,8 @@ int run_sweep_worker(const std::string& dir, int threads, int report_fd) {
     std::cerr.flush();
     const JobStatus s = finish_job(dir, job, W_EXITCODE(code & 0xff, 0), seconds_since(start));
     report_line(report_fd, "end " + status_line(s) + "\n");
+    // Plugin code may stay loaded after its run: the runs not begun go to a fresh worker, as alone.
+    if (PluginLibrary::loaded_in_this_process()) break;
   }
   return stop_signal != 0 ? 128 + stop_signal : 0;
 }

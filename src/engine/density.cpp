@@ -123,7 +123,7 @@ void kernel_density_pairs(const Eigen::Matrix2Xd& pos, const std::vector<int>& r
 // Two doubles at a time (SSE2, the baseline our binaries target) through GCC's vector extensions.
 typedef double Pair __attribute__((vector_size(16)));
 typedef long long PairBits __attribute__((vector_size(16)));
-typedef double UnalignedPair __attribute__((vector_size(16), aligned(8)));
+typedef double UnalignedPair __attribute__((vector_size(16), aligned(8), may_alias));
 
 Pair load_pair(const double* p) { return *reinterpret_cast<const UnalignedPair*>(p); }
 void store_pair(double* p, Pair v) { *reinterpret_cast<UnalignedPair*>(p) = v; }
@@ -149,8 +149,9 @@ Pair exp_pair(Pair x) {
   p = p * r + 0.5;
   p = p * r + 1.0;
   p = p * r + 1.0;
-  const PairBits two_to_k = ((reinterpret_cast<const PairBits&>(shifted) - reinterpret_cast<const PairBits&>(magic)) + 1023) << 52;
-  return p * reinterpret_cast<const Pair&>(two_to_k);
+  // Vector casts reinterpret the bits (GCC and clang), without aliasing a double through an integer.
+  const PairBits two_to_k = (((PairBits)shifted - (PairBits)magic) + 1023) << 52;
+  return p * (Pair)two_to_k;
 }
 
 // rho_hat with a cutoff, two kernels at a time: the pairs of kernel_density_pairs, each once from the end
@@ -164,9 +165,8 @@ void kernel_density_runs(const Eigen::Matrix2Xd& pos, double inv_2h2, const Kern
   const NeighborGrid& grid = *neighbours.grid;
   const std::vector<int>& order = grid.items();
   const size_t n = order.size();
-  // scratch: x and y in the grid's order (and one far robot after them, padding a run of odd length), then
-  // per chunk the sums of rho, grad x and grad y in that order (one padding slot each).
-  const size_t m = n + 1;
+  // scratch: x and y in the grid's order, then per chunk the sums of rho, grad x and grad y in that order.
+  const size_t m = n;
   if (scratch.size() < (2 + 3 * kDensityChunks) * m) scratch.resize((2 + 3 * kDensityChunks) * m);
   double* xs = scratch.data();
   double* ys = xs + m;
@@ -194,8 +194,7 @@ void kernel_density_runs(const Eigen::Matrix2Xd& pos, double inv_2h2, const Kern
           const Pair d2 = dx * dx + dy * dy;
           const PairBits within = d2 <= r2v;
           const Pair w0 = exp_pair(-inv_2h2 * d2);
-          const PairBits wbits = reinterpret_cast<const PairBits&>(w0) & within;
-          const Pair w = reinterpret_cast<const Pair&>(wbits);
+          const Pair w = (Pair)((PairBits)w0 & within);
           s += w;
           sx -= w * dx;
           sy -= w * dy;
@@ -206,11 +205,9 @@ void kernel_density_runs(const Eigen::Matrix2Xd& pos, double inv_2h2, const Kern
         if (j < e) {  // the last of an odd run, beside a lane that is masked out
           const Pair dx = {px - xs[j], 0.0}, dy = {py - ys[j], 0.0};
           const Pair d2 = dx * dx + dy * dy;
-          const Pair one_lane = {d2[0], r2 + 1.0};
-          const PairBits within = one_lane <= r2v;
+          const PairBits within = {d2[0] <= r2 ? -1LL : 0LL, 0LL};  // the second lane is always out
           const Pair w0 = exp_pair(-inv_2h2 * d2);
-          const PairBits wbits = reinterpret_cast<const PairBits&>(w0) & within;
-          const Pair w = reinterpret_cast<const Pair&>(wbits);
+          const Pair w = (Pair)((PairBits)w0 & within);
           s += w;
           sx -= w * dx;
           sy -= w * dy;
@@ -219,7 +216,7 @@ void kernel_density_runs(const Eigen::Matrix2Xd& pos, double inv_2h2, const Kern
           gy[j] += w[0] * dy[0];
         }
       };
-      const int cx = grid.cell_x(px), cy = grid.cell_y(py);
+      const int cy = grid.cell_y(py);
       const int x0 = grid.cell_x(px - radius), x1 = grid.cell_x(px + radius), y1 = grid.cell_y(py + radius);
       run(static_cast<int>(k) + 1, grid.cell_begin(x1 + 1, cy));  // cell x1 + 1 of a row's last: the next row's first
       for (int y = cy + 1; y <= y1; ++y) run(grid.cell_begin(x0, y), grid.cell_begin(x1 + 1, y));

@@ -144,8 +144,9 @@ std::string without_machine_lines(const std::string& json) {
 // on every run, thread count, commit and compiler (g++ -O3 here, clang -O1 in the sanitizer build). They
 // change only on purpose, in a commit that says why (docs/performance.md, "Outputs, bit for bit").
 constexpr const char* kPaperMetricsSha256 = "ef60f153d4f84810da97d8419bceb0b11e94b13574182dbe7c822c12062707e3";
-// summary.json changed on purpose with issue 25: after_start minima and commands_held_to_v_max (metrics.csv kept its bits).
-constexpr const char* kPaperSummarySha256 = "4a23b922289701ee764887518c34a15cc60fdcc90e87dbc60e681c911963e651";
+// summary.json changed on purpose with issue 29: it says how rho_hat was summed, "kde": {"method", "cutoff"}
+// (metrics.csv kept its bits).
+constexpr const char* kPaperSummarySha256 = "025cbd0ca23359855bd446979d8710e0f3eff77b109aa61ecca9952e7900a83e";
 
 TEST(Determinism, ThePaperScenarioGivesItsPinnedHashesOnOneAndTwoThreads) {
   const fs::path dir = test::temp_dir("pinned");

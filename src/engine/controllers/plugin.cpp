@@ -1,5 +1,7 @@
 #include "engine/controllers/plugin.hpp"
 
+#include <atomic>
+
 #include <dlfcn.h>
 
 #include <filesystem>
@@ -40,6 +42,12 @@ class PluginController final : public api::Controller {
 
 }  // namespace
 
+namespace {
+std::atomic<bool> any_loaded{false};  // of the process, not of a scene: what dlopen leaves behind is
+}
+
+bool PluginLibrary::loaded_in_this_process() { return any_loaded.load(); }
+
 std::shared_ptr<const PluginLibrary> PluginLibrary::load(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
@@ -49,6 +57,7 @@ std::shared_ptr<const PluginLibrary> PluginLibrary::load(const std::string& path
   // RTLD_LOCAL: two plugins may define the same names without meeting.
   void* handle = dlopen(std::filesystem::absolute(path).c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) throw PluginError("cannot load " + path + ": " + dlerror());
+  any_loaded = true;
   std::shared_ptr<PluginLibrary> library(new PluginLibrary);
   library->handle_ = handle;
   library->path_ = path;

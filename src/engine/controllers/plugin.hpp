@@ -21,6 +21,10 @@ class PluginLibrary {
  public:
   // dlopen's `path` and checks its entry point (kPluginEntry) and API version; throws PluginError.
   static std::shared_ptr<const PluginLibrary> load(const std::string& path);
+  // Whether this process has loaded plugin code: dlclose need not unload it (a library with unique symbols
+  // stays), so its statics, threads or handlers could reach a later run of the same process. A sweep's
+  // worker of several runs starts no other run after one that loaded a plugin.
+  static bool loaded_in_this_process();
   ~PluginLibrary();
   PluginLibrary(const PluginLibrary&) = delete;
   PluginLibrary& operator=(const PluginLibrary&) = delete;

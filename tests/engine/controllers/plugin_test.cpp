@@ -9,6 +9,8 @@
 
 #include <unistd.h>
 
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "base/interrupt.hpp"
@@ -279,6 +281,23 @@ TEST(PluginTrust, ASweepRunsAgainWhenItsPluginLibraryChanges) {
   const auto changed = test::run_tubeswarm(sweep);
   EXPECT_EQ(changed.status, 0) << changed.output;
   EXPECT_NE(changed.output.find("0 done before, 2 to run"), std::string::npos) << changed.output;
+  fs::remove_all(dir);
+}
+
+// A sweep's worker runs several runs in one process, but plugin code may stay loaded after dlclose (its
+// statics, threads or handlers would reach the next run): after a run that loaded a plugin, the worker
+// starts no other, and each run is a process of its own, as alone. Each run folder's marker keeps the pid
+// of the process that wrote it.
+TEST(PluginTrust, ASweepRunsEachPluginRunInAProcessOfItsOwn) {
+  const fs::path dir = test::temp_dir("plugin_workers");
+  const std::string spec = test::write_file(dir / "spec.yaml", "scene: " + paper() + "\nset: {simulation.duration: 0.2, "
+                                            "controller.type: plugin, controller.plugin: " + TEST_PLUGIN_copy_baseline +
+                                            "}\ngrid: {controller.k2: [1, 2, 3, 4]}\n");
+  const auto r = test::run_tubeswarm("sweep " + spec + " --out " + (dir / "out").string() + " --jobs 1 -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::set<std::string> writers;
+  for (const auto& e : fs::directory_iterator(dir / "out/runs")) writers.insert(test::read_file(e.path() / ".tubeswarm"));
+  EXPECT_EQ(writers.size(), 4u) << "each plugin run in a worker of its own";
   fs::remove_all(dir);
 }
 
