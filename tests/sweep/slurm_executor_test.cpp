@@ -161,8 +161,12 @@ TEST_F(Slurm, ARunWhoseWorkerDiesInATaskFailsAloneAndTheTaskRunsTheRest) {
                                           {"", (dir / "log.txt").string(), {}});
   ASSERT_GT(pid, 0);
   test::KillOnExit reaper{pid};  // a failed assertion leaves no process behind
-  ASSERT_TRUE(test::await([&] { return fs::exists(out / "status/p000-r00.json"); }, "the task's first run ending", 120, pid));
-  const pid_t worker = static_cast<pid_t>(std::stol(read_file(out / "runs/p000-r00/.tubeswarm")));
+  // Killed inside its second run: once that run's folder is claimed (between two runs the worker has begun
+  // none, and a death there fails no run, as it should).
+  const fs::path marker = out / "runs/p000-r01/.tubeswarm";
+  ASSERT_TRUE(test::await([&] { return fs::exists(marker) && !read_file(marker).empty(); }, "the task's second run begun", 120, pid));
+  ASSERT_TRUE(fs::exists(out / "status/p000-r00.json"));
+  const pid_t worker = static_cast<pid_t>(std::stol(read_file(marker)));
   ASSERT_EQ(::kill(worker, SIGKILL), 0);
   EXPECT_EQ(test::wait_exit(pid, 120), 1) << read_file(dir / "log.txt");
   EXPECT_EQ(runs_done(out), 5u) << read_file(out / "runs.csv");
