@@ -12,6 +12,12 @@ option(TUBESWARM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL
 option(TUBESWARM_BUILD_BENCHMARKS "Build the benchmarks in tools/benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(TUBESWARM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TUBESWARM_FUZZ "Build the libFuzzer target of the scene loader (needs clang)" OFF)
+# Unity builds: each target's sources are compiled eight to a translation unit, so that the heavy headers
+# (CLI11, nlohmann/json, Eigen, GoogleTest) are parsed and their inline code compiled once per eight files
+# rather than once per file (docs/performance.md, "Set-up time"). OFF rebuilds one changed file alone.
+option(TUBESWARM_UNITY_BUILD "Compile each target's sources in batches of eight" ON)
+set(CMAKE_UNITY_BUILD ${TUBESWARM_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 if(TUBESWARM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)

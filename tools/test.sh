@@ -16,9 +16,56 @@ slowest() {
   echo "== the 8 slowest tests of $1/ [s]:"
   awk 'NF == 3 { printf "  %8.1f  %s\n", $3, $1 }' "$1/Testing/Temporary/CTestCostData.txt" 2>/dev/null | sort -rn | head -8 || true  # head may close the pipe early
 }
-trap 'echo "== tools/test.sh by phase:"; printf "  %s\n" "${phases[@]}"; echo "  total $(took $(( SECONDS - start )))"' EXIT
+background_jobs=()
+finish() {
+  for job in "${background_jobs[@]}"; do kill -- "-$job" 2>/dev/null || true; done  # a build left running
+  echo "== tools/test.sh by phase:"
+  printf "  %s\n" "${phases[@]}"
+  echo "  total $(took $(( SECONDS - start )))"
+}
+trap finish EXIT
 tools/install-deps.sh
 phase "installing what is missing"
+
+# The sanitizer and fuzzer builds run beside the Release build and its tests at the lowest priority (nice 19):
+# they take only the CPU time the foreground leaves idle (the Release tests keep about 1.3 of the 2 cores
+# busy), so no timed test is slowed, and each waits for its build only when its turn comes. Their output goes
+# to a log in their folder, printed if they fail.
+# The sanitizer build: clang, -O2 and no NDEBUG: clang compiles instrumented code about twice as fast as
+# g++ (cli/render_test.cpp alone 14 s against 24 s), a second compiler checks the code, and the assertions are
+# checked too; -O2 costs no more to compile than -O1 and runs the instrumented tests 1.45 times as fast
+# (docs/performance.md, "Set-up time").
+if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang' build-asan/CMakeCache.txt; then
+  rm -rf build-asan  # configured with another compiler by an older version of this script
+fi
+background() {  # background LOG COMMAND...: COMMAND at nice 19, its output in LOG; its pid in background_jobs
+  local log=$1
+  shift
+  mkdir -p "$(dirname "$log")"
+  # A session of its own, so that the exit trap can stop it and its children; the session is also a
+  # scheduling group of its own (the kernel's autogroups), whose nice is set too, or nice would be moot.
+  setsid bash -c 'echo 19 2>/dev/null >/proc/self/autogroup; exec nice -n 19 "$@"' background "$@" >"$log" 2>&1 &
+  background_jobs+=($!)
+}
+await_build() {  # await_build PID LOG WHAT
+  local status=0
+  wait "$1" || status=$?
+  local left=()
+  for job in "${background_jobs[@]}"; do [ "$job" = "$1" ] || left+=("$job"); done
+  background_jobs=("${left[@]}")
+  if [ "$status" -ne 0 ]; then
+    echo "tools/test.sh: $3 failed (exit status $status); the end of $2:" >&2
+    tail -n 40 "$2" >&2
+    exit 1
+  fi
+}
+asan_log=build-asan/build.log fuzz_log=build-fuzz/build.log
+background "$asan_log" bash -c 'cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" -DTUBESWARM_SANITIZE=ON -DTUBESWARM_BUILD_BENCHMARKS=OFF &&
+  cmake --build build-asan -j "$(nproc)"'
+background "$fuzz_log" tools/fuzz.sh --build
+asan_build=${background_jobs[0]} fuzz_build=${background_jobs[1]}
+
 tools/build.sh
 phase "the Release build"
 ctest --test-dir build --output-on-failure -j "$(nproc)"
@@ -32,16 +79,8 @@ PYTHONDONTWRITEBYTECODE=1 tools/python.sh -m pytest -q -p no:cacheprovider tests
 phase "the Python tests (Release)"
 
 echo "== the same tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/, clang)"
-# clang, -O1 and no NDEBUG: clang compiles instrumented code about twice as fast as g++ (the whole tree in
-# 2.6 minutes here; cli/render_test.cpp alone 14 s against 24 s), a second compiler checks the code, and the
-# assertions are checked too.
-if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang' build-asan/CMakeCache.txt; then
-  rm -rf build-asan  # configured with another compiler by an older version of this script
-fi
-cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DTUBESWARM_SANITIZE=ON -DTUBESWARM_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-asan -j "$(nproc)" >/dev/null
-phase "the sanitizer build"
+await_build "$asan_build" "$asan_log" "the sanitizer build"
+phase "the rest of the sanitizer build"
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 phase "the C++ tests (sanitizers)"
 slowest build-asan
@@ -53,6 +92,8 @@ LD_PRELOAD="$(clang++ -print-file-name=libclang_rt.asan-x86_64.so)" ASAN_OPTIONS
   TUBESWARM_BUILD_DIR="$PWD/build-asan" PYTHONDONTWRITEBYTECODE=1 tools/python.sh -m pytest -q -p no:cacheprovider tests/python
 phase "the Python tests (sanitizers)"
 
-echo "== the fuzzers, 30 s each (build-fuzz/)"
+echo "== the fuzzers, 30 s each, side by side (build-fuzz/)"
+await_build "$fuzz_build" "$fuzz_log" "the fuzzer build"
+phase "the rest of the fuzzer build"
 tools/fuzz.sh 30
 phase "the fuzzers"

@@ -33,7 +33,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kBarWidth = 30;  // [characters] of the progress bar
 constexpr double kBarSeconds = 0.2;  // between redraws of the bar
 
 // A scene of the batch: its file, its folder, and how its render ended (once it has).
@@ -163,10 +162,10 @@ class BatchProgress : public JobProgress {
     for (const auto& [id, share] : share_) fraction += share;
     fraction /= static_cast<double>(jobs_);
     const double elapsed = seconds_since(start_);
-    const int filled = static_cast<int>(fraction * kBarWidth);
+    const int filled = static_cast<int>(fraction * kProgressBarWidth);
     const std::string eta = fraction > 0.01 ? duration_text(elapsed * (1.0 - fraction) / fraction) : "?";
     std::fprintf(stderr, "\r[%s%s] %3.0f%%  %zu/%zu scenes done, %zu running, elapsed %s, ETA %s   ",
-                 std::string(filled, '#').c_str(), std::string(kBarWidth - filled, '.').c_str(), 100.0 * fraction, done_,
+                 std::string(filled, '#').c_str(), std::string(kProgressBarWidth - filled, '.').c_str(), 100.0 * fraction, done_,
                  jobs_, running_, duration_text(elapsed).c_str(), eta.c_str());
   }
 
@@ -273,7 +272,7 @@ struct BatchFlags {
   std::optional<std::string> duration;
 };
 
-const bool registered = register_command({5, true, [](CLI::App& app) {
+const bool registered_batch = register_command({5, true, [](CLI::App& app) {
   auto f = std::make_shared<BatchFlags>();
   BatchOptions& b = f->batch;
   CLI::App* cmd = app.add_subcommand(

@@ -56,7 +56,7 @@ int bench_command(const std::shared_ptr<BenchFlags>& f) {
   return 0;
 }
 
-const bool registered = register_command({2, true, [](CLI::App& app) {
+const bool registered_bench = register_command({2, true, [](CLI::App& app) {
   auto f = std::make_shared<BenchFlags>();
   CLI::App* cmd = app.add_subcommand(
       "bench", "Time a scene without rendering; print one JSON object (stage times, Box2D alone, memory)");

@@ -53,7 +53,7 @@ int compare_command(const SceneOptions& o, const RenderOptions& r, const std::st
   return recording_status(*report, takes, out_dir);
 }
 
-const bool registered = register_command({4, true, [](CLI::App& app) {
+const bool registered_compare = register_command({4, true, [](CLI::App& app) {
   auto f = std::make_shared<RecordingFlags>();
   CLI::App* cmd = app.add_subcommand(
       "compare", "Run a scene under flow_adaptive and baseline side by side: DIR/video.mp4, "

@@ -199,7 +199,7 @@ int export_geometry_command(const ExportFlags& f) {
   return 0;
 }
 
-const bool registered = register_command({10, true, [](CLI::App& app) {
+const bool registered_export_geometry = register_command({10, true, [](CLI::App& app) {
   auto f = std::make_shared<ExportFlags>();
   CLI::App* cmd = app.add_subcommand(
       "export-geometry",

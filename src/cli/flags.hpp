@@ -25,6 +25,7 @@ struct TrajectoryModule;
 namespace tubeswarm::cli {
 
 inline constexpr double kProgressSeconds = 0.5;  // [s] between progress updates on a terminal
+inline constexpr int kProgressBarWidth = 30;  // [characters] of the progress bars of batch and sweep
 
 // A whole number given to a flag, from lo to hi; a located SceneError otherwise.
 long whole_number(const std::string& flag, const std::string& text, long lo, long hi);

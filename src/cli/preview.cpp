@@ -43,7 +43,7 @@ struct PreviewFlags {
   PreviewOptions picture;
 };
 
-const bool registered = register_command({9, true, [](CLI::App& app) {
+const bool registered_preview = register_command({9, true, [](CLI::App& app) {
   auto f = std::make_shared<PreviewFlags>();
   CLI::App* cmd = app.add_subcommand(
       "preview", "Draw one PNG of what a scene will run, without running it: the tube, walls, curve, narrow sections, "

@@ -94,7 +94,7 @@ int render_command(const RenderFlags& f) {
   return recording_status(*report, takes, out_dir);
 }
 
-const bool registered = register_command({3, true, [](CLI::App& app) {
+const bool registered_render = register_command({3, true, [](CLI::App& app) {
   auto f = std::make_shared<RenderFlags>();
   CLI::App* cmd = app.add_subcommand(
       "render", "Run a scene and render it: DIR/video.mp4 (H.264), DIR/frames/*.png with --frames, "

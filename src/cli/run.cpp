@@ -86,7 +86,7 @@ struct RunFlags {
   bool quiet = false;
 };
 
-const bool registered = register_command({1, true, [](CLI::App& app) {
+const bool registered_run = register_command({1, true, [](CLI::App& app) {
   auto f = std::make_shared<RunFlags>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scene; write DIR/metrics.csv and DIR/summary.json");
   add_scene_options(*cmd, f->scene);

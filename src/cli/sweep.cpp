@@ -46,7 +46,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kBarWidth = 30;
 constexpr long kCalibrationSteps = 20;      // steps timed to size Slurm tasks
 constexpr double kFixedRunSeconds = 0.04;   // [s] a run's load and outputs in a worker (docs/sweeps.md)
 constexpr const char* kLockName = ".tubeswarm-sweep";
@@ -155,12 +154,12 @@ class SweepProgress : public JobProgress {
   void draw() {
     if (!terminal_) return;
     const double fraction = total_ > 0 ? static_cast<double>(done_ + failed_) / static_cast<double>(total_) : 1.0;
-    const int filled = static_cast<int>(fraction * kBarWidth);
+    const int filled = static_cast<int>(fraction * kProgressBarWidth);
     const double elapsed = seconds_since(start_);
     const size_t left = to_run_ > ran_ + failed_ ? to_run_ - ran_ - failed_ : 0;
     const std::string eta = ran_ + failed_ > 0 ? duration_text(elapsed / static_cast<double>(ran_ + failed_) * static_cast<double>(left)) : "?";
     std::fprintf(stderr, "\r[%s%s] %zu/%zu done, %zu failed, %zu running, elapsed %s, ETA %s   ",
-                 std::string(filled, '#').c_str(), std::string(kBarWidth - filled, '.').c_str(), done_, total_, failed_,
+                 std::string(filled, '#').c_str(), std::string(kProgressBarWidth - filled, '.').c_str(), done_, total_, failed_,
                  running_, duration_text(elapsed).c_str(), eta.c_str());
     drawn_ = true;
   }

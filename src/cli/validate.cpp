@@ -31,7 +31,7 @@ int validate_command(const ValidateFlags& f) {
   return 0;
 }
 
-const bool registered = register_command({8, true, [](CLI::App& app) {
+const bool registered_validate = register_command({8, true, [](CLI::App& app) {
   auto f = std::make_shared<ValidateFlags>();
   CLI::App* cmd = app.add_subcommand("validate", "Load and check a scene; describe it, or say what is wrong");
   add_scene_options(*cmd, f->scene);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "base/uniform.hpp"
 #include "engine/scene.hpp"
 
 namespace tubeswarm {
@@ -10,8 +11,6 @@ namespace tubeswarm {
 namespace {
 
 constexpr std::uint64_t kPerturbationStream = 0x9e3779b97f4a7c15ULL;  // keeps its draws apart from the placements'
-
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 

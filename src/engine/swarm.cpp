@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "base/interrupt.hpp"
+#include "base/uniform.hpp"
 
 namespace tubeswarm {
 
@@ -40,9 +41,6 @@ class CellIndex {
   double cell_;
   std::unordered_map<long long, std::vector<std::pair<Vec2, int>>> cells_;
 };
-
-// A double in [0, 1) from 53 random bits: the same on every platform for the same seed.
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 

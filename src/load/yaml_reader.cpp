@@ -37,7 +37,7 @@ bool within(const std::string& path, const std::string& prefix) {
           (path[prefix.size()] == '.' || path[prefix.size()] == '['));
 }
 
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+std::string in_single_quotes(const std::string& s) { return "'" + s + "'"; }
 
 }  // namespace
 
@@ -63,7 +63,7 @@ void YamlValue::fail(const std::string& message, int column_offset) const {
 }
 
 std::string YamlValue::shown() const {
-  if (node_.IsScalar()) return quoted(node_.Scalar());
+  if (node_.IsScalar()) return in_single_quotes(node_.Scalar());
   if (node_.IsMap()) return "a mapping";
   if (node_.IsSequence()) return "a list";
   return "nothing";
@@ -143,7 +143,7 @@ std::string YamlValue::choice(const std::vector<std::string>& allowed) const {
   std::string list;
   for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
   std::string hint;
-  if (auto near = did_you_mean(s, allowed)) hint = " (did you mean " + quoted(*near) + "?)";
+  if (auto near = did_you_mean(s, allowed)) hint = " (did you mean " + in_single_quotes(*near) + "?)";
   fail("expected one of " + list + ", got " + shown() + hint);
 }
 
@@ -178,7 +178,7 @@ YamlMap::YamlMap(const YamlValue& value) : value_(value) {
     // A hash index: the check stays linear in the number of keys (a file may hold millions).
     const auto [seen, fresh] = index_.emplace(name, keys_.size());
     if (!fresh)
-      value_.child(key, name).fail("duplicate field " + quoted(name) + " (first given on line " +
+      value_.child(key, name).fail("duplicate field " + in_single_quotes(name) + " (first given on line " +
                                    std::to_string(keys_[seen->second].second.Mark().line + 1) + ")");
     keys_.emplace_back(name, key);
     values_.push_back(it->second);
@@ -207,8 +207,8 @@ YamlValue YamlMap::require(const std::string& key, const std::string& expected) 
   // A field given under a misspelt name is an unknown field, not a missing one: say so where it is.
   for (const auto& [name, node] : keys_)
     if (!queried_.count(name) && did_you_mean(name, {key}))
-      value_.child(node, name).fail("unknown field " + quoted(name) + " (did you mean " + quoted(key) + "?)");
-  value_.fail("missing field " + quoted(key) + " (" + expected + ")");
+      value_.child(node, name).fail("unknown field " + in_single_quotes(name) + " (did you mean " + in_single_quotes(key) + "?)");
+  value_.fail("missing field " + in_single_quotes(key) + " (" + expected + ")");
 }
 
 double YamlMap::number(const std::string& key, double fallback) {
@@ -230,8 +230,8 @@ std::string YamlMap::one_of(const std::vector<std::string>& keys, const std::str
   if (present.size() != 1) {
     if (present.empty() && keys_.size() == 1) {
       std::string hint;
-      if (auto near = did_you_mean(keys_[0].first, keys)) hint = " (did you mean " + quoted(*near) + "?)";
-      value_.fail("unknown " + what + " " + quoted(keys_[0].first) + hint + "; expected one of " + list);
+      if (auto near = did_you_mean(keys_[0].first, keys)) hint = " (did you mean " + in_single_quotes(*near) + "?)";
+      value_.fail("unknown " + what + " " + in_single_quotes(keys_[0].first) + hint + "; expected one of " + list);
     }
     value_.fail("expected exactly one " + what + " (one of " + list + ")");
   }
@@ -241,10 +241,10 @@ std::string YamlMap::one_of(const std::vector<std::string>& keys, const std::str
 void YamlMap::fail_unknown(const std::string& key, const YAML::Node& node,
                            const std::vector<std::string>& known) const {
   std::string hint;
-  if (auto near = did_you_mean(key, known)) hint = " (did you mean " + quoted(*near) + "?)";
+  if (auto near = did_you_mean(key, known)) hint = " (did you mean " + in_single_quotes(*near) + "?)";
   std::string list;
   for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-  value_.child(node, key).fail("unknown field " + quoted(key) + hint + "; the fields here are " + list);
+  value_.child(node, key).fail("unknown field " + in_single_quotes(key) + hint + "; the fields here are " + list);
 }
 
 void YamlMap::finish() const {
@@ -473,7 +473,7 @@ void apply_override(YAML::Node root, const Override& given, YamlSource& source) 
     YAML::Node next;
     if (node.IsSequence()) {
       if (!std::all_of(part.begin(), part.end(), ::isdigit))
-        throw SceneError(where, field_path_of(dotted), quoted(part) + " indexes a list: expected a number");
+        throw SceneError(where, field_path_of(dotted), in_single_quotes(part) + " indexes a list: expected a number");
       size_t index = 0;  // from_chars: a 30-digit index is past the end, not an internal "stoul" error
       const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), index);
       if (ec != std::errc() || end != part.data() + part.size() || index >= node.size())
@@ -486,7 +486,7 @@ void apply_override(YAML::Node root, const Override& given, YamlSource& source) 
       next.reset(node[index]);
     } else {
       if (node.IsScalar())
-        throw SceneError(where, field_path_of(dotted), quoted(part) + " is inside a value that is not a mapping");
+        throw SceneError(where, field_path_of(dotted), in_single_quotes(part) + " is inside a value that is not a mapping");
       if (last) {
         node[part] = value;
         break;

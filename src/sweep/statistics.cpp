@@ -10,7 +10,6 @@ namespace tubeswarm {
 
 namespace {
 constexpr double kConfidence = 0.95;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 SampleSummary summarize(const std::vector<double>& values) {

@@ -2,9 +2,13 @@
 // (Student's t), and a proportion with its Wilson 95 % score interval. Quantiles from Boost.Math.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 namespace tubeswarm {
+
+// A value the tables leave empty (a statistic of fewer than two values, a run with no exit).
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct SampleSummary {
   long n = 0;

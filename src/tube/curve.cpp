@@ -13,7 +13,7 @@ constexpr int kArcLengthCells = 128;         // cells of a cubic piece's arc-len
 constexpr int kNewtonIterations = 30;        // cap on Newton steps inverting s(u)
 constexpr double kArcLengthTolerance = 1e-12;  // [m] relative to the piece length
 constexpr double kCrossingStep = 0.01;       // [m] sampling step when searching a coordinate crossing
-constexpr int kBisections = 60;
+constexpr int kCrossingBisections = 60;
 
 }  // namespace
 
@@ -194,7 +194,7 @@ std::optional<double> Curve::first_crossing(int axis, double value) const {
     const double fb = point(b)[axis] - value;
     if (fb == 0.0) return b;
     if ((fa < 0.0) != (fb < 0.0)) {
-      for (int it = 0; it < kBisections; ++it) {
+      for (int it = 0; it < kCrossingBisections; ++it) {
         const double m = 0.5 * (a + b), fm = point(m)[axis] - value;
         if ((fa < 0.0) == (fm < 0.0)) {
           a = m;

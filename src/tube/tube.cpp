@@ -13,7 +13,7 @@ constexpr int kProjectionIterations = 40;
 constexpr double kMaxNewtonStep = 1.0;        // [m] a Newton step longer than this is clipped
 constexpr double kMinJacobian = 1e-9;         // 1 - kappa lambda below this: Newton gives up
 constexpr double kContainsTolerance = 1e-9;   // [m] slack of contains() on the walls
-constexpr int kBisections = 60;
+constexpr int kProjectionBisections = 60;
 constexpr double kNarrowStep = 0.01;          // [m] l spacing when scanning for narrow sections
 
 }  // namespace
@@ -122,7 +122,7 @@ TubeLocation Tube::locate(const Vec2& p) const {
     const double fb = f_sample(k + 1);
     if (fa >= 0.0 && fb < 0.0) {
       double a = k * table_step_, b = (k + 1) * table_step_;
-      for (int it = 0; it < kBisections && b - a > kProjectionTolerance; ++it) {
+      for (int it = 0; it < kProjectionBisections && b - a > kProjectionTolerance; ++it) {
         const double m = 0.5 * (a + b);
         (f_at(m) >= 0.0 ? a : b) = m;
       }

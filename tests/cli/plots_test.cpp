@@ -44,7 +44,7 @@ nlohmann::json descriptions(const fs::path& folder) {
   return nlohmann::json::parse(r.output);
 }
 
-fs::path run_scene(const fs::path& dir, const std::string& yaml) {
+fs::path run_scene_to_folder(const fs::path& dir, const std::string& yaml) {
   const std::string scene = test::write_file(dir / "scene.yaml", yaml);
   const auto r = test::run_tubeswarm("run '" + scene + "' --out '" + (dir / "run").string() + "' -q");
   EXPECT_EQ(r.status, 0) << r.output;
@@ -53,7 +53,7 @@ fs::path run_scene(const fs::path& dir, const std::string& yaml) {
 
 TEST(Plots, EveryAxisOfEveryRunPlotCarriesItsUnit) {
   const fs::path dir = test::temp_dir("plots_units");
-  const fs::path run = run_scene(dir, straight_run_yaml(true));
+  const fs::path run = run_scene_to_folder(dir, straight_run_yaml(true));
   const auto r = plots(run, dir / "plots");
   ASSERT_EQ(r.status, 0) << r.output;
   const nlohmann::json all = descriptions(dir / "plots");
@@ -78,7 +78,7 @@ TEST(Plots, EveryAxisOfEveryRunPlotCarriesItsUnit) {
 
 TEST(Plots, ExitsSpaceTimeAndLateralDrawWhatTheRobotsDid) {
   const fs::path dir = test::temp_dir("plots_numbers");
-  const fs::path run = run_scene(dir, straight_run_yaml(true));
+  const fs::path run = run_scene_to_folder(dir, straight_run_yaml(true));
   ASSERT_EQ(plots(run, dir / "plots").status, 0);
   const nlohmann::json all = descriptions(dir / "plots");
   const nlohmann::json summary = nlohmann::json::parse(test::read_file(run / "summary.json"));
@@ -139,7 +139,7 @@ TEST(Plots, ExitsSpaceTimeAndLateralDrawWhatTheRobotsDid) {
 TEST(Plots, TheLateralPlotDefaultsToTheNarrowestCrossSection) {
   const fs::path dir = test::temp_dir("plots_narrowest");
   // Half-width 2 narrowing to 1.5 at l = 12 and widening again: the knot is the minimum (monotone pieces).
-  const fs::path run = run_scene(dir, "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n"
+  const fs::path run = run_scene_to_folder(dir, "tube:\n  curve:\n    - line: {from: [0, 0], to: [20, 0]}\n"
                                       "  radius: {table: [{at: 0, r: 2}, {at: 12, r: 1.5}, {at: 20, r: 2}]}\n"
                                       "robots:\n  placement:\n    - positions: [[4, 0.3]]\n"
                                       "simulation: {duration: 6}\noutput: {trajectories: true}\n");
@@ -154,7 +154,7 @@ TEST(Plots, TheLateralPlotDefaultsToTheNarrowestCrossSection) {
 
 TEST(Plots, ARunWithoutTrajectoriesIsSaidAndItsTrajectoryPlotsSkipped) {
   const fs::path dir = test::temp_dir("plots_no_h5");
-  const fs::path run = run_scene(dir, straight_run_yaml(false));
+  const fs::path run = run_scene_to_folder(dir, straight_run_yaml(false));
   const auto r = plots(run, dir / "plots");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("has no trajectories.h5 (the run did not write it: --set output.trajectories=true)"),
@@ -168,7 +168,7 @@ TEST(Plots, ARunWithoutTrajectoriesIsSaidAndItsTrajectoryPlotsSkipped) {
 
 TEST(Plots, ASectionOffTheTubeIsRefusedBeforeAnyPlotIsWritten) {
   const fs::path dir = test::temp_dir("plots_bad_section");
-  const fs::path run = run_scene(dir, straight_run_yaml(true));
+  const fs::path run = run_scene_to_folder(dir, straight_run_yaml(true));
   for (const char* section : {"21", "-1", "nan"}) {
     const auto r = plots(run, dir / "plots", std::string("--section ") + section);
     EXPECT_EQ(r.status, 2) << r.output;

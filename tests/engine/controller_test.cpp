@@ -156,7 +156,7 @@ double barrier_slope(double d, double r, double d2, double eps) {
 // An arc of radius 10 about the origin from (0, -10), counter-clockwise: at a = l / 10 from the start,
 // t_c = (cos a, sin a) and n_c = (-sin a, cos a), towards the centre, so kappa = +0.1.
 // Upper width (the centre's side) 1 + 0.05 l, lower width 2.
-Tube arc_tube() {
+Tube quarter_arc_tube() {
   std::vector<double> r, dr;
   for (int k = 0; k <= 160; ++k) {
     r.push_back(1.0 + 0.05 * 0.1 * k);
@@ -169,7 +169,7 @@ Tube arc_tube() {
 TEST(HandWorked, LineTermIsK1AlongTheArcsTangent) {
   ControllerParams c;
   c.k1 = 1.7;
-  const Tube t = arc_tube();
+  const Tube t = quarter_arc_tube();
   const Vec2 u = u_line(c, t.frame(5.0));
   EXPECT_NEAR((u - 1.7 * Vec2(std::cos(0.5), std::sin(0.5))).norm(), 0.0, 1e-9);
 }
@@ -190,7 +190,7 @@ TEST(HandWorked, KeepingTermOnACurvedTubeOfVaryingWidth) {
   ControllerParams c;
   c.k3 = 1.3;
   RobotParams r;
-  const Tube t = arc_tube();
+  const Tube t = quarter_arc_tube();
   const double l = 5.0, lambda = (1.0 + 0.05 * l) - 0.6;  // d_t = 0.6 from the upper wall
   const CurveFrame f = t.frame(l);
   const Vec2 n(-std::sin(0.5), std::cos(0.5));
@@ -206,7 +206,7 @@ TEST(HandWorked, KeepingTermOnACurvedTubeOfVaryingWidth) {
 TEST(HandWorked, DensityTermWithTheDesiredDensitysGradientOnACurvedTubeOfVaryingWidth) {
   ControllerParams c;
   c.k4 = 2.5;
-  const Tube t = arc_tube();
+  const Tube t = quarter_arc_tube();
   const OccupiedRegion region = occupied_region(t, std::vector<double>{2.0, 8.0});
   // A = integral over [2, 8] of 2 r_c^2, r_c = (1 + 0.05 l + 2) / 2 = 1.5 + 0.025 l: (2 / 0.075) (1.7^3 - 1.55^3).
   const double A = 2.0 / 0.075 * (1.7 * 1.7 * 1.7 - 1.55 * 1.55 * 1.55);

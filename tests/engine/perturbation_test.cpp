@@ -19,14 +19,14 @@ namespace tubeswarm {
 namespace {
 
 // A run's last state, and its metrics.csv as the run would write it.
-struct Ran {
+struct PerturbedRun {
   State state;
   std::string metrics;
 };
 
-Ran run_paper(const std::vector<std::string>& overrides) {
+PerturbedRun run_perturbed_paper(const std::vector<std::string>& overrides) {
   const Scene s = load_scene(test::source_path("scenes/paper_narrow.yaml"), set_overrides(overrides));
-  Ran r{initial_state(s), {}};
+  PerturbedRun r{initial_state(s), {}};
   test::RowLog log;
   EXPECT_EQ(run(s, r.state, {&log}), RunOutcome::Completed);
   r.metrics = metrics_csv(log.rows);
@@ -34,8 +34,8 @@ Ran run_paper(const std::vector<std::string>& overrides) {
 }
 
 TEST(Perturbations, AtZeroTheRunIsTodaysBitForBit) {
-  const Ran plain = run_paper({"simulation.duration=10"});
-  const Ran zero = run_paper({"simulation.duration=10", "robots.latency_steps=0", "robots.dropout=0",
+  const PerturbedRun plain = run_perturbed_paper({"simulation.duration=10"});
+  const PerturbedRun zero = run_perturbed_paper({"simulation.duration=10", "robots.latency_steps=0", "robots.dropout=0",
                               "robots.noise={velocity: 0, position: 0}"});
   EXPECT_TRUE((plain.state.pos.array() == zero.state.pos.array()).all());
   EXPECT_EQ(plain.metrics, zero.metrics);
@@ -44,10 +44,10 @@ TEST(Perturbations, AtZeroTheRunIsTodaysBitForBit) {
 TEST(Perturbations, TheSameSeedGivesTheSameRunAndAnotherSeedAnother) {
   const std::vector<std::string> noisy = {"simulation.duration=10", "robots.noise={velocity: 0.05, position: 0.02}",
                                           "robots.latency_steps=3", "robots.dropout=0.1"};
-  const Ran a = run_paper(noisy), b = run_paper(noisy);
+  const PerturbedRun a = run_perturbed_paper(noisy), b = run_perturbed_paper(noisy);
   std::vector<std::string> other = noisy;
   other.push_back("simulation.seed=2");
-  const Ran c = run_paper(other), plain = run_paper({"simulation.duration=10"});
+  const PerturbedRun c = run_perturbed_paper(other), plain = run_perturbed_paper({"simulation.duration=10"});
   EXPECT_TRUE((a.state.pos.array() == b.state.pos.array()).all());
   EXPECT_EQ(a.metrics, b.metrics);
   EXPECT_FALSE((a.state.pos.array() == c.state.pos.array()).all());
@@ -62,12 +62,12 @@ TEST(Perturbations, TheFilterKeepsThePapersRunSafeUnderEachAndWithoutItLatencyBr
   // component) on top of the clearance; without it, 30 ms of latency lets the bodies touch, which Box2D sees.
   for (const char* perturbation : {"robots.noise={velocity: 0.05}", "robots.noise={position: 0.02}",
                                    "robots.dropout=0.1", "robots.latency_steps=3"}) {
-    const State st = run_paper({perturbation}).state;
+    const State st = run_perturbed_paper({perturbation}).state;
     EXPECT_EQ(st.contacts_robot_robot + st.contacts_robot_wall, 0) << perturbation;
     EXPECT_GT(st.min_robot_distance, 1.0) << perturbation;
     EXPECT_GE(st.exited(), 2) << perturbation;  // it still moves the swarm through (latency: 2, queued)
   }
-  const State late = run_paper({"robots.latency_steps=3", "safety.filter=none"}).state;
+  const State late = run_perturbed_paper({"robots.latency_steps=3", "safety.filter=none"}).state;
   EXPECT_GT(late.contacts_robot_robot, 0);
   EXPECT_LT(late.min_robot_distance, 1.0);
 }
@@ -159,19 +159,19 @@ TEST(Perturbations, TheNoisesMeasuredSpreadIsItsSigma) {
   EXPECT_NEAR(std::sqrt(squares_p / n), sigma_p, 0.1 * sigma_p);
 }
 
-std::string refusal(const std::string& field) {
+std::string override_refusal(const std::string& field) {
   std::string y = test::straight_tube_yaml(10, 2, "    - positions: [[2, 0]]\n");
   y.replace(y.find("robots:\n"), 8, "robots:\n" + field);
   return test::scene_refusal(y);
 }
 
 TEST(Perturbations, OutOfRangeValuesAreRefusedWhereTheyAreWritten) {
-  EXPECT_EQ(refusal("  dropout: 0.5\n  latency_steps: 10\n  noise: {velocity: 0.1, position: 0.1}\n"), "");
-  EXPECT_NE(refusal("  dropout: 1\n").find("expected a probability below 1"), std::string::npos);
-  EXPECT_NE(refusal("  noise: {velocity: -1}\n").find("velocity"), std::string::npos);
-  EXPECT_NE(refusal("  noise: {speed: 1}\n").find("unknown field 'speed'"), std::string::npos);
-  EXPECT_NE(refusal("  latency_steps: 2.5\n").find("latency_steps"), std::string::npos);
-  EXPECT_NE(refusal("  latency_steps: 100000\n").find("latency_steps"), std::string::npos);
+  EXPECT_EQ(override_refusal("  dropout: 0.5\n  latency_steps: 10\n  noise: {velocity: 0.1, position: 0.1}\n"), "");
+  EXPECT_NE(override_refusal("  dropout: 1\n").find("expected a probability below 1"), std::string::npos);
+  EXPECT_NE(override_refusal("  noise: {velocity: -1}\n").find("velocity"), std::string::npos);
+  EXPECT_NE(override_refusal("  noise: {speed: 1}\n").find("unknown field 'speed'"), std::string::npos);
+  EXPECT_NE(override_refusal("  latency_steps: 2.5\n").find("latency_steps"), std::string::npos);
+  EXPECT_NE(override_refusal("  latency_steps: 100000\n").find("latency_steps"), std::string::npos);
 }
 
 }  // namespace

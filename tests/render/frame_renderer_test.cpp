@@ -15,7 +15,6 @@ namespace {
 
 using test::Frame;
 
-const Rgba kRobotColour = {54, 212, 143, 255};  // kRobot of render/palette.hpp, in 8-bit sRGB
 const Rgba kWhite = {255, 255, 255, 255};
 const Rgba kTubeFillColour = {236, 240, 245, 255};
 
@@ -24,7 +23,7 @@ TEST(FrameRenderer, ThePixelAtEachRobotsCentreHasTheRobotColour) {
   const State state = initial_state(scene);
   const Frame f = test::draw_frame(scene, state);
   for (int i : state.active)
-    EXPECT_LE(test::channel_distance(f.at(state.pos.col(i)), kRobotColour), 2) << "robot " << i;
+    EXPECT_LE(test::channel_distance(f.at(state.pos.col(i)), test::kRobotColour), 2) << "robot " << i;
 }
 
 TEST(FrameRenderer, OutsideTheTubeIsBackgroundEvenWhereTheDensityIsHigh) {
@@ -130,7 +129,7 @@ TEST(FrameRenderer, ARobotInBreachOfTheEnvelopeIsOrangeAndIdsAreLabelled) {
   const Rgba orange = {255, 158, 0, 255};  // kBreaching
   // Beside the label at the robot's centre, half a radius to the side.
   EXPECT_LE(test::channel_distance(f.at(state.pos.col(9) + Vec2(0.0, 0.35)), orange), 3);
-  EXPECT_LE(test::channel_distance(f.at(state.pos.col(0) + Vec2(0.0, 0.35)), kRobotColour), 3);
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(0) + Vec2(0.0, 0.35)), test::kRobotColour), 3);
   // The id's ink at the robot's centre: some pixel of its disc is dark.
   int dark = 0;
   const Vec2 c = f.view.to_pixel(state.pos.col(9));
@@ -157,7 +156,7 @@ TEST(FrameRenderer, TheCommunicationGraphIsDrawnAndRobotsTakeTheColourOfTheirOwn
   const std::vector<Rgba> map = colour_table(ColourMap::Density);
   EXPECT_LE(test::channel_distance(f.at(state.pos.col(0) + Vec2(0.0, 0.3)), map.back()), 3);
   EXPECT_LE(test::channel_distance(f.at(state.pos.col(1) + Vec2(0.0, 0.3)), map.front()), 3);
-  EXPECT_LE(test::channel_distance(f.at(state.pos.col(2) + Vec2(0.0, 0.3)), kRobotColour), 3) << "no estimate: plain";
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(2) + Vec2(0.0, 0.3)), test::kRobotColour), 3) << "no estimate: plain";
   // Without render.graph the same state shows no link.
   const Scene plain = test::scene_from(test::small_render_yaml("layer: none, velocity_arrows: false"));
   const Frame g = test::draw_frame(plain, state, 0.1);
@@ -183,7 +182,7 @@ TEST(FrameRenderer, ARobotTouchingAnotherIsDrawnInTheWarningColour) {
   const Rgba touching = {255, 43, 43, 255};  // kTouching
   EXPECT_LE(test::channel_distance(f.at(state.pos.col(0)), touching), 2);
   EXPECT_LE(test::channel_distance(f.at(state.pos.col(1)), touching), 2);
-  EXPECT_LE(test::channel_distance(f.at(state.pos.col(2)), kRobotColour), 2) << "the third robot touches nothing";
+  EXPECT_LE(test::channel_distance(f.at(state.pos.col(2)), test::kRobotColour), 2) << "the third robot touches nothing";
 }
 
 // A robot 1 m below the upper wall (y = 2) heading straight at it at v_max: its arrow (2 r_s = 1 m long at

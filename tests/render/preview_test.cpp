@@ -14,7 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const Rgba kRobotColour = {54, 212, 143, 255};  // kRobot of render/palette.hpp
 const Rgba kWallColour = {33, 38, 46, 255};     // kWall
 const Rgba kUpperInk = {31, 92, 191, 255};      // preview.cpp's r_u line
 const Rgba kLowerInk = {217, 115, 26, 255};     // and r_d's
@@ -45,7 +44,7 @@ TEST(Preview, DrawsTheRobotsTheWallsAndTheWidthsWhereTheSceneHasThem) {
   ASSERT_EQ(image.width, 1200);
   ASSERT_EQ(image.height, 800);
   for (const Vec2& p : scene.initial_positions)
-    EXPECT_LE(test::channel_distance(pixel(image, report.tube_view.to_pixel(p)), kRobotColour), 2) << p.transpose();
+    EXPECT_LE(test::channel_distance(pixel(image, report.tube_view.to_pixel(p)), test::kRobotColour), 2) << p.transpose();
   for (double l : {5.0, 15.0, 25.0}) {
     EXPECT_LE(nearest(image, report.tube_view.to_pixel(scene.tube.upper_wall(l)), kWallColour), 10) << "upper wall at l = " << l;
     EXPECT_LE(nearest(image, report.tube_view.to_pixel(scene.tube.lower_wall(l)), kWallColour), 10) << "lower wall at l = " << l;

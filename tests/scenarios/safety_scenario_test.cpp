@@ -15,7 +15,7 @@
 namespace tubeswarm {
 namespace {
 
-State run_scene(const std::string& file, const std::vector<std::string>& overrides) {
+State run_safety_scene(const std::string& file, const std::vector<std::string>& overrides) {
   const Scene scene = load_scene(test::source_path(file), set_overrides(overrides));
   State state = initial_state(scene);
   EXPECT_EQ(run(scene, state), RunOutcome::Completed);
@@ -32,7 +32,7 @@ TEST(CosineNeck, UnderTheDefaultsItsExactGridPassesWithNoContactNoBreachAndNoSta
   // The shipped grid, mirrored about the curve, and the same grid moved along the tube: the safety filter's
   // yield angle breaks each mirrored pair's symmetry, so the neck is passed one at a time, without jitter.
   for (const char* x : {"1", "0.8", "1.5", "2", "2.5", "3"}) {
-    const State s = run_scene("scenes/cosine_neck.yaml", {std::string("robots.placement.0.grid.origin=[") + x + ", -2.7]"});
+    const State s = run_safety_scene("scenes/cosine_neck.yaml", {std::string("robots.placement.0.grid.origin=[") + x + ", -2.7]"});
     EXPECT_EQ(s.contacts_robot_robot + s.contacts_robot_wall, 0) << "x = " << x;
     EXPECT_EQ(breaches(s), 0) << "x = " << x;
     EXPECT_GE(s.exited(), 18) << "x = " << x;
@@ -43,7 +43,7 @@ TEST(CosineNeck, UnderTheDefaultsItsExactGridPassesWithNoContactNoBreachAndNoSta
 TEST(CosineNeck, WithoutTheFilterTheEuclideanBarrierDeadlocksTheSymmetricPair) {
   // The defaults before the safety filter: no contact, but the mirrored pair in front of the neck (robots 21
   // and 23, y = -+1.35 in the last column) stalls, and few robots pass.
-  const State s = run_scene("scenes/cosine_neck.yaml", {"safety.filter=none", "controller.tube_keeping=euclidean"});
+  const State s = run_safety_scene("scenes/cosine_neck.yaml", {"safety.filter=none", "controller.tube_keeping=euclidean"});
   EXPECT_EQ(s.contacts_robot_robot, 0);
   EXPECT_EQ(s.contacts_robot_wall, 0);
   EXPECT_EQ(breaches(s), 0);
@@ -60,7 +60,7 @@ TEST(CosineNeck, TheFilterKeepsContactsAwayWhereTheSectionBarrierAloneTouchesUnd
   // The grid at x = 1.5 m with the exact u4 scaling, which touches without the filter (the next test):
   // with it, no contact under any built-in controller.
   for (const char* controller : {"flow_adaptive", "baseline", "decentralized"}) {
-    const State s = run_scene("scenes/cosine_neck.yaml",
+    const State s = run_safety_scene("scenes/cosine_neck.yaml",
                               {std::string("controller.type=") + controller, "controller.u4_scaling=exact",
                                "robots.placement.0.grid.origin=[1.5, -2.7]"});
     EXPECT_EQ(s.contacts_robot_robot + s.contacts_robot_wall, 0) << controller;
@@ -72,7 +72,7 @@ TEST(CosineNeck, TheFilterKeepsContactsAwayWhereTheSectionBarrierAloneTouchesUnd
 
 TEST(CosineNeck, WithoutTheFilterExactScalingAndSectionKeepingRobotsTouch) {
   // What the filter prevents: the same scene and grid moved to x = 1.5 m, as docs/safety.md shows.
-  const State s = run_scene("scenes/cosine_neck.yaml", {"controller.u4_scaling=exact", "controller.tube_keeping=section",
+  const State s = run_safety_scene("scenes/cosine_neck.yaml", {"controller.u4_scaling=exact", "controller.tube_keeping=section",
                                                         "safety.filter=none", "robots.placement.0.grid.origin=[1.5, -2.7]"});
   EXPECT_GT(s.contacts_robot_wall, 100);
   EXPECT_GT(breaches(s), 0);
@@ -135,7 +135,7 @@ TEST(CosineNeck, ContactsOfARunThatTouchesAreCountedAlikeInEveryOutput) {
 
 TEST(CosineNeck, JitterBreaksTheSymmetryAndTheSwarmPassesSafely) {
   for (const char* seed : {"1", "2"}) {
-    const State s = run_scene("scenes/cosine_neck.yaml", {"robots.placement.0.jitter=0.05", std::string("simulation.seed=") + seed});
+    const State s = run_safety_scene("scenes/cosine_neck.yaml", {"robots.placement.0.jitter=0.05", std::string("simulation.seed=") + seed});
     EXPECT_EQ(s.contacts_robot_robot + s.contacts_robot_wall, 0) << "seed " << seed;
     EXPECT_EQ(breaches(s), 0);
     EXPECT_GE(s.exited(), 16) << "seed " << seed;
@@ -148,12 +148,12 @@ TEST(CosineNeck, TheFilterKeepsDoubleIntegratorsThatCanBrakeInTimeOffEachOtherAn
   // the same swarm touches.
   const std::vector<std::string> set = {"robots.model=double_integrator", "robots.max_acceleration=10",
                                         "controller.u4_scaling=exact", "robots.placement.0.grid.origin=[1.5, -2.7]"};
-  const State with = run_scene("scenes/cosine_neck.yaml", set);
+  const State with = run_safety_scene("scenes/cosine_neck.yaml", set);
   EXPECT_EQ(with.contacts_robot_robot + with.contacts_robot_wall, 0);
   EXPECT_EQ(breaches(with), 0);
   std::vector<std::string> off = set;
   off.push_back("safety.filter=none");
-  const State without = run_scene("scenes/cosine_neck.yaml", off);
+  const State without = run_safety_scene("scenes/cosine_neck.yaml", off);
   EXPECT_GT(without.contacts_robot_robot + without.contacts_robot_wall, 0);
 }
 
@@ -164,14 +164,14 @@ std::vector<std::string> funnel(const std::string& keeping, const std::string& f
 }
 
 TEST(Funnel, WithoutTheFilterTheSectionBarrierLetsRobotsTouchItsSteepWalls) {
-  const State s = run_scene("scenes/wide_10k.yaml", funnel("section"));
+  const State s = run_safety_scene("scenes/wide_10k.yaml", funnel("section"));
   EXPECT_GT(s.contacts_robot_wall, 0);
   EXPECT_LT(s.min_wall_distance, 0.5);
   EXPECT_GE(s.min_section_wall_distance, 0.5) << "what the section barrier bounds, it keeps";
 }
 
 TEST(Funnel, TheSafetyFilterKeepsTheSectionBarriersRobotsOffItsWalls) {
-  const State s = run_scene("scenes/wide_10k.yaml", funnel("section", "barrier_certificate"));
+  const State s = run_safety_scene("scenes/wide_10k.yaml", funnel("section", "barrier_certificate"));
   EXPECT_EQ(s.contacts_robot_wall, 0);
   EXPECT_EQ(s.contacts_robot_robot, 0);
   EXPECT_GE(s.min_wall_distance, 0.5);
@@ -180,7 +180,7 @@ TEST(Funnel, TheSafetyFilterKeepsTheSectionBarriersRobotsOffItsWalls) {
 }
 
 TEST(Funnel, TheEuclideanBarrierAloneKeepsEveryRobotOffItsWalls) {
-  const State s = run_scene("scenes/wide_10k.yaml", funnel("euclidean"));
+  const State s = run_safety_scene("scenes/wide_10k.yaml", funnel("euclidean"));
   EXPECT_EQ(s.contacts_robot_wall, 0);
   EXPECT_EQ(s.contacts_robot_robot, 0);
   EXPECT_GE(s.min_wall_distance, 0.5);

@@ -24,14 +24,14 @@ std::string few_hundred(const std::string& extra) {
 }
 
 // A run's last state and the metrics rows it recorded.
-struct Ran {
+struct ScaledRun {
   State state;
   std::vector<MetricsRow> rows;
 };
 
-Ran run_scene(const std::string& yaml) {
+ScaledRun run_scaled_scene(const std::string& yaml) {
   const Scene scene = test::scene_from(yaml);
-  Ran r{initial_state(scene), {}};
+  ScaledRun r{initial_state(scene), {}};
   test::RowLog log;
   run(scene, r.state, {&log});
   r.rows = std::move(log.rows);
@@ -41,8 +41,8 @@ Ran run_scene(const std::string& yaml) {
 // At the default cutoff of 8 bandwidths what is left out, exp(-32) = 1.3e-14 of the kernel mass, is below the
 // rounding of the sums: the run matches the exact sum's, exits and all.
 TEST(FastPaths, TheDefaultKdeCutoffGivesTheExactSumsExitsAndMetrics) {
-  const Ran exact_run = run_scene(few_hundred("  kde_cutoff: exact\n"));
-  const Ran cut_run = run_scene(few_hundred(""));
+  const ScaledRun exact_run = run_scaled_scene(few_hundred("  kde_cutoff: exact\n"));
+  const ScaledRun cut_run = run_scaled_scene(few_hundred(""));
   const State &exact = exact_run.state, &cut = cut_run.state;
   ASSERT_GT(exact.exited(), 10);
   EXPECT_EQ(cut.exited(), exact.exited());
@@ -60,8 +60,8 @@ TEST(FastPaths, TheDefaultKdeCutoffGivesTheExactSumsExitsAndMetrics) {
 // A shorter cutoff is a speed-for-exactness trade that a scene may make: at 5 bandwidths (3.7e-6 of the
 // mass left out) the robots still keep apart, but who passes a single-file section first changes.
 TEST(FastPaths, AShortCutoffStaysSafeThoughTrajectoriesDrift) {
-  const Ran exact = run_scene(few_hundred("  kde_cutoff: exact\n"));
-  const Ran cut = run_scene(few_hundred("  kde_cutoff: 5\n"));
+  const ScaledRun exact = run_scaled_scene(few_hundred("  kde_cutoff: exact\n"));
+  const ScaledRun cut = run_scaled_scene(few_hundred("  kde_cutoff: 5\n"));
   EXPECT_NEAR(cut.rows[1].amd, exact.rows[1].amd, 1e-3 * exact.rows[1].amd);  // t = 0.5 s: still close
   EXPECT_GT(cut.state.min_robot_distance, 1.0);
   EXPECT_EQ(cut.state.contacts_robot_robot, 0);
@@ -102,9 +102,9 @@ TEST(FastPaths, ResultsDoNotDependOnTheThreadCount) {
   auto with = [&](int t) {
     std::string y = yaml;
     y.replace(y.find("THREADS"), 7, std::to_string(t));
-    return run_scene(y);
+    return run_scaled_scene(y);
   };
-  const Ran one = with(1), two = with(2);
+  const ScaledRun one = with(1), two = with(2);
   EXPECT_EQ(two.state.threads, 2);
   EXPECT_TRUE((one.state.pos.array() == two.state.pos.array()).all());
   EXPECT_TRUE((one.state.vel.array() == two.state.vel.array()).all());

@@ -73,6 +73,9 @@ inline std::string frame_name(long k) {
   return name;
 }
 
+// The robots' fill, kRobot of render/palette.hpp in 8-bit sRGB.
+inline const Rgba kRobotColour = {54, 212, 143, 255};
+
 inline int channel_distance(const Rgba& a, const Rgba& b) {
   int d = 0;
   for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a[c]) - int(b[c])));
