@@ -194,9 +194,11 @@ double Walls::distance(const Vec2& p, double limit) const {
     for_segments_near(p, limit, visit);
     return std::min(limit, std::sqrt(best2));
   }
-  // Ring search: cells at Chebyshev ring r + 1 are at least r cells away from p.
+  // Ring search: every point of a cell at Chebyshev ring r + 1 or beyond is at least r cells from q, p's
+  // nearest point of the grid's box; and, that box being convex, at least sqrt(|p - q|^2 + (r cell)^2) from p
+  // (the angle at q is obtuse), which is all a p outside the box can be promised.
   const auto [cx, cy] = cell_of(p);
-  const double outside = (p - p.cwiseMax(origin_).cwiseMin(origin_ + cell_ * Vec2(nx_, ny_))).norm();
+  const double outside2 = (p - p.cwiseMax(origin_).cwiseMin(origin_ + cell_ * Vec2(nx_, ny_))).squaredNorm();
   for (int r = 0; r <= std::max(nx_, ny_); ++r) {
     for (int y = std::max(0, cy - r); y <= std::min(ny_ - 1, cy + r); ++y)
       for (int x = std::max(0, cx - r); x <= std::min(nx_ - 1, cx + r); ++x) {
@@ -204,7 +206,7 @@ double Walls::distance(const Vec2& p, double limit) const {
         const size_t c = static_cast<size_t>(y) * nx_ + x;
         for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) visit(segments_[cell_items_[k]]);
       }
-    if (std::sqrt(best2) <= outside + r * cell_) break;
+    if (best2 <= outside2 + (r * cell_) * (r * cell_)) break;
   }
   return std::sqrt(best2);
 }

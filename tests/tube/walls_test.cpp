@@ -82,8 +82,8 @@ TEST(Walls, QueriesGiveTheBitsOfTryingEveryEdge) {
     const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
     return Vec2(a + s * ab);
   };
-  // The ring search without a limit is exact for points within the walls' box (the tube's robots); the
-  // limited searches anywhere.
+  // The ring search without a limit is exact anywhere, within the walls' box (the tube's robots) and far
+  // outside it (a placement off the tube, beside a corner of the box); the limited searches too.
   Vec2 lo = up.front(), hi = lo;
   for (const Edge& e : edges) {
     lo = lo.cwiseMin(e.a).cwiseMin(e.b);
@@ -96,9 +96,7 @@ TEST(Walls, QueriesGiveTheBitsOfTryingEveryEdge) {
     const Vec2 p(x(rng), y(rng));
     double best2 = INFINITY;
     for (const Edge& e : edges) best2 = std::min(best2, (p - closest(p, e.a, e.b)).squaredNorm());
-    if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) {
-      EXPECT_EQ(w.distance(p), std::sqrt(best2));
-    }
+    EXPECT_EQ(w.distance(p), std::sqrt(best2)) << p.transpose();
     for (double limit : {0.05, 0.4, 1.5, 4.0}) {
       EXPECT_EQ(w.distance(p, limit), std::min(limit, std::sqrt(best2)));
       std::vector<Walls::Piece> got;
@@ -139,6 +137,18 @@ TEST(Walls, QueriesGiveTheBitsOfTryingEveryEdge) {
     }
   }
   EXPECT_GT(near_walls, 1000);  // the points met walls at every limit, not only far from them
+  // Far off the box, many beside its corners, where |p - q| + r cells (q: p's nearest point of the box)
+  // would promise more than the geometry does.
+  std::uniform_real_distribution<double> far_x(lo.x() - 60.0, hi.x() + 60.0), far_y(lo.y() - 60.0, hi.y() + 60.0);
+  int outside = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec2 p(far_x(rng), far_y(rng));
+    double best2 = INFINITY;
+    for (const Edge& e : edges) best2 = std::min(best2, (p - closest(p, e.a, e.b)).squaredNorm());
+    outside += (p.array() < lo.array()).any() || (p.array() > hi.array()).any();
+    EXPECT_EQ(w.distance(p), std::sqrt(best2)) << p.transpose();
+  }
+  EXPECT_GT(outside, 3000);
 }
 
 }  // namespace
