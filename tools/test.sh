@@ -27,10 +27,10 @@ trap finish EXIT
 tools/install-deps.sh
 phase "installing what is missing"
 
-# The sanitizer and fuzzer builds run beside the Release build and its tests at the lowest priority (nice 19):
-# they take only the CPU time the foreground leaves idle (the Release tests keep about 1.3 of the 2 cores
-# busy), so no timed test is slowed, and each waits for its build only when its turn comes. Their output goes
-# to a log in their folder, printed if they fail.
+# The sanitizer build runs beside the Release build and its tests, and the fuzzer build beside the sanitizer
+# tests, at the lowest priority (nice 19): they take only the CPU time the foreground leaves idle (the Release
+# tests keep about 1.3 of the 2 cores busy), so no timed test is slowed, and each suite waits for its build
+# only when its turn comes. Their output goes to a log in their folder, printed if they fail.
 # The sanitizer build: clang, -O2 and no NDEBUG: clang compiles instrumented code about twice as fast as
 # g++ (cli/render_test.cpp alone 14 s against 24 s), a second compiler checks the code, and the assertions are
 # checked too; -O2 costs no more to compile than -O1 and runs the instrumented tests 1.45 times as fast
@@ -63,8 +63,7 @@ asan_log=build-asan/build.log fuzz_log=build-fuzz/build.log
 background "$asan_log" bash -c 'cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" -DTUBESWARM_SANITIZE=ON -DTUBESWARM_BUILD_BENCHMARKS=OFF &&
   cmake --build build-asan -j "$(nproc)"'
-background "$fuzz_log" tools/fuzz.sh --build
-asan_build=${background_jobs[0]} fuzz_build=${background_jobs[1]}
+asan_build=${background_jobs[0]}
 
 tools/build.sh
 phase "the Release build"
@@ -81,6 +80,10 @@ phase "the Python tests (Release)"
 echo "== the same tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/, clang)"
 await_build "$asan_build" "$asan_log" "the sanitizer build"
 phase "the rest of the sanitizer build"
+# The fuzzer build only now, so that it took no idle time from the sanitizer build: it takes what the
+# sanitizer tests leave.
+background "$fuzz_log" tools/fuzz.sh --build
+fuzz_build=${background_jobs[-1]}
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 phase "the C++ tests (sanitizers)"
 slowest build-asan
