@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (ASan + UBSan) into build-fuzz/ and runs each for SECONDS (default
-# 60): scene_fuzzer on the scene loader, seeded by scenes/ and tests/bad_scenes/, and beside it
-# sweep_spec_fuzzer on the sweep spec reader and planner, seeded by scenes/sweeps/ (its specs) and tests/bad_scenes/. A second
+# 60): scene_fuzzer on the scene loader, seeded by scenes/ and tests/bad_scenes/, and beside it sweep_spec_fuzzer
+# on the sweep spec reader and planner, seeded by scenes/sweeps/ (its specs) and tests/bad_scenes/. A second
 # argument runs only that target. New inputs go to build-fuzz/corpus*/; a crash or hang is written to
 # build-fuzz/ and fails the run.
 set -euo pipefail
