@@ -120,45 +120,147 @@ void kernel_density_pairs(const Eigen::Matrix2Xd& pos, const std::vector<int>& r
   });
 }
 
-// Two doubles at a time (SSE2, the baseline our binaries target) through GCC's vector extensions.
-typedef double Pair __attribute__((vector_size(16)));
-typedef long long PairBits __attribute__((vector_size(16)));
-typedef double UnalignedPair __attribute__((vector_size(16), aligned(8), may_alias));
+// Four doubles at a time through GCC's vector extensions: one AVX2 register, or two SSE2 ones (the baseline
+// our binaries target), with the same IEEE operations lane by lane either way, so the same bits.
+// Vectors go by reference: passed by value without AVX, their ABI would differ between the two builds.
+typedef double Lanes __attribute__((vector_size(32)));
+typedef long long LaneBits __attribute__((vector_size(32)));
+typedef double UnalignedLanes __attribute__((vector_size(32), aligned(8), may_alias));
 
-Pair load_pair(const double* p) { return *reinterpret_cast<const UnalignedPair*>(p); }
-void store_pair(double* p, Pair v) { *reinterpret_cast<UnalignedPair*>(p) = v; }
+[[gnu::always_inline]] inline void load_lanes(Lanes& v, const double* p) {
+  v = *reinterpret_cast<const UnalignedLanes*>(p);
+}
+[[gnu::always_inline]] inline void store_lanes(double* p, const Lanes& v) { *reinterpret_cast<UnalignedLanes*>(p) = v; }
 
-// exp(x) for x <= 0, two at a time: x = k ln 2 + r with |r| <= ln 2 / 2 (Cody and Waite's two-part ln 2,
+// exp(x) for x <= 0, four at a time: x = k ln 2 + r with |r| <= ln 2 / 2 (Cody and Waite's two-part ln 2,
 // whose high part times k is exact), exp(r) by its Taylor polynomial of degree 10, whose remainder is at most
-// |r|^11 / 11! e^|r| = 3.1e-13 of exp(r), and 2^k put into the exponent's bits. Below -700 (kernels past any
-// cutoff of interest) x is clamped there.
-Pair exp_pair(Pair x) {
-  const Pair lowest = {-700.0, -700.0};
+// |r|^11 / 11! e^|r| = 3.1e-13 of exp(r), evaluated by Estrin's scheme (independent halves: 5 dependent steps
+// instead of Horner's 10, which set the pace), and 2^k put into the exponent's bits. Below -700 (kernels past any
+// cutoff of interest) x is clamped there. No fused multiply-adds (the AVX2 clone is not given FMA), so that
+// every x86-64 rounds the same.
+[[gnu::always_inline]] inline void exp_lanes(Lanes& x) {
+  const Lanes lowest = {-700.0, -700.0, -700.0, -700.0};
   x = x < lowest ? lowest : x;
-  const Pair magic = {0x1.8p52, 0x1.8p52};  // adding it rounds to an integer held in the low bits of the sum
-  const Pair shifted = x * 1.4426950408889634 + magic;
-  const Pair k = shifted - magic;
-  const Pair r = (x - k * 0.6931471803691238) - k * 1.9082149292705877e-10;
-  Pair p = r * (1.0 / 3628800.0) + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  const double magic = 0x1.8p52;  // adding it rounds to an integer held in the low bits of the sum
+  const Lanes shifted = x * 1.4426950408889634 + magic;
+  const Lanes k = shifted - magic;
+  const Lanes r = (x - k * 0.6931471803691238) - k * 1.9082149292705877e-10;
+  // sum_k r^k / k! = (1 + r + r^2/2 + r^3/6) + r^4 (1/24 + ... + r^3/5040) + r^8 (1/8! + r/9! + r^2/10!)
+  const Lanes r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const Lanes p01 = r + 1.0, p23 = r * (1.0 / 6.0) + 0.5, p45 = r * (1.0 / 120.0) + 1.0 / 24.0;
+  const Lanes p67 = r * (1.0 / 5040.0) + 1.0 / 720.0, p89 = r * (1.0 / 362880.0) + 1.0 / 40320.0;
+  const Lanes p03 = p23 * r2 + p01, p47 = p67 * r2 + p45, p810 = r2 * (1.0 / 3628800.0) + p89;
+  const Lanes p = (p810 * r8 + p47 * r4) + p03;
   // Vector casts reinterpret the bits (GCC and clang), without aliasing a double through an integer.
-  const PairBits two_to_k = (((PairBits)shifted - (PairBits)magic) + 1023) << 52;
-  return p * (Pair)two_to_k;
+  const Lanes magic_lanes = {magic, magic, magic, magic};
+  const LaneBits two_to_k = (((LaneBits)shifted - (LaneBits)magic_lanes) + 1023) << 52;
+  x = p * (Lanes)two_to_k;
 }
 
-// rho_hat with a cutoff, two kernels at a time: the pairs of kernel_density_pairs, each once from the end
-// the grid's row order meets first. For the robot at position k of the grid's order, the later robots within
-// its reach are runs of that order: the rest of its own cell and the cells to its right in its row, then the
-// cells under its reach in each later row. Each kernel is within exp_pair's error of std::exp's; sums are
-// kept per chunk of the grid's order and added in chunk order, so the bits do not depend on the threads.
+// The robots in the grid's order: positions, and per chunk the partial sums of rho, grad x and grad y.
+struct RunSums {
+  const double* xs;
+  const double* ys;
+  double* sum;
+  double* gx;
+  double* gy;
+};
+
+// Four kernels of robot k's run from j on (lanes past the cutoff or past the run masked to 0), added to the
+// run's robots and to k's lane sums.
+[[gnu::always_inline]] inline void add_four(const RunSums& t, int j, int valid, const Lanes& px, const Lanes& py,
+                                            const Lanes& r2, double inv_2h2, Lanes& s, Lanes& sx, Lanes& sy) {
+  Lanes x, y;
+  if (valid == 4) {
+    load_lanes(x, t.xs + j);
+    load_lanes(y, t.ys + j);
+  } else {  // the run's last 1 to 3 robots: nothing past the run is read or written
+    x = px;
+    y = py;
+    for (int v = 0; v < valid; ++v) {
+      x[v] = t.xs[j + v];
+      y[v] = t.ys[j + v];
+    }
+  }
+  const Lanes dx = px - x, dy = py - y;
+  const Lanes d2 = dx * dx + dy * dy;
+  LaneBits within = d2 <= r2;
+  for (int v = valid; v < 4; ++v) within[v] = 0;
+  Lanes w = -inv_2h2 * d2;
+  exp_lanes(w);
+  w = (Lanes)((LaneBits)w & within);
+  s += w;
+  sx -= w * dx;
+  sy -= w * dy;
+  if (valid == 4) {
+    Lanes sum, gx, gy;
+    load_lanes(sum, t.sum + j);
+    load_lanes(gx, t.gx + j);
+    load_lanes(gy, t.gy + j);
+    store_lanes(t.sum + j, sum + w);
+    store_lanes(t.gx + j, gx + w * dx);
+    store_lanes(t.gy + j, gy + w * dy);
+  } else {
+    for (int v = 0; v < valid; ++v) {
+      t.sum[j + v] += w[v];
+      t.gx[j + v] += w[v] * dx[v];
+      t.gy[j + v] += w[v] * dy[v];
+    }
+  }
+}
+
+// Robot k's kernels with the robots in [b, e) of the order: eight at a time in two independent groups, whose
+// polynomials overlap in the pipeline, then four, then the rest.
+[[gnu::always_inline]] inline void add_run(const RunSums& t, int b, int e, const Lanes& px, const Lanes& py,
+                                           const Lanes& r2, double inv_2h2, Lanes& s0, Lanes& s1, Lanes& sx0,
+                                           Lanes& sx1, Lanes& sy0, Lanes& sy1) {
+  int j = b;
+  for (; j + 8 <= e; j += 8) {
+    add_four(t, j, 4, px, py, r2, inv_2h2, s0, sx0, sy0);
+    add_four(t, j + 4, 4, px, py, r2, inv_2h2, s1, sx1, sy1);
+  }
+  for (; j < e; j += 4) add_four(t, j, std::min(4, e - j), px, py, r2, inv_2h2, s0, sx0, sy0);
+}
+
+// Robots [begin, end) of the grid's order, each with the later robots within its reach: the rest of its own
+// cell and the cells to its right in its row, then the cells under its reach in each later row, each a run
+// of the order. Compiled twice, with and without AVX2, from this one body.
+[[gnu::always_inline]] inline void density_runs_body(const NeighborGrid& grid, const RunSums& t, size_t begin,
+                                                     size_t end, double radius, double inv_2h2) {
+  const Lanes r2 = {radius * radius, radius * radius, radius * radius, radius * radius};
+  for (size_t k = begin; k < end; ++k) {
+    const double px = t.xs[k], py = t.ys[k];
+    const Lanes pxv = {px, px, px, px}, pyv = {py, py, py, py};
+    Lanes s0 = {0.0, 0.0, 0.0, 0.0}, s1 = s0, sx0 = s0, sx1 = s0, sy0 = s0, sy1 = s0;
+    const int cy = grid.cell_y(py);
+    const int x0 = grid.cell_x(px - radius), x1 = grid.cell_x(px + radius), y1 = grid.cell_y(py + radius);
+    // cell x1 + 1 of a row's last: the next row's first
+    add_run(t, static_cast<int>(k) + 1, grid.cell_begin(x1 + 1, cy), pxv, pyv, r2, inv_2h2, s0, s1, sx0, sx1, sy0,
+            sy1);
+    for (int y = cy + 1; y <= y1; ++y)
+      add_run(t, grid.cell_begin(x0, y), grid.cell_begin(x1 + 1, y), pxv, pyv, r2, inv_2h2, s0, s1, sx0, sx1, sy0,
+              sy1);
+    const Lanes s = s0 + s1, sx = sx0 + sx1, sy = sy0 + sy1;
+    t.sum[k] += (s[0] + s[1]) + (s[2] + s[3]);
+    t.gx[k] += (sx[0] + sx[1]) + (sx[2] + sx[3]);
+    t.gy[k] += (sy[0] + sy[1]) + (sy[2] + sy[3]);
+  }
+}
+
+[[gnu::target("avx2")]] void density_runs_avx2(const NeighborGrid& grid, const RunSums& t, size_t begin,
+                                               size_t end, double radius, double inv_2h2) {
+  density_runs_body(grid, t, begin, end, radius, inv_2h2);
+}
+
+void density_runs_portable(const NeighborGrid& grid, const RunSums& t, size_t begin, size_t end, double radius,
+                           double inv_2h2) {
+  density_runs_body(grid, t, begin, end, radius, inv_2h2);
+}
+
+// rho_hat with a cutoff, four kernels at a time: the pairs of kernel_density_pairs, each once from the end
+// the grid's row order meets first (density_runs_body). Each kernel is within exp_lanes's error of std::exp's;
+// sums are kept per chunk of the grid's order and added in chunk order, so the bits do not depend on the
+// threads, nor on whether the CPU has AVX2.
 void kernel_density_runs(const Eigen::Matrix2Xd& pos, double inv_2h2, const KernelNeighbours& neighbours,
                          int threads, std::vector<double>& rho, Eigen::Matrix2Xd& grad,
                          std::vector<double>& scratch) {
@@ -166,73 +268,37 @@ void kernel_density_runs(const Eigen::Matrix2Xd& pos, double inv_2h2, const Kern
   const std::vector<int>& order = grid.items();
   const size_t n = order.size();
   // scratch: x and y in the grid's order, then per chunk the sums of rho, grad x and grad y in that order.
-  const size_t m = n;
-  if (scratch.size() < (2 + 3 * kDensityChunks) * m) scratch.resize((2 + 3 * kDensityChunks) * m);
+  if (scratch.size() < (2 + 3 * kDensityChunks) * n) scratch.resize((2 + 3 * kDensityChunks) * n);
   double* xs = scratch.data();
-  double* ys = xs + m;
+  double* ys = xs + n;
   for (size_t k = 0; k < n; ++k) {
     xs[k] = pos(0, order[k]);
     ys[k] = pos(1, order[k]);
   }
-  const double radius = neighbours.radius, r2 = radius * radius;
+  static const bool avx2 = [] {
+    __builtin_cpu_init();  // libgcc's CPU table, which also checks that the OS saves the AVX registers
+    return __builtin_cpu_supports("avx2");
+  }();
+  const bool native = avx2 && !neighbours.portable;
   const size_t per_chunk = (n + kDensityChunks - 1) / kDensityChunks;
   auto chunk = [&](size_t c) {
-    double* sum = xs + (2 + 3 * c) * m;
-    double* gx = sum + m;
-    double* gy = gx + m;
-    std::fill(sum, sum + 3 * m, 0.0);
-    const size_t end = std::min(n, (c + 1) * per_chunk);
-    for (size_t k = c * per_chunk; k < end; ++k) {
-      const double px = xs[k], py = ys[k];
-      const Pair pxv = {px, px}, pyv = {py, py}, r2v = {r2, r2};
-      Pair s = {0.0, 0.0}, sx = s, sy = s;
-      // Kernels of the robots in [b, e) of the order, added to robot k and to each of them.
-      auto run = [&](int b, int e) {
-        int j = b;
-        for (; j + 1 < e; j += 2) {
-          const Pair dx = pxv - load_pair(xs + j), dy = pyv - load_pair(ys + j);
-          const Pair d2 = dx * dx + dy * dy;
-          const PairBits within = d2 <= r2v;
-          const Pair w0 = exp_pair(-inv_2h2 * d2);
-          const Pair w = (Pair)((PairBits)w0 & within);
-          s += w;
-          sx -= w * dx;
-          sy -= w * dy;
-          store_pair(sum + j, load_pair(sum + j) + w);
-          store_pair(gx + j, load_pair(gx + j) + w * dx);
-          store_pair(gy + j, load_pair(gy + j) + w * dy);
-        }
-        if (j < e) {  // the last of an odd run, beside a lane that is masked out
-          const Pair dx = {px - xs[j], 0.0}, dy = {py - ys[j], 0.0};
-          const Pair d2 = dx * dx + dy * dy;
-          const PairBits within = {d2[0] <= r2 ? -1LL : 0LL, 0LL};  // the second lane is always out
-          const Pair w0 = exp_pair(-inv_2h2 * d2);
-          const Pair w = (Pair)((PairBits)w0 & within);
-          s += w;
-          sx -= w * dx;
-          sy -= w * dy;
-          sum[j] += w[0];
-          gx[j] += w[0] * dx[0];
-          gy[j] += w[0] * dy[0];
-        }
-      };
-      const int cy = grid.cell_y(py);
-      const int x0 = grid.cell_x(px - radius), x1 = grid.cell_x(px + radius), y1 = grid.cell_y(py + radius);
-      run(static_cast<int>(k) + 1, grid.cell_begin(x1 + 1, cy));  // cell x1 + 1 of a row's last: the next row's first
-      for (int y = cy + 1; y <= y1; ++y) run(grid.cell_begin(x0, y), grid.cell_begin(x1 + 1, y));
-      sum[k] += s[0] + s[1];
-      gx[k] += sx[0] + sx[1];
-      gy[k] += sy[0] + sy[1];
-    }
+    double* sum = xs + (2 + 3 * c) * n;
+    const RunSums t{xs, ys, sum, sum + n, sum + 2 * n};
+    std::fill(sum, sum + 3 * n, 0.0);
+    const size_t begin = c * per_chunk, end = std::min(n, (c + 1) * per_chunk);
+    if (native)
+      density_runs_avx2(grid, t, begin, end, neighbours.radius, inv_2h2);
+    else
+      density_runs_portable(grid, t, begin, end, neighbours.radius, inv_2h2);
   };
   parallel_for(threads, kDensityChunks, chunk, n);
   parallel_for(threads, n, [&](size_t k) {
     double s = 1.0, sx = 0.0, sy = 0.0;  // the robot's own kernel first, then the chunks in order
     for (int c = 0; c < kDensityChunks; ++c) {
-      const double* part = xs + (2 + 3 * c) * m;
+      const double* part = xs + (2 + 3 * c) * n;
       s += part[k];
-      sx += part[m + k];
-      sy += part[2 * m + k];
+      sx += part[n + k];
+      sy += part[2 * n + k];
     }
     const int i = order[k];
     rho[i] = s;

@@ -37,16 +37,20 @@ DensitySample kernel_density(const Eigen::Matrix2Xd& pos, const std::vector<int>
 struct KernelNeighbours {
   const NeighborGrid* grid = nullptr;
   double radius = 0.0;  // [m]
-  // With a grid: the same pairs, walked as runs of the grid's rows two at a time, each kernel's exponential
+  // With a grid: the same pairs, walked as runs of the grid's rows four at a time, each kernel's exponential
   // a polynomial within kFastKernelError of exp's (controller.kde_method: fast). rho_hat then moves by at
   // most that fraction of itself, and each component of grad rho_hat by at most that fraction of
   // sum_j K_j |p - p_j|_x / (2 pi N h^4) <= (c / h) rho_hat (docs/performance.md).
   bool vectorised = false;
+  // With vectorised: SSE2's instructions even where the CPU has AVX2's, which give the same bits (tested).
+  bool portable = false;
 };
 
 // The relative error of kde_method fast's kernels: the polynomial's remainder, 3.1e-13, and its rounding,
 // a few units of 2^-53 (tests/engine/density_test.cpp measures it).
 inline constexpr double kFastKernelError = 4e-13;
+// ... up to this cutoff [bandwidths]: its exponents are clamped at -700 >= -37^2 / 2.
+inline constexpr double kFastCutoffLimit = 37.0;
 
 // rho_hat and grad rho_hat at each of the robots themselves, into rho[i] and grad.col(i), on `threads`
 // threads. Each robot's sum runs in a fixed order, so the result does not depend on the thread count.

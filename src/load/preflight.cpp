@@ -118,7 +118,7 @@ std::string describe(const Preflight& p, const Scene& scene) {
           << std::exp(-0.5 * scene.controller.kde_cutoff * scene.controller.kde_cutoff) << " of the kernel mass left out)";
       break;
     case KdeMethod::Fast:
-      out << "over the pairs within " << scene.controller.kde_cutoff << " h, two at a time (kde_method fast; each kernel "
+      out << "over the pairs within " << scene.controller.kde_cutoff << " h, four at a time (kde_method fast; each kernel "
           << "within " << kFastKernelError << " of exp's, at most exp(-c^2/2) = "
           << std::exp(-0.5 * scene.controller.kde_cutoff * scene.controller.kde_cutoff) << " of the mass left out)";
       break;

@@ -139,7 +139,7 @@ TEST(Cli, ValidateDescribesTheTube) {
   EXPECT_NE(r.output.find("density: rho_hat summed over every pair (kde_method exact)"), std::string::npos) << r.output;
   const test::CommandResult fast = test::run_tubeswarm("validate " + test::source_path("scenes/paper_narrow.yaml") +
                                                        " --set controller.kde_cutoff=8 --set controller.kde_method=fast");
-  EXPECT_NE(fast.output.find("density: rho_hat over the pairs within 8 h, two at a time (kde_method fast; each kernel "
+  EXPECT_NE(fast.output.find("density: rho_hat over the pairs within 8 h, four at a time (kde_method fast; each kernel "
                              "within 4e-13 of exp's"), std::string::npos) << fast.output;
   // The safety filter keeps the Euclidean clearance: no warning of the steep walls while it is on.
   EXPECT_NE(r.output.find("safety filter barrier_certificate (gamma = 0.5 a step"), std::string::npos) << r.output;

@@ -129,7 +129,7 @@ TEST(KernelDensity, CutoffStaysWithinItsTruncationBound) {
   }
 }
 
-// kde_method fast: the cutoff's pairs, two at a time, each kernel within kFastKernelError of std::exp's.
+// kde_method fast: the cutoff's pairs, four at a time, each kernel within kFastKernelError of std::exp's.
 // rho_hat is then within that fraction (and the sums' rounding) of the cutoff's double sum, and each
 // gradient component within it of sum_j K_j |x_i - x_j| (the norm's factors aside).
 TEST(KernelDensity, FastStaysWithinItsKernelBoundOfTheCutoffSum) {
@@ -173,6 +173,12 @@ TEST(KernelDensity, FastStaysWithinItsKernelBoundOfTheCutoffSum) {
         std::vector<double> rho_2(n);
         Eigen::Matrix2Xd g_2(2, n);
         kernel_density_at_robots(pos, robots, h, fast, 2, rho_2, g_2, scratch);
+        EXPECT_EQ(rho_f, rho_2);
+        EXPECT_TRUE((g_f.array() == g_2.array()).all());
+        // Nor on whether the CPU has AVX2: SSE2's instructions give the same bits.
+        KernelNeighbours portable = fast;
+        portable.portable = true;
+        kernel_density_at_robots(pos, robots, h, portable, 1, rho_2, g_2, scratch);
         EXPECT_EQ(rho_f, rho_2);
         EXPECT_TRUE((g_f.array() == g_2.array()).all());
       }
