@@ -51,7 +51,7 @@ enum class U4Scaling {
 enum class KdeMethod {
   Exact,   // every pair's kernel, in double precision
   Cutoff,  // the pairs within kde_cutoff bandwidths, in double precision
-  Fast,    // the same pairs two at a time, exp by a polynomial: each kernel within 4e-13 of exp's
+  Fast,    // the same pairs four at a time, exp by a polynomial: each kernel within 4e-13 of exp's
 };
 
 // Which distance to the wall the tube keeping barrier V_t bounds (docs/safety.md).
@@ -113,8 +113,10 @@ struct ControllerParams {
   double u4_cap = 0.7;
   // rho_hat sums the kernels of robots within kde_cutoff bandwidths (0: all robots, the exact sum, and then
   // kde_method is Exact). What is left out is at most exp(-kde_cutoff^2 / 2) of the kernel mass: 1.3e-14
-  // at the default, below the rounding of the sums (docs/performance.md).
-  KdeMethod kde_method = KdeMethod::Cutoff;
+  // at the default, below the rounding of the sums (docs/performance.md). Fast by default: its ensembles are
+  // the exact sum's and its density stage takes half the cutoff's time (docs/performance.md); the loader
+  // takes Cutoff beyond kFastCutoffLimit.
+  KdeMethod kde_method = KdeMethod::Fast;
   double kde_cutoff = 8.0;
   // decentralized (docs/decentralized.md): what each robot senses and hears.
   double sensing_radius = 0.0;   // [m] neighbours' positions within this (the loader resolves 0 to 4 h)

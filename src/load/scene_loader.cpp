@@ -270,9 +270,11 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
     }
   } else if (c.kde_cutoff == 0.0) {
     c.kde_method = KdeMethod::Exact;
+  } else if (c.kde_cutoff > kFastCutoffLimit) {
+    c.kde_method = KdeMethod::Cutoff;  // the default, fast, keeps its bound only up to this cutoff (below)
   }
-  // fast's exponentials are clamped at -700 (exp_pair): its kernels keep their bound up to 37 bandwidths.
-  if (c.kde_method == KdeMethod::Fast && c.kde_cutoff > 37.0)
+  // fast's exponentials are clamped at -700 (exp_lanes): its kernels keep their bound up to 37 bandwidths.
+  if (c.kde_method == KdeMethod::Fast && c.kde_cutoff > kFastCutoffLimit)
     m.get("kde_cutoff")->fail("kde_method: fast keeps its kernels within 4e-13 of exp's up to a cutoff of 37 "
                               "bandwidths; expected at most 37 (exp(-37^2/2) = 1e-297 is left out), or kde_method: "
                               "exact, got " + m.get("kde_cutoff")->shown());

@@ -38,6 +38,11 @@ TEST(SceneLoader, TheDensityMethodAndItsCutoff) {
   EXPECT_EQ(load_scene(paper).controller.kde_method, KdeMethod::Exact);  // kde_cutoff: exact, the paper's sum
   EXPECT_EQ(load_scene(paper).controller.kde_cutoff, 0.0);
   EXPECT_EQ(load_scene(neck).controller.kde_cutoff, 8.0);
+  EXPECT_EQ(load_scene(neck).controller.kde_method, KdeMethod::Fast);  // the default
+  // Beyond the cutoff that fast keeps its bound to, the default sums by cutoff; fast asked for is refused.
+  EXPECT_EQ(load_scene(neck, {"controller.kde_cutoff=37"}).controller.kde_method, KdeMethod::Fast);
+  EXPECT_EQ(load_scene(neck, {"controller.kde_cutoff=40"}).controller.kde_method, KdeMethod::Cutoff);
+  EXPECT_THROW(load_scene(neck, {"controller.kde_cutoff=40", "controller.kde_method=fast"}), SceneError);
   EXPECT_EQ(load_scene(neck, {"controller.kde_method=cutoff"}).controller.kde_method, KdeMethod::Cutoff);
   const Scene fast = load_scene(paper, {"controller.kde_cutoff=6", "controller.kde_method=fast"});
   EXPECT_EQ(fast.controller.kde_method, KdeMethod::Fast);

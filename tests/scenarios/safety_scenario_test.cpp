@@ -95,12 +95,14 @@ TEST(CosineNeck, WithoutTheFilterExactScalingAndSectionKeepingRobotsTouch) {
   EXPECT_LE(still_open, 4);
 }
 
-// End to end: a run that must touch, through the command line, counted alike in every output.
+// End to end: a run that must touch, through the command line, counted alike in every output. Which pairs
+// touch is one trajectory's detail: the density method is pinned to the one this placement was chosen under.
 TEST(CosineNeck, ContactsOfARunThatTouchesAreCountedAlikeInEveryOutput) {
   namespace fs = std::filesystem;
   const fs::path dir = test::temp_dir("touching");
   const test::CommandResult r = test::run_tubeswarm(
       "run " + test::source_path("scenes/cosine_neck.yaml") + " -q --set controller.u4_scaling=exact"
+      " --set controller.kde_method=cutoff"
       " --set controller.tube_keeping=section --set safety.filter=none --set 'robots.placement.0.grid.origin=[1.5, -2.7]'"
       " --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
