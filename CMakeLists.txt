@@ -16,7 +16,9 @@ option(TUBESWARM_FUZZ "Build the libFuzzer target of the scene loader (needs cla
 # (CLI11, nlohmann/json, Eigen, GoogleTest) are parsed and their inline code compiled once per eight files
 # rather than once per file (docs/performance.md, "Set-up time"). OFF rebuilds one changed file alone.
 option(TUBESWARM_UNITY_BUILD "Compile each target's sources in batches of eight" ON)
-set(CMAKE_UNITY_BUILD ${TUBESWARM_UNITY_BUILD})
+if(NOT DEFINED CMAKE_UNITY_BUILD)  # a -DCMAKE_UNITY_BUILD given on the command line wins
+  set(CMAKE_UNITY_BUILD ${TUBESWARM_UNITY_BUILD})
+endif()
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 if(TUBESWARM_SANITIZE)

@@ -44,10 +44,12 @@ background() {  # background LOG COMMAND...: COMMAND at nice 19, its output in L
   mkdir -p "$(dirname "$log")"
   # A session of its own, so that the exit trap can stop it and its children; the session is also a
   # scheduling group of its own (the kernel's autogroups), whose nice is set too, or nice would be moot.
-  setsid bash -c 'echo 19 2>/dev/null >/proc/self/autogroup; exec nice -n 19 "$@"' background "$@" >"$log" 2>&1 &
+  # Without autogroups (no /proc/self/autogroup) nice alone is enough. setsid -w: $! is the job even where
+  # setsid has to fork (under job control), and its status is the job's.
+  setsid -w bash -c 'echo 19 2>/dev/null >/proc/self/autogroup; exec nice -n 19 "$@"' background "$@" >"$log" 2>&1 &
   background_jobs+=($!)
 }
-await_build() {  # await_build PID LOG WHAT
+await_build() {  # await_build PID LOG WHAT: waits for a background job; its log's end if it failed
   local status=0
   wait "$1" || status=$?
   local left=()
@@ -59,6 +61,10 @@ await_build() {  # await_build PID LOG WHAT
     exit 1
   fi
 }
+if [ -e /proc/self/autogroup ] && ! setsid -w bash -c 'echo 19 >/proc/self/autogroup' 2>/dev/null; then
+  echo "tools/test.sh: cannot nice a scheduling group here (/proc/self/autogroup); the background builds" \
+    "will take a full share of the CPU from the foreground" >&2
+fi
 asan_log=build-asan/build.log fuzz_log=build-fuzz/build.log
 background "$asan_log" bash -c 'cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" -DTUBESWARM_SANITIZE=ON -DTUBESWARM_BUILD_BENCHMARKS=OFF &&
@@ -84,19 +90,33 @@ phase "the rest of the sanitizer build"
 # sanitizer tests leave.
 background "$fuzz_log" tools/fuzz.sh --build
 fuzz_build=${background_jobs[-1]}
+# CTest starts the tests it knows to be longest first; in a fresh clone the sanitizer tree knows none, and the
+# longest (the inflow scenes, the Slurm sweeps) would start last, behind a core left idle. The Release tests'
+# times, just measured, rank them the same way (the same tests, each about as much slower).
+asan_costs=build-asan/Testing/Temporary/CTestCostData.txt
+if [ ! -s "$asan_costs" ] && [ -s build/Testing/Temporary/CTestCostData.txt ]; then
+  mkdir -p "$(dirname "$asan_costs")"
+  cp build/Testing/Temporary/CTestCostData.txt "$asan_costs"
+fi
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 phase "the C++ tests (sanitizers)"
 slowest build-asan
+# The fuzzer build is waited for here, so that the fuzzers can run beside the Python tests below.
+await_build "$fuzz_build" "$fuzz_log" "the fuzzer build"
+phase "the rest of the fuzzer build"
 # The Python tests on the instrumented module: the interpreter is not instrumented, so the sanitizers' shared
 # runtime is preloaded into it (tests/python/conftest.py keeps it from the instrumented executables, which
-# have their own); leak checking is off, since CPython keeps much of its memory to the end on purpose.
-echo "== the Python module's tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/python)"
+# have their own); leak checking is off, since CPython keeps much of its memory to the end on purpose. They
+# keep one core busy; the fuzzers take the other, one after the other, 30 s each.
+echo "== the Python module's tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/python),"
+echo "   and beside them the fuzzers, 30 s each (build-fuzz/)"
+fuzz_out=build-fuzz/fuzzers.log
+setsid -w bash -c 'tools/fuzz.sh 30 scene_fuzzer && tools/fuzz.sh 30 sweep_spec_fuzzer' >"$fuzz_out" 2>&1 &
+background_jobs+=($!)  # a session of its own, at the normal priority, stopped by the exit trap if need be
+fuzzers=$!
 LD_PRELOAD="$(clang++ -print-file-name=libclang_rt.asan-x86_64.so)" ASAN_OPTIONS=detect_leaks=0 \
   TUBESWARM_BUILD_DIR="$PWD/build-asan" PYTHONDONTWRITEBYTECODE=1 tools/python.sh -m pytest -q -p no:cacheprovider tests/python
 phase "the Python tests (sanitizers)"
-
-echo "== the fuzzers, 30 s each, side by side (build-fuzz/)"
-await_build "$fuzz_build" "$fuzz_log" "the fuzzer build"
-phase "the rest of the fuzzer build"
-tools/fuzz.sh 30
-phase "the fuzzers"
+await_build "$fuzzers" "$fuzz_out" "the fuzzers"
+cat "$fuzz_out"
+phase "the fuzzers (the rest of their minute)"

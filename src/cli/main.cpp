@@ -18,10 +18,9 @@
 #include "load/scene_error.hpp"
 #include "run/output.hpp"
 
-namespace {
+namespace tubeswarm::cli {
 
-using namespace tubeswarm;
-using namespace tubeswarm::cli;
+namespace {
 
 void on_stop_signal(int signo) {
   if (stop_signal == 0) stop_signal = signo;  // the first names the stop
@@ -86,8 +85,6 @@ std::string parse_error_text(const CLI::App& app, const CLI::ParseError& e) {
 
 }  // namespace
 
-namespace tubeswarm::cli {
-
 int run_command_line(int argc, const char* const* argv) {
   CLI::App app{
       "tubeswarm: robot swarms through virtual tubes under the flow-adaptive distribution controller\n"
@@ -149,7 +146,7 @@ int run_command_line(int argc, const char* const* argv) {
 }  // namespace tubeswarm::cli
 
 int main(int argc, char** argv) {
-  install_stop_handlers();
-  if (::isatty(STDERR_FILENO)) show_load_progress();
-  return run_command_line(argc, argv);
+  tubeswarm::cli::install_stop_handlers();
+  if (::isatty(STDERR_FILENO)) tubeswarm::cli::show_load_progress();
+  return tubeswarm::cli::run_command_line(argc, argv);
 }
