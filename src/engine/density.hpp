@@ -49,7 +49,7 @@ struct KernelNeighbours {
 // The relative error of kde_method fast's kernels: the polynomial's remainder, 3.1e-13, and its rounding,
 // a few units of 2^-53 (tests/engine/density_test.cpp measures it).
 inline constexpr double kFastKernelError = 4e-13;
-// ... up to this cutoff [bandwidths]: its exponents are clamped at -700 >= -37^2 / 2.
+// ... up to this cutoff [bandwidths]: its exponents are clamped at -700, below -37^2 / 2 = -684.5.
 inline constexpr double kFastCutoffLimit = 37.0;
 
 // rho_hat and grad rho_hat at each of the robots themselves, into rho[i] and grad.col(i), on `threads`

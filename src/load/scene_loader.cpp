@@ -277,7 +277,7 @@ void SceneReader::read_controller(YamlMap& m, Scene& s) {
   if (c.kde_method == KdeMethod::Fast && c.kde_cutoff > kFastCutoffLimit)
     m.get("kde_cutoff")->fail("kde_method: fast keeps its kernels within 4e-13 of exp's up to a cutoff of 37 "
                               "bandwidths; expected at most 37 (exp(-37^2/2) = 1e-297 is left out), or kde_method: "
-                              "exact, got " + m.get("kde_cutoff")->shown());
+                              "cutoff or exact, got " + m.get("kde_cutoff")->shown());
   // u4_scaling and u4_cap are read by the flow-adaptive law only (controller.cpp), not by the baseline or a
   // plugin. They are not refused there, since compare and sweeps switch controller.type on one scene;
   // summary.json and validate leave them out or say so.

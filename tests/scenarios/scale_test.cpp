@@ -39,10 +39,11 @@ ScaledRun run_scaled_scene(const std::string& yaml) {
 }
 
 // At the default cutoff of 8 bandwidths what is left out, exp(-32) = 1.3e-14 of the kernel mass, is below the
-// rounding of the sums: the run matches the exact sum's, exits and all.
+// rounding of the sums: the cutoff's std::exp sums give the exact sum's run, exits and all. (fast, the default
+// method, moves each kernel by up to 4e-13 more: it is judged by ensembles, docs/performance.md.)
 TEST(FastPaths, TheDefaultKdeCutoffGivesTheExactSumsExitsAndMetrics) {
   const ScaledRun exact_run = run_scaled_scene(few_hundred("  kde_cutoff: exact\n"));
-  const ScaledRun cut_run = run_scaled_scene(few_hundred(""));
+  const ScaledRun cut_run = run_scaled_scene(few_hundred("  kde_method: cutoff\n"));
   const State &exact = exact_run.state, &cut = cut_run.state;
   ASSERT_GT(exact.exited(), 10);
   EXPECT_EQ(cut.exited(), exact.exited());
@@ -61,7 +62,7 @@ TEST(FastPaths, TheDefaultKdeCutoffGivesTheExactSumsExitsAndMetrics) {
 // mass left out) the robots still keep apart, but who passes a single-file section first changes.
 TEST(FastPaths, AShortCutoffStaysSafeThoughTrajectoriesDrift) {
   const ScaledRun exact = run_scaled_scene(few_hundred("  kde_cutoff: exact\n"));
-  const ScaledRun cut = run_scaled_scene(few_hundred("  kde_cutoff: 5\n"));
+  const ScaledRun cut = run_scaled_scene(few_hundred("  kde_cutoff: 5\n  kde_method: cutoff\n"));
   EXPECT_NEAR(cut.rows[1].amd, exact.rows[1].amd, 1e-3 * exact.rows[1].amd);  // t = 0.5 s: still close
   EXPECT_GT(cut.state.min_robot_distance, 1.0);
   EXPECT_EQ(cut.state.contacts_robot_robot, 0);
