@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test suite on a fresh machine: install what is missing, build, run every test; then the same tests
-# under AddressSanitizer and UndefinedBehaviorSanitizer; then the scene loader's fuzzer for 30 s.
+# under AddressSanitizer and UndefinedBehaviorSanitizer; then the two fuzzers for 30 s each, side by side.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Where the wall time goes: each phase's minutes and seconds, printed as it ends and again at the end.
@@ -44,9 +44,14 @@ background() {  # background LOG COMMAND...: COMMAND at nice 19, its output in L
   mkdir -p "$(dirname "$log")"
   # A session of its own, so that the exit trap can stop it and its children; the session is also a
   # scheduling group of its own (the kernel's autogroups), whose nice is set too, or nice would be moot.
-  # Without autogroups (no /proc/self/autogroup) nice alone is enough. setsid -w: $! is the job even where
-  # setsid has to fork (under job control), and its status is the job's.
-  setsid -w bash -c 'echo 19 2>/dev/null >/proc/self/autogroup; exec nice -n 19 "$@"' background "$@" >"$log" 2>&1 &
+  # Without autogroups (no /proc/self/autogroup) nice alone is enough. The kernel takes one such write in
+  # 100 ms from a user without CAP_SYS_ADMIN, so a refused one is tried again; one refused thrice is said on
+  # this script's standard error (fd 3). setsid does not fork here (no job control): $! is the session.
+  setsid -w bash -c 'niced=0
+    for try in 1 2 3; do echo 19 2>/dev/null >/proc/self/autogroup && { niced=1; break; }; sleep 0.11; done
+    [ "$niced" = 1 ] || [ ! -e /proc/self/autogroup ] || echo "tools/test.sh: cannot nice a background" \
+      "build'"'"'s scheduling group (/proc/self/autogroup); it takes a full share of the CPU" >&3
+    exec nice -n 19 "$@"' background "$@" 3>&2 >"$log" 2>&1 &
   background_jobs+=($!)
 }
 await_build() {  # await_build PID LOG WHAT: waits for a background job; its log's end if it failed
@@ -61,10 +66,6 @@ await_build() {  # await_build PID LOG WHAT: waits for a background job; its log
     exit 1
   fi
 }
-if [ -e /proc/self/autogroup ] && ! setsid -w bash -c 'echo 19 >/proc/self/autogroup' 2>/dev/null; then
-  echo "tools/test.sh: cannot nice a scheduling group here (/proc/self/autogroup); the background builds" \
-    "will take a full share of the CPU from the foreground" >&2
-fi
 asan_log=build-asan/build.log fuzz_log=build-fuzz/build.log
 background "$asan_log" bash -c 'cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g1" -DTUBESWARM_SANITIZE=ON -DTUBESWARM_BUILD_BENCHMARKS=OFF &&
@@ -101,22 +102,18 @@ fi
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 phase "the C++ tests (sanitizers)"
 slowest build-asan
-# The fuzzer build is waited for here, so that the fuzzers can run beside the Python tests below.
-await_build "$fuzz_build" "$fuzz_log" "the fuzzer build"
-phase "the rest of the fuzzer build"
 # The Python tests on the instrumented module: the interpreter is not instrumented, so the sanitizers' shared
 # runtime is preloaded into it (tests/python/conftest.py keeps it from the instrumented executables, which
 # have their own); leak checking is off, since CPython keeps much of its memory to the end on purpose. They
-# keep one core busy; the fuzzers take the other, one after the other, 30 s each.
-echo "== the Python module's tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/python),"
-echo "   and beside them the fuzzers, 30 s each (build-fuzz/)"
-fuzz_out=build-fuzz/fuzzers.log
-setsid -w bash -c 'tools/fuzz.sh 30 scene_fuzzer && tools/fuzz.sh 30 sweep_spec_fuzzer' >"$fuzz_out" 2>&1 &
-background_jobs+=($!)  # a session of its own, at the normal priority, stopped by the exit trap if need be
-fuzzers=$!
+# keep one core busy, and the fuzzer build finishes on the other. (The fuzzers beside them instead, one after
+# the other, made this and the next phases 40 s longer on 2026-12-25: the fuzzer build then waited alone.)
+echo "== the Python module's tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/python)"
 LD_PRELOAD="$(clang++ -print-file-name=libclang_rt.asan-x86_64.so)" ASAN_OPTIONS=detect_leaks=0 \
   TUBESWARM_BUILD_DIR="$PWD/build-asan" PYTHONDONTWRITEBYTECODE=1 tools/python.sh -m pytest -q -p no:cacheprovider tests/python
 phase "the Python tests (sanitizers)"
-await_build "$fuzzers" "$fuzz_out" "the fuzzers"
-cat "$fuzz_out"
-phase "the fuzzers (the rest of their minute)"
+
+echo "== the fuzzers, 30 s each, side by side (build-fuzz/)"
+await_build "$fuzz_build" "$fuzz_log" "the fuzzer build"
+phase "the rest of the fuzzer build"
+tools/fuzz.sh 30
+phase "the fuzzers"
