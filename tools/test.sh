@@ -47,11 +47,13 @@ background() {  # background LOG COMMAND...: COMMAND at nice 19, its output in L
   # Without autogroups (no /proc/self/autogroup) nice alone is enough. The kernel takes one such write in
   # 100 ms from a user without CAP_SYS_ADMIN, so a refused one is tried again; one refused thrice is said on
   # this script's standard error (fd 3). setsid does not fork here (no job control): $! is the session.
-  setsid -w bash -c 'niced=0
-    for try in 1 2 3; do echo 19 2>/dev/null >/proc/self/autogroup && { niced=1; break; }; sleep 0.11; done
-    [ "$niced" = 1 ] || [ ! -e /proc/self/autogroup ] || echo "tools/test.sh: cannot nice a background" \
-      "build'"'"'s scheduling group (/proc/self/autogroup); it takes a full share of the CPU" >&3
-    exec nice -n 19 "$@"' background "$@" 3>&2 >"$log" 2>&1 &
+  setsid -w bash -c 'if [ -e /proc/self/autogroup ]; then
+      niced=0
+      for try in 1 2 3; do echo 19 2>/dev/null >/proc/self/autogroup && { niced=1; break; }; sleep 0.11; done
+      [ "$niced" = 1 ] || echo "tools/test.sh: cannot nice a background build'"'"'s scheduling group" \
+        "(/proc/self/autogroup); it takes a full share of the CPU" >&3
+    fi
+    exec nice -n 19 "$@" 3>&-' background "$@" 3>&2 >"$log" 2>&1 &
   background_jobs+=($!)
 }
 await_build() {  # await_build PID LOG WHAT: waits for a background job; its log's end if it failed
@@ -93,11 +95,13 @@ background "$fuzz_log" tools/fuzz.sh --build
 fuzz_build=${background_jobs[-1]}
 # CTest starts the tests it knows to be longest first; in a fresh clone the sanitizer tree knows none, and the
 # longest (the inflow scenes, the Slurm sweeps) would start last, behind a core left idle. The Release tests'
-# times, just measured, rank them the same way (the same tests, each about as much slower).
+# times, just measured, rank them the same way (the same tests, each about as much slower). Their run counts
+# are set to 0: CTest averages a test's new time with its old ones weighted by that count, and the sanitizer
+# tree's times (the slowest list below) are to be its own.
 asan_costs=build-asan/Testing/Temporary/CTestCostData.txt
 if [ ! -s "$asan_costs" ] && [ -s build/Testing/Temporary/CTestCostData.txt ]; then
   mkdir -p "$(dirname "$asan_costs")"
-  cp build/Testing/Temporary/CTestCostData.txt "$asan_costs"
+  awk 'NF == 3 { $2 = 0 } { print }' build/Testing/Temporary/CTestCostData.txt >"$asan_costs"
 fi
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 phase "the C++ tests (sanitizers)"
@@ -106,7 +110,7 @@ slowest build-asan
 # runtime is preloaded into it (tests/python/conftest.py keeps it from the instrumented executables, which
 # have their own); leak checking is off, since CPython keeps much of its memory to the end on purpose. They
 # keep one core busy, and the fuzzer build finishes on the other. (The fuzzers beside them instead, one after
-# the other, made this and the next phases 40 s longer on 2026-12-25: the fuzzer build then waited alone.)
+# the other, left the fuzzer build to finish alone first, on 2026-12-25.)
 echo "== the Python module's tests under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/python)"
 LD_PRELOAD="$(clang++ -print-file-name=libclang_rt.asan-x86_64.so)" ASAN_OPTIONS=detect_leaks=0 \
   TUBESWARM_BUILD_DIR="$PWD/build-asan" PYTHONDONTWRITEBYTECODE=1 tools/python.sh -m pytest -q -p no:cacheprovider tests/python
