@@ -33,8 +33,9 @@ phase "installing what is missing"
 # only when its turn comes. Their output goes to a log in their folder, printed if they fail.
 # The sanitizer build: clang, -O2 and no NDEBUG: clang compiles instrumented code about twice as fast as
 # g++ (cli/render_test.cpp alone 14 s against 24 s), a second compiler checks the code, and the assertions are
-# checked too; -O2 costs 3 % more compiler time than -O1 and runs the instrumented tests 1.45 times as fast
-# (docs/performance.md, "Set-up time").
+# checked too; -O2 costs 3 % more compiler time than -O1 and runs the instrumented executable 1.45 times as
+# fast on the inflow scene (docs/performance.md, "Set-up time"); CMakeLists.txt inlines Eigen's expressions
+# by force in it (three times as fast again) and keeps the debug information to line tables.
 if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang' build-asan/CMakeCache.txt; then
   rm -rf build-asan  # configured with another compiler by an older version of this script
 fi
