@@ -21,15 +21,16 @@ if(NOT DEFINED CMAKE_UNITY_BUILD)  # a -DCMAKE_UNITY_BUILD given on the command 
 endif()
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
-# Instrumented clang builds: Eigen's small fixed-size expressions are inlined by force. Weighing the
-# instrumented bodies, clang's inliner left them as calls, and the instrumented inflow scene took about three
-# times as long (docs/performance.md, the third round); inlined, every access is still checked.
+# Instrumented clang builds: Eigen's small fixed-size expressions are inlined by force. In the instrumented
+# build clang's inliner left them as calls, and the instrumented inflow scene took about three times as long
+# (docs/performance.md, the third round). ASan instruments after inlining and UBSan's checks travel with the
+# inlined bodies, so every access is still checked.
 set(TUBESWARM_INSTRUMENTED_INLINE "")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(TUBESWARM_INSTRUMENTED_INLINE "EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
 endif()
 if(TUBESWARM_SANITIZE)
-  # Line tables (-g1) are all a report needs; a Debug build keeps its full -g.
+  # Line tables (-g1) are all a report needs; a Debug build keeps its full -g (RelWithDebInfo's is cut to -g1).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
                       $<$<NOT:$<CONFIG:Debug>>:-g1>)
   add_compile_definitions(${TUBESWARM_INSTRUMENTED_INLINE})
@@ -39,7 +40,7 @@ if(TUBESWARM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "TUBESWARM_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -g)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -g1)  # line tables
   add_compile_definitions(${TUBESWARM_INSTRUMENTED_INLINE})
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -141,7 +141,7 @@ std::string without_machine_lines(const std::string& json) {
 }
 
 // Pinned hashes, in the manner of Box2D's test_determinism: the paper scenario's outputs must be these bits
-// on every run, thread count, commit and compiler (g++ -O3 here, clang -O1 in the sanitizer build). They
+// on every run, thread count, commit and compiler (g++ -O3 here, clang -O2 in the sanitizer build). They
 // change only on purpose, in a commit that says why (docs/performance.md, "Outputs, bit for bit").
 constexpr const char* kPaperMetricsSha256 = "ef60f153d4f84810da97d8419bceb0b11e94b13574182dbe7c822c12062707e3";
 // summary.json changed on purpose with issue 29: it says how rho_hat was summed, "kde": {"method", "cutoff"}
