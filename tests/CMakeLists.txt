@@ -120,6 +120,9 @@ foreach(plugin copy_baseline wrong_version no_entry hostile config_echo)
   add_dependencies(plugin_test test_plugin_${plugin})
   target_compile_definitions(plugin_test PRIVATE TEST_PLUGIN_${plugin}="$<TARGET_FILE:test_plugin_${plugin}>")
 endforeach()
+# The Slurm tests' task whose worker fails after its runs uses the hostile plugin too.
+add_dependencies(slurm_test test_plugin_hostile)
+target_compile_definitions(slurm_test PRIVATE TEST_PLUGIN_hostile="$<TARGET_FILE:test_plugin_hostile>")
 set(plugin_example_dir ${CMAKE_CURRENT_BINARY_DIR}/plugin_controller)
 add_test(NAME plugin_example_build
          COMMAND sh -c "${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}/docs/examples/plugin_controller -B ${plugin_example_dir} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} > ${plugin_example_dir}.log 2>&1 && ${CMAKE_COMMAND} --build ${plugin_example_dir} >> ${plugin_example_dir}.log 2>&1 || { cat ${plugin_example_dir}.log; exit 1; }")

@@ -345,6 +345,7 @@ std::vector<Job> render_runs(const SweepSpec& spec, const SweepPlan& plan, const
   render_progress.finish();
   report.failed += r.failed;
   for (const std::string& p : r.problems) std::fprintf(stderr, "tubeswarm: %s\n", p.c_str());
+  report.problems.insert(report.problems.end(), r.problems.begin(), r.problems.end());  // said; they fail the sweep
   return renders;
 }
 
@@ -466,7 +467,8 @@ int run_sweep(SweepOptions o) {
     return 128 + stop_signal;
   }
   if (!unwritten.empty()) return kOutputFailed;
-  return failed + open > 0 || report.failed > 0 ? kBatchFailed : 0;
+  // A problem beyond the runs (a worker or a Slurm task that ended badly after its runs) fails it too.
+  return failed + open > 0 || report.failed > 0 || !report.problems.empty() ? kBatchFailed : 0;
 }
 
 namespace {
@@ -485,6 +487,9 @@ void report_line(int fd, const std::string& line) {
 
 int run_sweep_worker(const std::string& dir, int threads, int report_fd) {
   const nlohmann::json list = nlohmann::json::parse(std::string(std::istreambuf_iterator<char>(std::cin), {}));
+  // The worker's own log, for what it says between and after its runs (a done run's log is deleted).
+  const std::string own_log = list.empty() ? std::string() : worker_log_path(dir, job_from(list.front()).id);
+  int between = -1;
   for (const nlohmann::json& j : list) {
     if (stop_signal != 0) break;  // the runs not begun stay not run, as in a pool that stops
     const Job job = job_from(j);
@@ -511,6 +516,14 @@ int run_sweep_worker(const std::string& dir, int threads, int report_fd) {
     std::cerr.flush();
     const JobStatus s = finish_job(dir, job, W_EXITCODE(code & 0xff, 0), seconds_since(start));
     report_line(report_fd, "end " + status_line(s) + "\n");
+    if (between < 0) {
+      check_folder_target(dir + "/logs", "the log folder");
+      between = create_new_file(own_log);
+    }
+    if (between >= 0) {
+      ::dup2(between, STDOUT_FILENO);
+      ::dup2(between, STDERR_FILENO);
+    }
     // Plugin code may stay loaded after its run: the runs not begun go to a fresh worker, as alone.
     if (PluginLibrary::loaded_in_this_process()) break;
   }
@@ -528,7 +541,7 @@ const bool registered_sweep = register_command({6, true, [](CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "sweep", "Run a sweep spec (a grid and random points of scene fields, repetitions with their own seeds) "
                "locally or on Slurm: DIR/sweep.json, DIR/runs/<id>/, DIR/runs.csv, DIR/points.csv, DIR/plots/, "
-               "DIR/report.md (docs/sweeps.md). The same command again resumes it; exit status 1 if a run failed");
+               "DIR/report.md (docs/sweeps.md). The same command again resumes it; exit status 1 if a run, or a worker or Slurm task after its runs, failed");
   cmd->add_option("spec", s->spec, "Sweep spec (YAML); see docs/sweeps.md")->required();
   cmd->add_option("--out", s->out_dir, "Output folder (created if missing; an earlier sweep's is resumed)")->required();
   cmd->add_option("--executor", s->executor, "local: processes on this machine (default); slurm: a job array")

@@ -74,6 +74,7 @@ void check_job_folders(const std::string& dir) {
 
 std::string status_path(const std::string& dir, const std::string& id) { return dir + "/status/" + id + ".json"; }
 std::string log_path(const std::string& dir, const std::string& id) { return dir + "/logs/" + id + ".log"; }
+std::string worker_log_path(const std::string& dir, const std::string& id) { return dir + "/logs/" + id + ".worker.log"; }
 
 std::optional<JobStatus> read_status(const std::string& dir, const std::string& id) {
   std::ifstream in(status_path(dir, id));

@@ -244,6 +244,17 @@ ExecutionReport run_local(const std::vector<Job>& jobs, const ExecutorOptions& o
         const std::optional<JobStatus> written = r.worker ? read_status(o.dir, jobs[k].id) : std::nullopt;
         ended(k, written && written->inputs == jobs[k].inputs ? *written
                                                                : finish_job(o.dir, jobs[k], *status, seconds_since(r.start)));
+      } else if (r.worker && exit_code(*status) != 0 && stop_signal == 0) {
+        // Its runs ended well, then the process did not (a crash or a sanitizer's report at exit): never
+        // silent. What it said then is in its own log, which is kept.
+        report.problems.push_back("a sweep worker ended with " + ended_how(*status) + " after its runs (" +
+                                  jobs[r.jobs.front()].id + " to " + jobs[r.jobs[r.ended - 1]].id +
+                                  ") had ended; " + worker_log_path(o.dir, jobs[r.jobs.front()].id) + " says more");
+        r.worker = false;
+      }
+      if (r.worker) {  // the worker's own log (it made it) is deleted unless it is the one named above
+        std::error_code ignored;
+        fs::remove(worker_log_path(o.dir, jobs[r.jobs.front()].id), ignored);
       }
       for (size_t n = r.jobs.size(); n-- > r.ended;) queue.push_front(r.jobs[n]);  // not begun: run by another worker
       progress.running(running.size());

@@ -229,13 +229,19 @@ std::vector<Job> collect_ended(const std::vector<std::vector<Job>>& tasks, const
       else ++report.failed;
     }
     if (state != "COMPLETED" && state != "ENDED") {
-      bool wrote = false;
-      for (const Job& j : tasks[t]) wrote = wrote || read_status(o.dir, j.id).has_value();
+      bool wrote = false, all_done = true;
+      for (const Job& j : tasks[t]) {
+        const std::optional<JobStatus> s = read_status(o.dir, j.id);
+        wrote = wrote || s.has_value();
+        all_done = all_done && s && s->exit == 0;
+      }
+      const std::string task = "array task " + job_id + "_" + std::to_string(t) + " ended " + state;
+      const std::string log = o.dir + "/slurm/task-" + job_id + "_" + std::to_string(t) + ".out";
       if (!wrote)
-        report.problems.push_back("array task " + job_id + "_" + std::to_string(t) + " ended " + state +
-                                  " without finishing a run: if it was not cancelled, check that " + o.dir +
-                                  " is on a file system every node shares (" + o.dir + "/slurm/task-" + job_id +
-                                  "_" + std::to_string(t) + ".out says more)");
+        report.problems.push_back(task + " without finishing a run: if it was not cancelled, check that " + o.dir +
+                                  " is on a file system every node shares (" + log + " says more)");
+      else if (all_done && stop_signal == 0)  // its runs ended well, then the task did not: never silent
+        report.problems.push_back(task + " after its runs had finished; " + log + " says why");
     }
   }
   return retry;
@@ -446,8 +452,9 @@ int run_slurm_task(const std::string& exe, const std::string& dir, int submissio
   o.runs_per_worker = runs ? kRunsPerWorker : 0;
   TaskLines lines;
   const ExecutionReport r = run_local(jobs, o, lines);
+  for (const std::string& p : r.problems) std::fprintf(stderr, "tubeswarm sweep-task: %s\n", p.c_str());
   if (r.stopped) return 128 + stop_signal;
-  return r.failed == 0 && r.unrecorded.empty() ? 0 : 1;
+  return r.failed == 0 && r.unrecorded.empty() && r.problems.empty() ? 0 : 1;  // a problem ends the task FAILED
 }
 
 }  // namespace tubeswarm

@@ -176,6 +176,28 @@ TEST_F(Slurm, ARunWhoseWorkerDiesInATaskFailsAloneAndTheTaskRunsTheRest) {
   fs::remove_all(dir);
 }
 
+// A task whose workers end badly after their runs finished (exit status 3 at the process's very end: the test
+// plugin's mode 5, as a crash at exit would) says so in its output and ends FAILED; the sweep names the task
+// and its output, keeps the runs, and exits 1.
+TEST_F(Slurm, ATaskWhoseWorkerFailsAfterItsRunsEndsFailedAndTheSweepSaysSo) {
+  const auto dir = test::temp_dir("slurm_worker_exit");
+  const std::string spec = test::write_file(dir / "spec.yaml", "scene: " + test::source_path("scenes/paper_narrow.yaml") +
+                                            "\nset: {simulation.duration: 0.2, controller.type: plugin, controller.plugin: " +
+                                            TEST_PLUGIN_hostile + ", controller.params: {mode: 5}}\n"
+                                            "grid: {controller.k2: [1, 2]}\n");
+  const fs::path out = dir / "out";
+  const auto r = run_tubeswarm(sweep(spec, out, "--executor slurm --runs-per-task 2"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("2 of 2 runs done"), std::string::npos) << r.output;
+  const std::string job = job_of(out, 0);
+  const std::string task_out = (out / ("slurm/task-" + job + "_0.out")).string();
+  EXPECT_NE(r.output.find("array task " + job + "_0 ended FAILED after its runs had finished; " + task_out + " says why"),
+            std::string::npos) << r.output;
+  EXPECT_NE(read_file(task_out).find("tubeswarm sweep-task: a sweep worker ended with exit status 3 after its runs"),
+            std::string::npos) << read_file(task_out);
+  fs::remove_all(dir);
+}
+
 // kill -9 of a sweep leaves its Slurm job running; the resume cancels it and waits for it to leave before
 // submitting, so that no run runs twice at once (it once resubmitted two runs the old job still ran).
 // The first call's job is held (begin=now+600) so that it is certainly still on the cluster when the sweep is

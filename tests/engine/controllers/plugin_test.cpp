@@ -295,9 +295,38 @@ TEST(PluginTrust, ASweepRunsEachPluginRunInAProcessOfItsOwn) {
                                             "}\ngrid: {controller.k2: [1, 2, 3, 4]}\n");
   const auto r = test::run_tubeswarm("sweep " + spec + " --out " + (dir / "out").string() + " --jobs 1 -q");
   ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::is_empty(dir / "out/logs")) << "a worker that ends well leaves no log";
   std::set<std::string> writers;
   for (const auto& e : fs::directory_iterator(dir / "out/runs")) writers.insert(test::read_file(e.path() / ".tubeswarm"));
   EXPECT_EQ(writers.size(), 4u) << "each plugin run in a worker of its own";
+  fs::remove_all(dir);
+}
+
+// A worker whose runs ended well but which then ended badly (here exit status 3 at the process's very end, as
+// a crash in a library's destructor or a sanitizer's report at exit would) is never silent: the sweep names the
+// worker's runs and its own log, kept, and exits 1; the runs are kept, so a resume runs none again. A worker that
+// ends well leaves no log of its own. Alone, the same run's process ends with that status as its own.
+TEST(PluginTrust, AWorkerThatFailsAfterItsRunsEndedFailsTheSweepAndKeepsTheRuns) {
+  const fs::path dir = test::temp_dir("plugin_worker_exit");
+  const std::string spec = test::write_file(dir / "spec.yaml", "scene: " + paper() + "\nset: {simulation.duration: 0.2, "
+                                            "controller.type: plugin, controller.plugin: " + TEST_PLUGIN_hostile +
+                                            ", controller.params: {mode: 5}}\ngrid: {controller.k2: [1, 2]}\n");
+  const std::string sweep = "sweep " + spec + " --out " + (dir / "out").string() + " --jobs 1";
+  const auto r = test::run_tubeswarm(sweep);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("a sweep worker ended with exit status 3 after its runs (p000-r00 to p000-r00) had "
+                          "ended; " + (dir / "out/logs/p000-r00.worker.log").string() + " says more"),
+            std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_regular_file(dir / "out/logs/p000-r00.worker.log"));
+  EXPECT_NE(r.output.find("2 of 2 runs done"), std::string::npos) << r.output;
+  const auto again = test::run_tubeswarm(sweep);
+  EXPECT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("2 done before, 0 to run"), std::string::npos) << again.output;
+  const auto alone = test::run_tubeswarm("run " + paper() + " --out " + (dir / "alone").string() +
+                                         " --set simulation.duration=0.2 --set controller.type=plugin --set controller.plugin=" +
+                                         TEST_PLUGIN_hostile + " --set 'controller.params={mode: 5}' -q");
+  EXPECT_EQ(alone.status, 3) << alone.output;
+  EXPECT_TRUE(fs::exists(dir / "alone/summary.json"));
   fs::remove_all(dir);
 }
 
