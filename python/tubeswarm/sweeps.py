@@ -34,8 +34,9 @@ def sweep(spec, out, jobs=None, executor="local", retry=0, quiet=True, frame=Non
     """Runs the sweep spec `spec` (docs/sweeps.md) into `out` with `tubeswarm sweep` (the same command again
     resumes it) and returns its tables as a SweepResult. jobs: runs at once (local; default one per core);
     executor: "local" or "slurm"; extra: more command-line options, as a list of words. A sweep whose runs
-    failed raises subprocess.CalledProcessError after the tables are written (exit status 1); a bad spec
-    raises it with status 2 and the error on stderr."""
+    failed, or whose executor reported a problem (a worker that ended badly after its runs), raises
+    subprocess.CalledProcessError after the tables are written (exit status 1); a bad spec raises it with
+    status 2 and the error on stderr."""
     # Absolute paths: a name beginning with "-" is then never read as an option.
     command = [executable(), "sweep", os.path.abspath(spec), "--out", os.path.abspath(out), "--executor", executor,
                "--retry", str(int(retry))]

@@ -467,7 +467,8 @@ int run_sweep(SweepOptions o) {
     return 128 + stop_signal;
   }
   if (!unwritten.empty()) return kOutputFailed;
-  // A problem beyond the runs (a worker or a Slurm task that ended badly after its runs) fails it too.
+  // A problem beyond the runs fails it too: a worker or Slurm task that ended badly after its runs, an earlier
+  // call's Slurm job that did not leave, a render left unrun.
   return failed + open > 0 || report.failed > 0 || !report.problems.empty() ? kBatchFailed : 0;
 }
 
@@ -541,7 +542,7 @@ const bool registered_sweep = register_command({6, true, [](CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "sweep", "Run a sweep spec (a grid and random points of scene fields, repetitions with their own seeds) "
                "locally or on Slurm: DIR/sweep.json, DIR/runs/<id>/, DIR/runs.csv, DIR/points.csv, DIR/plots/, "
-               "DIR/report.md (docs/sweeps.md). The same command again resumes it; exit status 1 if a run, or a worker or Slurm task after its runs, failed");
+               "DIR/report.md (docs/sweeps.md). The same command again resumes it; exit status 1 if a run failed or the executor reports a problem (said on stderr)");
   cmd->add_option("spec", s->spec, "Sweep spec (YAML); see docs/sweeps.md")->required();
   cmd->add_option("--out", s->out_dir, "Output folder (created if missing; an earlier sweep's is resumed)")->required();
   cmd->add_option("--executor", s->executor, "local: processes on this machine (default); slurm: a job array")

@@ -42,7 +42,7 @@ JobStatus status_from(const std::string& line);
 std::string status_path(const std::string& dir, const std::string& id);
 std::string log_path(const std::string& dir, const std::string& id);
 // What a worker whose first job is `id` says between and after its runs: DIR/logs/<id>.worker.log, deleted
-// when the worker ends well, kept (and named) when it does not.
+// when the worker ends, unless it ended badly after its runs (then kept, and named).
 std::string worker_log_path(const std::string& dir, const std::string& id);
 
 // Throws std::runtime_error unless DIR/status and DIR/logs are real folders or missing (never a link): the

@@ -245,9 +245,9 @@ ExecutionReport run_local(const std::vector<Job>& jobs, const ExecutorOptions& o
         ended(k, written && written->inputs == jobs[k].inputs ? *written
                                                                : finish_job(o.dir, jobs[k], *status, seconds_since(r.start)));
       } else if (r.worker && exit_code(*status) != 0 && stop_signal == 0) {
-        // Its runs ended well, then the process did not (a crash or a sanitizer's report at exit): never
+        // Its runs had ended, then the process ended badly (a crash or a sanitizer's report at exit): never
         // silent. What it said then is in its own log, which is kept.
-        report.problems.push_back("a sweep worker ended with " + ended_how(*status) + " after its runs (" +
+        report.problems.push_back("a sweep worker ended (" + ended_how(*status) + ") after its runs (" +
                                   jobs[r.jobs.front()].id + " to " + jobs[r.jobs[r.ended - 1]].id +
                                   ") had ended; " + worker_log_path(o.dir, jobs[r.jobs.front()].id) + " says more");
         r.worker = false;

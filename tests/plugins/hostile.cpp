@@ -1,7 +1,8 @@
 // A test plugin that misbehaves on purpose, chosen by controller.params.mode: 1 throws a std::exception
 // at step 5, 2 throws an int there, 3 never returns from step 5, 4 commands 1000 x v_max every step, 5 behaves
 // but, once it has stepped, makes the process exit with status 3 at its very end, after its outputs (a crash at
-// exit, seen from outside; a process that only loads the scene, as validate and sweep do, is not touched).
+// exit, seen from outside; a process that only loads the scene, as validate does, is not touched, but a Slurm
+// sweep without --runs-per-task steps the scene to time it).
 // Loading it touches the file named by TUBESWARM_TEST_PLUGIN_MARKER (if set): a test sees whether the
 // library was loaded, that is whether its code ran. Mode 3 touches TUBESWARM_TEST_PLUGIN_STUCK (if set) as it
 // begins the step it never ends.

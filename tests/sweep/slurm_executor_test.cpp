@@ -193,7 +193,7 @@ TEST_F(Slurm, ATaskWhoseWorkerFailsAfterItsRunsEndsFailedAndTheSweepSaysSo) {
   const std::string task_out = (out / ("slurm/task-" + job + "_0.out")).string();
   EXPECT_NE(r.output.find("array task " + job + "_0 ended FAILED after its runs had finished; " + task_out + " says why"),
             std::string::npos) << r.output;
-  EXPECT_NE(read_file(task_out).find("tubeswarm sweep-task: a sweep worker ended with exit status 3 after its runs"),
+  EXPECT_NE(read_file(task_out).find("tubeswarm sweep-task: a sweep worker ended (exit status 3) after its runs"),
             std::string::npos) << read_file(task_out);
   fs::remove_all(dir);
 }

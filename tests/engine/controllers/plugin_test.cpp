@@ -314,7 +314,7 @@ TEST(PluginTrust, AWorkerThatFailsAfterItsRunsEndedFailsTheSweepAndKeepsTheRuns)
   const std::string sweep = "sweep " + spec + " --out " + (dir / "out").string() + " --jobs 1";
   const auto r = test::run_tubeswarm(sweep);
   EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_NE(r.output.find("a sweep worker ended with exit status 3 after its runs (p000-r00 to p000-r00) had "
+  EXPECT_NE(r.output.find("a sweep worker ended (exit status 3) after its runs (p000-r00 to p000-r00) had "
                           "ended; " + (dir / "out/logs/p000-r00.worker.log").string() + " says more"),
             std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_regular_file(dir / "out/logs/p000-r00.worker.log"));
