@@ -239,6 +239,7 @@ ExecutionReport run_local(const std::vector<Job>& jobs, const ExecutorOptions& o
       // The job it was running when it ended (a crash, a kill), or, if it ended before beginning one, its
       // first: that job ends with the process's own status and the last line of its log, unless the worker
       // had written the job's status before it died (the status was cleared when the job was given to it).
+      bool keep_worker_log = false;
       if (r.ended < r.jobs.size() && (r.begun || r.ended == 0 || !r.worker)) {
         const size_t k = r.jobs[r.ended++];
         const std::optional<JobStatus> written = r.worker ? read_status(o.dir, jobs[k].id) : std::nullopt;
@@ -250,9 +251,9 @@ ExecutionReport run_local(const std::vector<Job>& jobs, const ExecutorOptions& o
         report.problems.push_back("a sweep worker ended (" + ended_how(*status) + ") after its runs (" +
                                   jobs[r.jobs.front()].id + " to " + jobs[r.jobs[r.ended - 1]].id +
                                   ") had ended; " + worker_log_path(o.dir, jobs[r.jobs.front()].id) + " says more");
-        r.worker = false;
+        keep_worker_log = true;
       }
-      if (r.worker) {  // the worker's own log (it made it) is deleted unless it is the one named above
+      if (r.worker && !keep_worker_log) {  // the worker's own log (it made it) is deleted unless named above
         std::error_code ignored;
         fs::remove(worker_log_path(o.dir, jobs[r.jobs.front()].id), ignored);
       }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -169,18 +170,16 @@ TEST(KernelDensity, FastStaysWithinItsKernelBoundOfTheCutoffSum) {
           moved = moved || rho_f[i] != rho_d[i];
         }
         EXPECT_TRUE(moved) << "the polynomial should move some sum's last bits: is the fast path taken?";
-        // Bits do not depend on the threads.
-        std::vector<double> rho_2(n);
-        Eigen::Matrix2Xd g_2(2, n);
-        kernel_density_at_robots(pos, robots, h, fast, 2, rho_2, g_2, scratch);
-        EXPECT_EQ(rho_f, rho_2);
-        EXPECT_TRUE((g_f.array() == g_2.array()).all());
-        // Nor on whether the CPU has AVX2: SSE2's instructions give the same bits.
+        // Bits do not depend on the threads, nor on whether the CPU has AVX2 (SSE2's instructions).
         KernelNeighbours portable = fast;
         portable.portable = true;
-        kernel_density_at_robots(pos, robots, h, portable, 1, rho_2, g_2, scratch);
-        EXPECT_EQ(rho_f, rho_2);
-        EXPECT_TRUE((g_f.array() == g_2.array()).all());
+        for (const auto& [neighbours, threads] : {std::pair{fast, 2}, std::pair{portable, 1}}) {
+          std::vector<double> rho_2(n);
+          Eigen::Matrix2Xd g_2(2, n);
+          kernel_density_at_robots(pos, robots, h, neighbours, threads, rho_2, g_2, scratch);
+          EXPECT_EQ(rho_f, rho_2) << "threads " << threads << " portable " << neighbours.portable;
+          EXPECT_TRUE((g_f.array() == g_2.array()).all());
+        }
       }
     }
   }
